@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(tilth VERSION 0.1.0 LANGUAGES C CXX)
+
+# Release by default: the solver is the hot path of every calibration.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(TILTH_WERROR "Treat warnings as errors (on in CI)" OFF)
+option(TILTH_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(TILTH_NATIVE "Tune for the build machine (-march=native)" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(TILTH_WERROR)
+  add_compile_options(-Werror)
+endif()
+# No -ffast-math: results must be bit-identical for the same seed and thread count.
+if(TILTH_NATIVE)
+  add_compile_options($<$<CONFIG:Release>:-march=native>)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(Ceres REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(fmt REQUIRED)
+find_package(MPI REQUIRED COMPONENTS CXX)
+find_package(Threads REQUIRED)
+
+# Where tests and the CLI find shipped data and the shared reference.
+set(TILTH_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+
+add_subdirectory(solver)
+add_subdirectory(calibration)
+add_subdirectory(apps)
+if(TILTH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,7 @@
+# Parameters, data sets, models, objectives, optimisers, uncertainty, sensitivity, effects,
+# diagnosis, run store, executors, reports. Depends on the solver, never the other way.
+file(GLOB_RECURSE TILTH_CALIBRATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(tilth_calibration STATIC ${TILTH_CALIBRATION_SOURCES})
+target_include_directories(tilth_calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(tilth_calibration PUBLIC tilth_solver NLopt::nlopt Ceres::ceres fmt::fmt
+                      Threads::Threads MPI::MPI_CXX)

@@ -1,0 +1,104 @@
+#include "tilth/calibration/simulation.hpp"
+
+#include <cstdio>
+#include <mutex>
+#include <stdexcept>
+
+namespace tilth::calibration {
+
+namespace {
+// FNV-1a, 64 bit: stable across runs and machines (std::hash is not).
+std::uint64_t fnv1a(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+struct Registry {
+  std::mutex mutex;
+  std::map<std::string, Simulator> sims;
+};
+Registry& registry() {
+  static Registry r;
+  return r;
+}
+}  // namespace
+
+nlohmann::json SimulationRequest::to_json() const {
+  nlohmann::json j;
+  j["simulator"] = simulator;
+  j["scenario"] = scenario;
+  j["parameters"] = parameters;  // std::map: keys sorted, so the dump is canonical
+  j["seed"] = seed;
+  return j;
+}
+
+SimulationRequest SimulationRequest::from_json(const nlohmann::json& j) {
+  SimulationRequest r;
+  r.simulator = j.at("simulator").get<std::string>();
+  r.scenario = j.at("scenario");
+  r.parameters = j.at("parameters").get<std::map<std::string, double>>();
+  r.seed = j.at("seed").get<std::uint64_t>();
+  return r;
+}
+
+std::string SimulationRequest::key() const {
+  // nlohmann::json objects keep keys sorted, and doubles print round-trip exact, so equal
+  // requests give equal dumps. The solver version is part of the key: a new solver reruns.
+  const std::string text = to_json().dump() + "|solver=" + TILTH_VERSION;
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv1a(text)));
+  return buf;
+}
+
+nlohmann::json SimulationResult::to_json() const {
+  nlohmann::json j;
+  j["ok"] = ok;
+  j["error"] = error;
+  nlohmann::json obs = nlohmann::json::object();
+  for (const auto& [name, o] : observables) obs[name] = {{"value", o.value}, {"std_error", o.std_error}};
+  j["observables"] = obs;
+  j["series"] = series;
+  j["wall_s"] = wall_s;
+  j["solver_version"] = solver_version;
+  return j;
+}
+
+SimulationResult SimulationResult::from_json(const nlohmann::json& j) {
+  SimulationResult r;
+  r.ok = j.at("ok").get<bool>();
+  r.error = j.value("error", "");
+  for (const auto& [name, o] : j.at("observables").items())
+    r.observables[name] = {o.at("value").get<double>(), o.at("std_error").get<double>()};
+  if (j.contains("series")) r.series = j.at("series").get<std::map<std::string, std::vector<double>>>();
+  r.wall_s = j.value("wall_s", 0.0);
+  r.solver_version = j.value("solver_version", "");
+  return r;
+}
+
+void register_simulator(const std::string& name, Simulator sim) {
+  auto& r = registry();
+  std::lock_guard lock(r.mutex);
+  r.sims[name] = std::move(sim);
+}
+
+const Simulator& simulator(const std::string& name) {
+  auto& r = registry();
+  std::lock_guard lock(r.mutex);
+  auto it = r.sims.find(name);
+  if (it == r.sims.end()) throw std::invalid_argument("unknown simulator '" + name + "'");
+  return it->second;
+}
+
+std::vector<std::string> simulator_names() {
+  auto& r = registry();
+  std::lock_guard lock(r.mutex);
+  std::vector<std::string> names;
+  for (const auto& [n, s] : r.sims) names.push_back(n);
+  return names;
+}
+
+}  // namespace tilth::calibration

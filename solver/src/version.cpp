@@ -1,0 +1,4 @@
+#include "tilth/solver/version.hpp"
+namespace tilth::solver {
+const char* version() { return TILTH_VERSION; }
+}  // namespace tilth::solver

@@ -1,0 +1,28 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test executable per .cpp file, so one unfinished file never blocks another suite.
+# Named <folder>_<file>, e.g. solver_test_impact.
+function(tilth_test_folder folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  foreach(src ${sources})
+    get_filename_component(stem ${src} NAME_WE)
+    set(name ${folder}_${stem})
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
+    target_compile_definitions(${name} PRIVATE TILTH_SOURCE_DIR="${TILTH_SOURCE_DIR}"
+                               TILTH_BINARY="$<TARGET_FILE:tilth>")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                         PROPERTIES TIMEOUT 900 LABELS ${folder})
+  endforeach()
+endfunction()
+
+tilth_test_folder(solver tilth_solver)
+tilth_test_folder(calibration tilth_calibration)
+# App tests run the built `tilth` binary.
+tilth_test_folder(apps tilth_calibration)
+file(GLOB app_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
+foreach(src ${app_tests})
+  get_filename_component(stem ${src} NAME_WE)
+  add_dependencies(apps_${stem} tilth)
+endforeach()
