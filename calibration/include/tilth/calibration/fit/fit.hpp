@@ -1,0 +1,28 @@
+#pragma once
+// Runs a job: every stage with its optimiser, then the final Jacobian (one parallel batch of
+// central differences), uncertainty and identifiability over all data and all parameters free
+// in any stage.
+#include <functional>
+#include <string>
+
+#include "tilth/calibration/fit/fit_result.hpp"
+#include "tilth/calibration/fit/job.hpp"
+#include "tilth/calibration/simulation.hpp"
+
+namespace tilth::calibration {
+
+struct FitProgress {
+  std::string stage;
+  int evaluation = 0;       // parameter sets evaluated so far in this stage
+  int max_evaluations = 0;  // budget of the stage
+  double objective = 0, best = 0;
+};
+
+struct FitOptions {
+  // Called after each evaluated parameter set (from the calling thread); may be empty.
+  std::function<void(const FitProgress&)> progress;
+};
+
+FitResult run_fit(const Job& job, Executor& executor, const FitOptions& options = {});
+
+}  // namespace tilth::calibration

@@ -1,0 +1,144 @@
+#pragma once
+// The result of `tilth fit job.json --out DIR`, and its on-disk form.
+//
+// DIR/job.json   the resolved job (absolute data paths, defaults filled in); load_job() reads it.
+// DIR/fit.json   this FitResult; written LAST, to a temporary file then renamed, so a directory
+//                without fit.json holds no finished fit.
+// DIR/report.json a short summary for people and report tools (parameter table, χ², p-value).
+//
+// fit.json layout ("format": "tilth.fit/1"); numbers are SI, NaN/undefined are written as null:
+// {
+//   "format": "tilth.fit/1", "job_file": "<DIR>/job.json", "job_name": "...",
+//   "optimiser": "bobyqa", "seed": 1, "loss": {"type": "none|huber|cauchy", "scale": 1},
+//   "converged": true, "message": "optimiser stop reason",
+//   "parameters": [ {"name", "unit", "value", "start", "lower", "upper", "scale": "linear|log",
+//        "free": bool (free in some stage), "fixed": bool, "tie": "2*pb_tau" | null,
+//        "se": standard error | null, "interval": [lo, hi] (95%; log-scaled: θ·exp(∓1.96 se_lnθ)),
+//        "identified": bool, "at_bound": bool } ...],
+//   "free_parameters": ["E_c", ...],          // order of covariance/correlation/jacobian columns
+//   "covariance":  [[...]] (p×p, physical units), "correlation": [[...]] (p×p),
+//   "identifiability": { "rank": k, "n_free": p, "space": "unit box",
+//        "singular_values": [...] (of the whitened Jacobian in unit-box coordinates, descending),
+//        "null_space": [ {"log_vector": {"E_c": 0.71, "mu": -0.71},   // direction in ln θ space
+//                         "combination": "E_c·mu",
+//                         "description": "E_c·mu: only the product is identified"} ] },
+//   "points": [ {"dataset": "id", "label": "points[3]", "observable": "draft_N",
+//        "covariates": {...}, "series_axis": "" , "measured": y, "sigma": σ,
+//        "prediction": f, "prediction_se": se, "ok": bool, "error": "",
+//        "residual": (y − f)/sqrt(σ² + se²) } ...],   // data order
+//   "jacobian": { "rows": n, "columns": ["E_c", ...],
+//        "values": [[∂f_i/∂θ_j / sqrt(σ_i² + se_i²)] ...] },  // whitened, central differences at θ̂
+//   "chi2": Σ r², "dof": n − p, "p_value": P(χ²_dof ≥ chi2), "n_points": n, "objective": Φ,
+//   "simulations": executed, "requests": issued (incl. cache hits), "failed_simulations": k,
+//   "wall_s": seconds,
+//   "history": [ {"evaluation": k, "stage": "name", "objective": Φ_k, "best": min Φ so far} ...],
+//   "stages": [ {"name", "type": "fit|per_point_then_line", "datasets": [...], "free": [...],
+//        "values": {...}, "se": {...}, "objective": Φ, "evaluations": k,
+//        "per_point": [ {"covariate": "speed_m_s", "x": 0.8, "value": c, "se": s,
+//                        "used_in_line": bool} ]   // per_point_then_line only
+//        } ...]
+// }
+// Φ = ½ Σ ρ(r_i²) + ½ Σ prior_k², ρ the robust loss (identity for none).
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tilth/calibration/fit/job.hpp"
+
+namespace tilth::calibration {
+
+struct FittedParameter {
+  std::string name, unit;
+  double value = 0, start = 0, lower = 0, upper = 0;
+  Scale scale = Scale::linear;
+  bool free = false, fixed = false;
+  std::string tie;                 // "" if none
+  double se = 0;                   // NaN when not identified / not free
+  double interval_lo = 0, interval_hi = 0;
+  bool identified = true, at_bound = false;
+};
+
+struct NullDirection {
+  std::map<std::string, double> log_vector;
+  std::string combination;  // e.g. "E_c·mu"
+  std::string description;  // e.g. "E_c·mu: only the product is identified"
+};
+
+struct Identifiability {
+  int rank = 0;
+  int n_free = 0;
+  std::vector<double> singular_values;
+  std::vector<NullDirection> null_space;
+};
+
+struct PointResult {
+  std::string dataset, label, observable, series_axis;
+  std::map<std::string, double> covariates;
+  double measured = 0, sigma = 0, prediction = 0, prediction_se = 0, residual = 0;
+  bool ok = true;
+  std::string error;
+};
+
+struct HistoryEntry {
+  int evaluation = 0;
+  std::string stage;
+  double objective = 0, best = 0;
+};
+
+struct PerPointValue {
+  std::string covariate;
+  double x = 0, value = 0, se = 0;
+  bool used_in_line = false;
+};
+
+struct StageResult {
+  std::string name, type;
+  std::vector<std::string> datasets, free;
+  std::map<std::string, double> values, se;
+  double objective = 0;
+  int evaluations = 0;
+  std::vector<PerPointValue> per_point;
+};
+
+struct FitResult {
+  std::string job_file, job_name, optimiser, message;
+  std::uint64_t seed = 0;
+  LossOptions loss;
+  bool converged = false;
+  std::vector<FittedParameter> parameters;
+  std::vector<std::string> free_parameters;
+  std::vector<std::vector<double>> covariance, correlation;
+  Identifiability identifiability;
+  std::vector<PointResult> points;
+  std::vector<std::vector<double>> jacobian;  // rows = points, cols = free_parameters
+  double chi2 = 0, p_value = 0, objective = 0, wall_s = 0;
+  int dof = 0, n_points = 0;
+  std::size_t simulations = 0, requests = 0, failed_simulations = 0;
+  std::vector<HistoryEntry> history;
+  std::vector<StageResult> stages;
+
+  // Fitted values of every parameter (free, fixed and tied), ready for evaluate().
+  ParameterMap values() const;
+  const FittedParameter& parameter(const std::string& name) const;  // throws if unknown
+  std::vector<double> residuals() const;                            // whitened, data order
+};
+
+nlohmann::json fit_result_to_json(const FitResult& r);
+FitResult fit_result_from_json(const nlohmann::json& j);
+
+// Writes DIR/job.json, DIR/report.json, then DIR/fit.json atomically (temp file + rename).
+void write_fit_directory(const std::string& dir, const Job& job, const FitResult& r);
+
+struct FitDirectory {
+  Job job;
+  FitResult fit;
+};
+// Throws std::runtime_error naming DIR if it holds no finished fit (no fit.json) or is unreadable.
+FitDirectory read_fit_directory(const std::string& dir);
+
+// Writes `text` to `path` via a temporary file in the same directory and an atomic rename.
+void write_file_atomically(const std::string& path, const std::string& text);
+
+}  // namespace tilth::calibration

@@ -1,0 +1,114 @@
+#pragma once
+// A fitting job (JSON, schema in calibration/README.md): data sets, simulator and scenario
+// defaults, parameter space, laws, optimiser, robust loss, seed, uncertainty options and stages.
+// load_job validates everything (collecting every fault, naming file and field) BEFORE any
+// simulation can run.
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tilth/calibration/data/dataset.hpp"
+#include "tilth/calibration/params/laws.hpp"
+#include "tilth/calibration/params/parameters.hpp"
+
+namespace tilth::calibration {
+
+enum class LossType { none, huber, cauchy };
+
+struct LossOptions {
+  LossType type = LossType::none;
+  double scale = 1.0;  // in units of the whitened residual (σ)
+};
+
+// "optimiser" block. Unknown option names are faults. Options and their defaults:
+//   method          bobyqa | sbplx | lm | global                        (bobyqa)
+//   max_evaluations parameter sets evaluated, all methods              (200 · max(1,p)... see .cpp)
+//   xtol            stop when the unit-box step is below this (bobyqa, sbplx, lm)  (1e-4)
+//   ftol            relative objective change to stop (bobyqa, sbplx, lm)          (1e-8)
+//   initial_step    unit-box initial step (bobyqa, sbplx)                          (0.15)
+//   diff_step       unit-box central-difference step (lm, and the final Jacobian)  (0.02)
+//   points          space-filling start points (global)                            (8·p)
+//   design          lhs | sobol (global)                                            (lhs)
+//   local           bobyqa | sbplx | lm, local polish after the design (global)     (bobyqa)
+struct OptimiserOptions {
+  std::string method = "bobyqa";
+  int max_evaluations = 0;  // 0 → method default
+  double xtol = 1e-4;
+  double ftol = 1e-8;
+  double initial_step = 0.15;
+  double diff_step = 0.02;
+  int points = 0;           // 0 → 8·p
+  std::string design = "lhs";
+  std::string local = "bobyqa";
+};
+
+// "uncertainty" block:
+//   scale_by_chi2   multiply the covariance by σ̂² = χ²/(n − p) (Σ not absolute)   (false)
+//   rank_tolerance  relative singular value below which a direction is null        (1e-6)
+struct UncertaintyOptions {
+  bool scale_by_chi2 = false;
+  double rank_tolerance = 1e-6;
+};
+
+struct JobDataSet {
+  std::string id;            // "id" field or the file stem; stages refer to it
+  std::string file;          // absolute path
+  std::string simulator;     // per-data-set simulator (defaults to the job's)
+  nlohmann::json scenario;   // job scenario ⊕ data set "scenario" ⊕ this entry's "scenario"
+  DataSet data;
+};
+
+enum class StageType { fit, per_point_then_line };
+
+// A stage fits `free` on `datasets`; every other parameter is held at its current value (start,
+// or the value fitted by an earlier stage). per_point_then_line (the paper's way for c(v)): for
+// each distinct value of `covariate`, a 1-D fit of the line's level c (intercept = c, slope = 0)
+// on that value's points, then a weighted least-squares line c = intercept + slope·x through the
+// per-value c's (values stuck at the clamp bound 0 are left out of the line).
+struct Stage {
+  std::string name;
+  StageType type = StageType::fit;
+  std::vector<std::string> datasets;  // ids; empty = all
+  std::vector<std::string> free;      // fit: the free parameters
+  OptimiserOptions optimiser;
+  // per_point_then_line:
+  std::string intercept, slope, covariate;
+};
+
+struct Job {
+  std::string path;              // absolute path of the job file
+  std::string name;
+  std::string simulator;         // default simulator
+  nlohmann::json scenario;       // default scenario
+  std::vector<JobDataSet> datasets;
+  ParameterSpace parameters;
+  std::vector<Law> laws;
+  OptimiserOptions optimiser;
+  LossOptions loss;
+  UncertaintyOptions uncertainty;
+  std::uint64_t seed = 1;
+  std::vector<Stage> stages;     // empty → one fit stage over all data and all free parameters
+  nlohmann::json raw;            // the job as written
+
+  // Total number of data points over all data sets, in data order.
+  std::size_t n_points() const;
+  // Resolved job as JSON: absolute data paths, defaults filled in (written to DIR/job.json).
+  nlohmann::json to_json() const;
+};
+
+// Every fault in a job document; data sets named by the job are loaded and validated too.
+std::vector<Fault> validate_job(const nlohmann::json& doc, const std::string& file);
+Job load_job(const std::string& path);   // throws InputError with every fault
+Job job_from_json(const nlohmann::json& doc, const std::string& file);
+
+// "data set" or "job": what `tilth validate` sees in a JSON document.
+enum class DocumentKind { dataset, job, unknown };
+DocumentKind detect_document_kind(const nlohmann::json& doc);
+
+nlohmann::json optimiser_to_json(const OptimiserOptions& o);
+OptimiserOptions parse_optimiser(const nlohmann::json& j, const std::string& file, const std::string& field,
+                                 std::vector<Fault>& faults, const OptimiserOptions& defaults = {});
+
+}  // namespace tilth::calibration

@@ -1,0 +1,66 @@
+#pragma once
+// The model interface of the engine: (job, full parameter map) → one prediction with standard
+// error per data point, in data order (data sets in job order, points in file order).
+//
+// How points become simulations: the points of a data set that share the same covariates apart
+// from their series axis share ONE SimulationRequest:
+//   simulator = the data set's simulator
+//   scenario  = job scenario ⊕ data-set scenario ⊕ {"kind": kind, "covariates": {...}} where the
+//               covariates are also copied to the top level of the scenario (e.g. "speed_m_s")
+//   parameters = full_params (extra effect parameters pass through) ⊕ law outputs at these covariates
+//   seed      = job seed (common random numbers for every evaluation)
+// A scalar point reads result.observables[observable]. A series point (series_axis = x) reads
+// result.series[observable] against result.series[x], linearly interpolated at its x; its standard
+// error is read from series[observable + "_se"] if present, else 0.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "tilth/calibration/fit/job.hpp"
+#include "tilth/calibration/simulation.hpp"
+
+namespace tilth::calibration {
+
+struct Prediction {
+  double value = 0.0;
+  double std_error = 0.0;
+  bool ok = false;
+  std::string error;  // why the simulation (or reading the observable) failed
+};
+
+struct Predictions {
+  std::vector<Prediction> points;   // in data order (of the selected data sets)
+  std::size_t requests = 0;         // simulation requests issued
+  std::size_t failed_requests = 0;
+};
+
+// Which data sets take part (indices into job.datasets); empty = all.
+using DataSelection = std::vector<std::size_t>;
+
+// The requests for one parameter map, and which request answers each point.
+struct RequestPlan {
+  std::vector<SimulationRequest> requests;
+  std::vector<std::size_t> point_request;    // per selected point → index into requests
+  std::vector<const DataPoint*> points;      // selected points in data order
+};
+RequestPlan plan_requests(const Job& job, const ParameterMap& full_params, const DataSelection& sel = {});
+Predictions read_predictions(const RequestPlan& plan, const std::vector<SimulationResult>& results);
+
+Predictions evaluate(const Job& job, const ParameterMap& full_params, Executor& executor,
+                     const DataSelection& sel = {});
+// Many parameter maps in ONE executor batch (global designs, finite differences, diagnosis).
+std::vector<Predictions> evaluate_batch(const Job& job, const std::vector<ParameterMap>& params,
+                                        Executor& executor, const DataSelection& sel = {});
+
+// Selected points in data order.
+std::vector<const DataPoint*> selected_points(const Job& job, const DataSelection& sel = {});
+// Indices of the data sets with the given ids (throws std::invalid_argument on an unknown id).
+DataSelection select_datasets(const Job& job, const std::vector<std::string>& ids);
+
+// Whitened residual r_i = (y_i − f_i)/sqrt(σ_i² + se_i²). A failed prediction gives
+// kFailedResidual, so the optimiser is pushed away and the fit goes on.
+inline constexpr double kFailedResidual = 1.0e3;
+double whitened_residual(const DataPoint& point, const Prediction& p);
+std::vector<double> whitened_residuals(const std::vector<const DataPoint*>& points, const Predictions& p);
+
+}  // namespace tilth::calibration
