@@ -59,6 +59,7 @@ class Executor {
   virtual ~Executor() = default;
   virtual std::vector<SimulationResult> run(const std::vector<SimulationRequest>& batch) = 0;
   virtual std::size_t simulations_run() const = 0;     // actually executed (not cache hits)
+  virtual std::size_t cache_hits() const { return 0; }  // answered from the run store
 };
 
 }  // namespace tilth::calibration

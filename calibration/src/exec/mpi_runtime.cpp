@@ -1,0 +1,110 @@
+// Lazy MPI start-up: MPI is initialised the first time mpi_active() is asked, and only when the
+// process was launched by mpirun, so a plain `tilth fit` never loads MPI's runtime.
+#include <mpi.h>
+
+#include <cstdlib>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "mpi_protocol.hpp"
+#include "tilth/calibration/executors.hpp"
+
+namespace tilth::calibration {
+
+namespace {
+struct MpiState {
+  std::once_flag once;
+  bool active = false;
+  int rank = 0;
+  int size = 1;
+  bool workers_stopped = false;
+};
+MpiState& state() {
+  static MpiState s;
+  return s;
+}
+
+bool launched_by_mpirun() {
+  const char* size = std::getenv("OMPI_COMM_WORLD_SIZE");
+  return size != nullptr && std::atoi(size) > 1;
+}
+
+void check(int rc, const char* what) {
+  if (rc != MPI_SUCCESS) {
+    char msg[MPI_MAX_ERROR_STRING];
+    int len = 0;
+    MPI_Error_string(rc, msg, &len);
+    throw std::runtime_error(std::string("MPI: ") + what + " failed: " + std::string(msg, static_cast<std::size_t>(len)));
+  }
+}
+
+void shutdown_at_exit() {
+  int finalized = 0;
+  MPI_Finalized(&finalized);
+  if (finalized) return;
+  try {
+    if (state().rank == 0) mpi_wire::stop_workers();
+  } catch (...) {
+    // Exiting anyway; a worker left waiting is killed by mpirun when rank 0 finalises.
+  }
+  MPI_Finalize();
+}
+
+void initialise() {
+  MpiState& s = state();
+  if (!launched_by_mpirun()) return;
+  // Workers fork a child per simulation (the child never calls MPI); silence Open MPI's warning.
+  setenv("OMPI_MCA_mpi_warn_on_fork", "0", 0);
+  int initialised = 0;
+  MPI_Initialized(&initialised);
+  if (!initialised) {
+    int provided = 0;
+    check(MPI_Init_thread(nullptr, nullptr, MPI_THREAD_SERIALIZED, &provided), "MPI_Init_thread");
+  }
+  // Return errors instead of aborting, so a failed call becomes an exception with a message.
+  MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
+  MPI_Comm_rank(MPI_COMM_WORLD, &s.rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &s.size);
+  s.active = s.size > 1;
+  std::atexit(shutdown_at_exit);
+}
+}  // namespace
+
+bool mpi_active() {
+  std::call_once(state().once, initialise);
+  return state().active;
+}
+
+int mpi_rank() { return mpi_active() ? state().rank : 0; }
+int mpi_size() { return mpi_active() ? state().size : 1; }
+
+namespace mpi_wire {
+
+void send_text(int dest, int tag, const std::string& text) {
+  check(MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, dest, tag, MPI_COMM_WORLD), "MPI_Send");
+}
+
+std::string receive_text(int source, int tag, int* actual_source, int* actual_tag) {
+  MPI_Status status;
+  check(MPI_Probe(source, tag, MPI_COMM_WORLD, &status), "MPI_Probe");
+  int count = 0;
+  check(MPI_Get_count(&status, MPI_CHAR, &count), "MPI_Get_count");
+  std::string text(static_cast<std::size_t>(count), '\0');
+  check(MPI_Recv(text.data(), count, MPI_CHAR, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE),
+        "MPI_Recv");
+  if (actual_source) *actual_source = status.MPI_SOURCE;
+  if (actual_tag) *actual_tag = status.MPI_TAG;
+  return text;
+}
+
+void stop_workers() {
+  MpiState& s = state();
+  if (!s.active || s.rank != 0 || s.workers_stopped) return;
+  s.workers_stopped = true;
+  for (int r = 1; r < s.size; ++r) send_text(r, kTagStop, "");
+}
+
+}  // namespace mpi_wire
+}  // namespace tilth::calibration
