@@ -1,0 +1,63 @@
+#pragma once
+// The score (Lagrange-multiplier) test of CALIBRATION.md §4, as pure linear algebra.
+//
+// Given the whitened residual r and Jacobian J of a finished fit and the whitened sensitivities Z of
+// a candidate extension at its neutral point, it says how much of r the extension could explain
+// beyond what re-tuning the fitted parameters already can. Everything works through the projector
+// M = I − J J⁺ built from an SVD, so a rank-deficient J (non-identifiable combination) is handled
+// by its pseudo-inverse instead of failing.
+#include "tilth/calibration/diagnosis/eigen.hpp"
+
+namespace tilth::calibration {
+
+// Decision rules fixed a priori, never tuned to test data (see calibration/README.md).
+struct ScoreTestOptions {
+  // σ² scale of the whitened residuals. Known Σ (the data state their σ): 1. When the stated σ are
+  // only relative, the caller passes rᵀr/n (CALIBRATION.md §4).
+  double sigma2 = 1.0;
+  // Confounded when less than this fraction of the signature's energy survives re-tuning.
+  double nu_threshold = 0.01;
+  // Singular values of J (and eigenvalues of ZᵀMZ) below rel_tol × the largest count as zero.
+  double rel_tol = 1e-10;
+};
+
+struct ScoreTest {
+  int q = 0;               // parameters of the candidate (columns of Z)
+  int q_effective = 0;     // rank of ZᵀMZ: the degrees of freedom actually tested
+  double S = 0.0;          // rᵀ MZ (ZᵀMZ)⁺ ZᵀM r: predicted drop in the weighted sum of squares
+  double LM = 0.0;         // S / σ²
+  double p_value = 1.0;    // P(χ²(q_eff) > LM)
+  double F = 0.0;          // small-sample version (S/q)/((rᵀr − S)/(n − p − q))
+  double p_value_F = 1.0;  // P(F(q_eff, n − p − q_eff) > F); 1 when no residual degrees of freedom
+  double predicted_drop = 0.0;  // = S, in the weighted-SS units of rᵀr
+  Eigen::VectorXd gamma_one_step;  // (ZᵀMZ)⁺ ZᵀM r, in the units Z was differentiated in
+  double nu = 0.0;         // ‖MZ‖²_F / ‖Z‖²_F: share of the signature re-tuning cannot mimic
+  double nu_min = 0.0;     // same along the most confounded direction of γ (= nu when q = 1)
+  bool confounded = false;  // nu < threshold (or Z ≡ 0): not ranked
+  double delta_aic = 0.0;  // −LM + 2 q_eff
+  double delta_bic = 0.0;  // −LM + q_eff ln n
+};
+
+// The residual-maker M = I − J J⁺, applied without forming the n×n matrix.
+class ResidualProjector {
+ public:
+  ResidualProjector(const Eigen::MatrixXd& J, double rel_tol = 1e-10);
+  Eigen::MatrixXd apply(const Eigen::MatrixXd& X) const;  // M X
+  int rank() const { return static_cast<int>(U_.cols()); }
+  Eigen::Index rows() const { return n_; }
+
+ private:
+  Eigen::Index n_ = 0;
+  Eigen::MatrixXd U_;  // orthonormal basis of range(J)
+};
+
+// Throws std::invalid_argument on mismatched sizes or non-finite input.
+ScoreTest score_test(const Eigen::VectorXd& r, const ResidualProjector& M, const Eigen::MatrixXd& Z,
+                     const ScoreTestOptions& options = {});
+ScoreTest score_test(const Eigen::VectorXd& r, const Eigen::MatrixXd& J, const Eigen::MatrixXd& Z,
+                     const ScoreTestOptions& options = {});
+
+// Bonferroni adjustment: min(1, p × m).
+double bonferroni(double p, int m);
+
+}  // namespace tilth::calibration

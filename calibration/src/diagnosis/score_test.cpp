@@ -1,0 +1,118 @@
+#include "tilth/calibration/diagnosis/score_test.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "tilth/calibration/diagnosis/distributions.hpp"
+
+namespace tilth::calibration {
+
+namespace {
+bool all_finite(const Eigen::MatrixXd& X) { return X.allFinite(); }
+}  // namespace
+
+ResidualProjector::ResidualProjector(const Eigen::MatrixXd& J, double rel_tol) : n_(J.rows()) {
+  if (!all_finite(J)) throw std::invalid_argument("score test: the fit's Jacobian J has non-finite entries");
+  if (J.cols() == 0 || J.rows() == 0) {
+    U_.resize(n_, 0);
+    return;
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinU);
+  const Eigen::VectorXd& s = svd.singularValues();
+  const double cut = rel_tol * (s.size() ? s(0) : 0.0);
+  Eigen::Index k = 0;
+  while (k < s.size() && s(k) > cut && s(k) > 0.0) ++k;
+  U_ = svd.matrixU().leftCols(k);
+}
+
+Eigen::MatrixXd ResidualProjector::apply(const Eigen::MatrixXd& X) const {
+  if (X.rows() != n_) throw std::invalid_argument("score test: matrix has " + std::to_string(X.rows()) +
+                                                  " rows, the fit has " + std::to_string(n_) + " residuals");
+  if (U_.cols() == 0) return X;
+  return X - U_ * (U_.transpose() * X);
+}
+
+ScoreTest score_test(const Eigen::VectorXd& r, const ResidualProjector& M, const Eigen::MatrixXd& Z,
+                     const ScoreTestOptions& options) {
+  if (r.size() != M.rows())
+    throw std::invalid_argument("score test: r has " + std::to_string(r.size()) + " entries, J has " +
+                                std::to_string(M.rows()) + " rows");
+  if (Z.rows() != r.size())
+    throw std::invalid_argument("score test: Z has " + std::to_string(Z.rows()) + " rows, r has " +
+                                std::to_string(r.size()));
+  if (!r.allFinite()) throw std::invalid_argument("score test: residual vector r has non-finite entries");
+  if (!Z.allFinite()) throw std::invalid_argument("score test: sensitivities Z have non-finite entries");
+  if (!(options.sigma2 > 0.0) || !std::isfinite(options.sigma2))
+    throw std::invalid_argument("score test: sigma2 must be finite and > 0");
+
+  ScoreTest t;
+  const Eigen::Index n = r.size();
+  t.q = static_cast<int>(Z.cols());
+  t.gamma_one_step = Eigen::VectorXd::Zero(Z.cols());
+  const Eigen::MatrixXd MZ = M.apply(Z);
+  const double z2 = Z.squaredNorm();
+  if (z2 <= 0.0 || Z.cols() == 0) {
+    // The effect does not move the predictions at all: nothing to test, nothing to rank.
+    t.confounded = true;
+    return t;
+  }
+  t.nu = MZ.squaredNorm() / z2;
+
+  // A = ZᵀMZ (M symmetric idempotent), b = ZᵀMr = (MZ)ᵀr.
+  const Eigen::MatrixXd A = MZ.transpose() * MZ;
+  const Eigen::VectorXd b = MZ.transpose() * r;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(A);
+  const Eigen::VectorXd& lam = eig.eigenvalues();
+  const double lmax = lam.maxCoeff();
+  const double cut = options.rel_tol * std::max(lmax, 0.0) + 1e-300;
+  Eigen::VectorXd inv = Eigen::VectorXd::Zero(lam.size());
+  for (Eigen::Index i = 0; i < lam.size(); ++i)
+    if (lam(i) > cut) {
+      inv(i) = 1.0 / lam(i);
+      ++t.q_effective;
+    }
+  const Eigen::MatrixXd Apinv = eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
+  t.gamma_one_step = Apinv * b;
+  t.S = std::max(0.0, b.dot(t.gamma_one_step));
+
+  // Most confounded direction: min over γ of ‖MZγ‖²/‖Zγ‖², a generalised eigenproblem.
+  if (Z.cols() == 1) {
+    t.nu_min = t.nu;
+  } else {
+    const Eigen::MatrixXd B = Z.transpose() * Z;
+    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> g(A, B);
+    t.nu_min = (g.info() == Eigen::Success) ? std::max(0.0, g.eigenvalues().minCoeff()) : 0.0;
+  }
+  t.confounded = t.q_effective == 0 || t.nu < options.nu_threshold;
+
+  t.LM = t.S / options.sigma2;
+  t.predicted_drop = t.S;
+  if (t.q_effective > 0) {
+    t.p_value = chi2_upper_tail(t.LM, t.q_effective);
+    const double rr = r.squaredNorm();
+    const double dof = static_cast<double>(n - M.rank() - t.q_effective);
+    const double rest = rr - t.S;
+    if (dof > 0.0 && rest > 0.0) {
+      t.F = (t.S / t.q_effective) / (rest / dof);
+      t.p_value_F = f_upper_tail(t.F, t.q_effective, dof);
+    } else if (dof > 0.0) {
+      t.F = std::numeric_limits<double>::infinity();  // the effect explains all of r
+      t.p_value_F = 0.0;
+    }
+  }
+  t.delta_aic = -t.LM + 2.0 * t.q_effective;
+  t.delta_bic = -t.LM + t.q_effective * std::log(static_cast<double>(n));
+  return t;
+}
+
+ScoreTest score_test(const Eigen::VectorXd& r, const Eigen::MatrixXd& J, const Eigen::MatrixXd& Z,
+                     const ScoreTestOptions& options) {
+  return score_test(r, ResidualProjector(J, options.rel_tol), Z, options);
+}
+
+double bonferroni(double p, int m) { return std::min(1.0, p * std::max(1, m)); }
+
+}  // namespace tilth::calibration

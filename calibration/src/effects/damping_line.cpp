@@ -1,0 +1,62 @@
+// damping_line: the paper's speed-dependent viscous damping, c(v) = max(0, c0 + c1 v), applied by
+// dashpots in parallel with every contact and bond, normal and shear.
+#include <algorithm>
+
+#include "tilth/calibration/effects/builtin.hpp"
+#include "tilth/calibration/effects/effect.hpp"
+
+namespace tilth::calibration {
+
+namespace {
+// Analytic surrogate (fast tests only, not the DEM): the dashpots of the balls in front of the
+// tool face resist their relative motion with F = c(v)·v each; their number scales with the face
+// area d·w over a ball's cross-section π r² (r = scenario "ball_radius_m", default the paper's
+// soil-bin 11.5 mm), of which a fraction `engaged` = 0.05 (stated, not fitted) slides against the
+// tool at the tool's speed. Hence draft gains c(v)·v·0.05·d·w/(π r²): a term linear in v (c0)
+// plus one in v² (c1) that grows with depth, as in the paper's under-prediction at low speed.
+void damping_surrogate(SurrogateContext& ctx) {
+  constexpr double kPi = 3.14159265358979323846;
+  constexpr double engaged = 0.05;
+  const double c0 = effect_parameter(ctx.request, "damping_c0");
+  const double c1 = effect_parameter(ctx.request, "damping_c1");
+  const double r = ctx.scenario.value("ball_radius_m", 0.0115);
+  const double c = std::max(0.0, c0 + c1 * ctx.speed_m_s);
+  const double contacts = engaged * ctx.depth_m * ctx.width_m / (kPi * r * r);
+  ctx.extra_draft_N += c * ctx.speed_m_s * contacts;
+}
+}  // namespace
+
+void register_damping_line_effect() {
+  Effect e;
+  e.name = "damping_line";
+  e.description =
+      "viscous damping c(v) = max(0, c0 + c1 v) in contacts and bonds, normal and shear; v = tool speed";
+  e.citation =
+      "the paper (000_ab363ac2c6b08a3b), section 3.9: c(v) = 31.5 - 13.6 v fitted per speed; "
+      "dashpot in parallel with the linear contact as in Cundall & Strack (1979)";
+  EffectParameter c0;
+  c0.name = "damping_c0";
+  c0.unit = "Ns/m";
+  c0.lower = 0.0;
+  c0.upper = 200.0;
+  c0.neutral = 0.0;
+  c0.fd_step = 5.0;
+  c0.meaning = "damping coefficient at zero speed (intercept of the line)";
+  EffectParameter c1;
+  c1.name = "damping_c1";
+  c1.unit = "Ns^2/m";
+  c1.lower = -100.0;
+  c1.upper = 100.0;
+  c1.neutral = 0.0;
+  c1.fd_step = 2.0;
+  // At c0 = c1 = 0 the clamp max(0, ·) has a kink: a negative c1 gives c ≡ 0 (no change), so a
+  // central difference would halve the slope. Step into the region where the effect is on.
+  c1.step_rule = StepRule::Forward;
+  c1.meaning = "change of the damping coefficient per m/s of tool speed (slope of the line)";
+  e.parameters = {c0, c1};
+  e.covariates = {"speed_m_s", "depth_m"};
+  e.analytic_surrogate = damping_surrogate;
+  register_effect(std::move(e));
+}
+
+}  // namespace tilth::calibration

@@ -1,0 +1,41 @@
+// tool_friction: a ball–tool friction coefficient separate from the ball–ball one.
+#include <cmath>
+
+#include "tilth/calibration/effects/builtin.hpp"
+#include "tilth/calibration/effects/effect.hpp"
+
+namespace tilth::calibration {
+
+namespace {
+// Analytic surrogate (fast tests only): the soil–tool friction angle of the draft equation follows
+// the ball–tool friction, tan δ_eff = ratio · tan δ (Coulomb friction on the tool face).
+void tool_friction_surrogate(SurrogateContext& ctx) {
+  constexpr double kPi = 3.14159265358979323846;
+  const double ratio = effect_parameter(ctx.request, "tool_mu_ratio");
+  const double delta = ctx.base["delta_deg"] * kPi / 180.0;
+  ctx.base["delta_deg"] = std::atan(ratio * std::tan(delta)) * 180.0 / kPi;
+}
+}  // namespace
+
+void register_tool_friction_effect() {
+  Effect e;
+  e.name = "tool_friction";
+  e.description = "ball-tool Coulomb friction tool_mu = tool_mu_ratio * mu, separate from ball-ball mu";
+  e.citation =
+      "Coulomb friction on the tool wall as in Cundall & Strack (1979); soil-metal friction angle "
+      "delta of Reece (1964) / McKyes (1985) earthmoving equation";
+  EffectParameter p;
+  p.name = "tool_mu_ratio";
+  p.unit = "-";
+  p.lower = 0.2;
+  p.upper = 2.5;
+  p.neutral = 1.0;
+  p.fd_step = 0.05;
+  p.meaning = "ball-tool friction as a multiple of the ball-ball friction mu";
+  e.parameters = {p};
+  e.covariates = {"depth_m", "speed_m_s"};
+  e.analytic_surrogate = tool_friction_surrogate;
+  register_effect(std::move(e));
+}
+
+}  // namespace tilth::calibration

@@ -1,0 +1,134 @@
+// The score test's algebra and its reference distributions, against closed forms and against the
+// exact linear refit (Frisch–Waugh–Lovell: in a linear model the score statistic's S equals the drop
+// in the residual sum of squares from regressing r on [J Z]).
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "tilth/calibration/diagnosis/distributions.hpp"
+#include "tilth/calibration/diagnosis/score_test.hpp"
+
+using namespace tilth::calibration;
+
+TEST(Distributions, ChiSquareTailMatchesClosedForms) {
+  // k = 2: P(X > x) = exp(−x/2) exactly.
+  for (double x : {0.1, 1.0, 9.21034037197618, 50.0, 400.0})
+    EXPECT_NEAR(std::log(chi2_upper_tail(x, 2.0)), -x / 2.0, 1e-10);
+  // k = 1: P(X > z²) = erfc(z/√2).
+  for (double z : {0.5, 1.959963984540054, 2.5758293035489, 6.0, 12.0})
+    EXPECT_NEAR(chi2_upper_tail(z * z, 1.0) / std::erfc(z / std::sqrt(2.0)), 1.0, 1e-10);
+  // k = 4: P = exp(−x/2)(1 + x/2).
+  for (double x : {0.5, 3.0, 13.2767, 80.0})
+    EXPECT_NEAR(chi2_upper_tail(x, 4.0) / (std::exp(-x / 2) * (1 + x / 2)), 1.0, 1e-10);
+  EXPECT_EQ(chi2_upper_tail(0.0, 3.0), 1.0);
+  EXPECT_THROW(chi2_upper_tail(1.0, 0.0), std::invalid_argument);
+}
+
+TEST(Distributions, FTailMatchesClosedForms) {
+  // F(2, d2): P(F > x) = (1 + 2x/d2)^(−d2/2).
+  for (double d2 : {3.0, 10.0, 57.0})
+    for (double x : {0.2, 1.0, 4.0, 30.0})
+      EXPECT_NEAR(f_upper_tail(x, 2.0, d2) / std::pow(1 + 2 * x / d2, -d2 / 2), 1.0, 1e-9);
+  // F(1, 1) = t₁² (Cauchy): P(F > x) = 1 − (2/π) atan(√x).
+  for (double x : {0.3, 1.0, 10.0})
+    EXPECT_NEAR(f_upper_tail(x, 1.0, 1.0), 1.0 - 2.0 / M_PI * std::atan(std::sqrt(x)), 1e-10);
+  for (double x : {0.1, 0.5, 0.9}) EXPECT_NEAR(incomplete_beta(x, 1.0, 1.0), x, 1e-14);
+}
+
+namespace {
+Eigen::MatrixXd random_matrix(int n, int p, std::mt19937_64& rng) {
+  std::normal_distribution<double> N(0.0, 1.0);
+  Eigen::MatrixXd A(n, p);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < p; ++j) A(i, j) = N(rng);
+  return A;
+}
+}  // namespace
+
+TEST(ScoreTest, DropEqualsExactLinearRefit) {
+  std::mt19937_64 rng(11);
+  const int n = 40, p = 3, q = 2;
+  const Eigen::MatrixXd J = random_matrix(n, p, rng), Z = random_matrix(n, q, rng);
+  Eigen::VectorXd gamma(q);
+  gamma << 0.7, -0.4;
+  const Eigen::VectorXd e = random_matrix(n, 1, rng).col(0);
+  // Residuals of the baseline least-squares fit of y = Zγ + e on J alone.
+  const Eigen::VectorXd y = Z * gamma + e;
+  const Eigen::VectorXd r = y - J * J.colPivHouseholderQr().solve(y);
+  Eigen::MatrixXd JZ(n, p + q);
+  JZ << J, Z;
+  const Eigen::VectorXd coef = JZ.colPivHouseholderQr().solve(y);
+  const Eigen::VectorXd r_full = y - JZ * coef;
+  const ScoreTest t = score_test(r, J, Z);
+  EXPECT_NEAR(t.S, r.squaredNorm() - r_full.squaredNorm(), 1e-9);
+  EXPECT_NEAR(t.predicted_drop, t.S, 0.0);
+  // The one-step estimate of a linear model is the exact joint estimate of γ.
+  EXPECT_NEAR(t.gamma_one_step(0), coef(p), 1e-9);
+  EXPECT_NEAR(t.gamma_one_step(1), coef(p + 1), 1e-9);
+  EXPECT_EQ(t.q_effective, 2);
+  EXPECT_NEAR(t.delta_bic, -t.LM + 2 * std::log(40.0), 1e-12);
+  EXPECT_NEAR(t.delta_aic, -t.LM + 4, 1e-12);
+  // F with the explicit formula.
+  EXPECT_NEAR(t.F, (t.S / q) / (r_full.squaredNorm() / (n - p - q)), 1e-9);
+  // ν against the explicit n×n projector.
+  const Eigen::MatrixXd M = Eigen::MatrixXd::Identity(n, n) - J * (J.transpose() * J).inverse() * J.transpose();
+  EXPECT_NEAR(t.nu, (M * Z).squaredNorm() / Z.squaredNorm(), 1e-12);
+}
+
+TEST(ScoreTest, SignatureInsideTheFittedSpanIsConfounded) {
+  std::mt19937_64 rng(5);
+  const Eigen::MatrixXd J = random_matrix(30, 2, rng);
+  Eigen::MatrixXd Z = J * Eigen::Vector2d(1.5, -0.5);  // re-tuning mimics it exactly
+  Z += 1e-6 * random_matrix(30, 1, rng);
+  const Eigen::VectorXd r = random_matrix(30, 1, rng).col(0);
+  const ScoreTest t = score_test(r, J, Z);
+  EXPECT_TRUE(t.confounded);
+  EXPECT_LT(t.nu, 1e-9);
+  // An unrelated signature is not.
+  const ScoreTest u = score_test(r, J, random_matrix(30, 1, rng));
+  EXPECT_FALSE(u.confounded);
+  EXPECT_GT(u.nu, 0.5);
+}
+
+TEST(ScoreTest, RankDeficientJacobianUsesPseudoInverse) {
+  std::mt19937_64 rng(3);
+  Eigen::MatrixXd J = random_matrix(25, 3, rng);
+  J.col(2) = 2.0 * J.col(0);  // two parameters enter as one combination
+  const ResidualProjector M(J);
+  EXPECT_EQ(M.rank(), 2);
+  const Eigen::MatrixXd Z = random_matrix(25, 1, rng);
+  const Eigen::VectorXd r = M.apply(random_matrix(25, 1, rng)).col(0);
+  const ScoreTest t = score_test(r, M, Z);
+  EXPECT_TRUE(std::isfinite(t.LM));
+  Eigen::MatrixXd J2(25, 2);
+  J2 << J.col(0), J.col(1);
+  EXPECT_NEAR(t.LM, score_test(r, J2, Z).LM, 1e-9);
+}
+
+TEST(ScoreTest, NullRejectionRateMatchesTheLevel) {
+  // Under the null (r = M ε, ε standard normal) LM ~ χ²(q): reject at 1% about 1% of the time.
+  std::mt19937_64 rng(2024);
+  const int n = 30, reps = 4000;
+  const Eigen::MatrixXd J = random_matrix(n, 3, rng), Z = random_matrix(n, 2, rng);
+  const ResidualProjector M(J);
+  int rejections = 0;
+  for (int k = 0; k < reps; ++k) {
+    const Eigen::VectorXd r = M.apply(random_matrix(n, 1, rng)).col(0);
+    if (score_test(r, M, Z).p_value < 0.01) ++rejections;
+  }
+  // Binomial(4000, 0.01): mean 40, sd 6.3; ±4 sd.
+  EXPECT_GT(rejections, 15);
+  EXPECT_LT(rejections, 66);
+}
+
+TEST(ScoreTest, BadInputIsRejected) {
+  const Eigen::MatrixXd J = Eigen::MatrixXd::Ones(5, 1);
+  EXPECT_THROW(score_test(Eigen::VectorXd::Ones(4), J, Eigen::MatrixXd::Ones(5, 1)), std::invalid_argument);
+  Eigen::VectorXd r = Eigen::VectorXd::Ones(5);
+  r(2) = std::nan("");
+  EXPECT_THROW(score_test(r, J, Eigen::MatrixXd::Ones(5, 1)), std::invalid_argument);
+  const ScoreTest t = score_test(Eigen::VectorXd::Ones(5), J, Eigen::MatrixXd::Zero(5, 1));
+  EXPECT_TRUE(t.confounded);
+  EXPECT_EQ(t.q_effective, 0);
+}
