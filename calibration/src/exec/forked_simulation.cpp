@@ -1,9 +1,11 @@
 #include "forked_simulation.hpp"
 
 #include <poll.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
@@ -39,7 +41,8 @@ std::string describe_status(int status) {
 }
 }  // namespace
 
-ForkedOutcome run_in_forked_child(const SimulationRequest& request, int threads, double timeout_s) {
+ForkedOutcome run_in_forked_child(const SimulationRequest& request, int threads, double timeout_s,
+                                  const std::function<void()>& heartbeat, double heartbeat_s) {
   ForkedOutcome out;
   int fds[2];
   if (::pipe(fds) != 0) {
@@ -61,6 +64,11 @@ ForkedOutcome run_in_forked_child(const SimulationRequest& request, int threads,
   if (pid == 0) {
     // Child: run, send the result, leave with _exit so no atexit handler (MPI_Finalize) runs here.
     ::close(fds[0]);
+    // Open MPI's crash handlers (backtrace printing) are inherited; a crash here is expected and
+    // reported by the parent, so die quietly and leave no core file behind.
+    for (int sig : {SIGSEGV, SIGABRT, SIGBUS, SIGFPE, SIGILL}) std::signal(sig, SIG_DFL);
+    rlimit no_core{0, 0};
+    ::setrlimit(RLIMIT_CORE, &no_core);
     const SimulationResult r = run_one_safely(request, threads);
     const bool sent = write_all(fds[1], r.to_json().dump());
     ::close(fds[1]);
@@ -72,15 +80,22 @@ ForkedOutcome run_in_forked_child(const SimulationRequest& request, int threads,
   bool timed_out = false;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   char buf[65536];
+  const int beat_ms = static_cast<int>(std::max(1.0, heartbeat_s * 1000.0));
+  auto next_beat = std::chrono::steady_clock::now() + std::chrono::milliseconds(beat_ms);
   for (;;) {
-    int wait_ms = -1;
+    int wait_ms = heartbeat ? beat_ms : -1;
     if (timeout_s > 0) {
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
       if (left.count() <= 0) {
         timed_out = true;
         break;
       }
-      wait_ms = static_cast<int>(std::min<long long>(left.count(), 1000 * 60 * 60));
+      const int left_ms = static_cast<int>(std::min<long long>(left.count(), 1000 * 60 * 60));
+      wait_ms = wait_ms < 0 ? left_ms : std::min(wait_ms, left_ms);
+    }
+    if (heartbeat && std::chrono::steady_clock::now() >= next_beat) {
+      heartbeat();
+      next_beat = std::chrono::steady_clock::now() + std::chrono::milliseconds(beat_ms);
     }
     pollfd p{fds[0], POLLIN, 0};
     const int rc = ::poll(&p, 1, wait_ms);

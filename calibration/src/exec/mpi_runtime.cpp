@@ -99,6 +99,21 @@ std::string receive_text(int source, int tag, int* actual_source, int* actual_ta
   return text;
 }
 
+bool try_receive_text(int source, int tag, std::string* text, int* actual_source, int* actual_tag) {
+  int flag = 0;
+  MPI_Status status;
+  check(MPI_Iprobe(source, tag, MPI_COMM_WORLD, &flag, &status), "MPI_Iprobe");
+  if (!flag) return false;
+  int count = 0;
+  check(MPI_Get_count(&status, MPI_CHAR, &count), "MPI_Get_count");
+  text->assign(static_cast<std::size_t>(count), '\0');
+  check(MPI_Recv(text->data(), count, MPI_CHAR, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE),
+        "MPI_Recv");
+  if (actual_source) *actual_source = status.MPI_SOURCE;
+  if (actual_tag) *actual_tag = status.MPI_TAG;
+  return true;
+}
+
 void stop_workers() {
   MpiState& s = state();
   if (!s.active || s.rank != 0 || s.workers_stopped) return;

@@ -23,8 +23,11 @@ void run_mpi_worker() {
       const nlohmann::json task = nlohmann::json::parse(text);
       reply["id"] = task.at("id");
       const SimulationRequest request = SimulationRequest::from_json(task.at("request"));
+      // Heartbeats tell the master this rank is alive during long simulations.
       const ForkedOutcome outcome =
-          run_in_forked_child(request, task.value("threads", 1), task.value("timeout_s", 0.0));
+          run_in_forked_child(request, task.value("threads", 1), task.value("timeout_s", 0.0),
+                              [] { mpi_wire::send_text(0, mpi_wire::kTagHeartbeat, ""); },
+                              task.value("heartbeat_s", 1.0));
       reply["crashed"] = outcome.crashed;
       reply["reason"] = outcome.reason;
       if (!outcome.crashed) reply["result"] = outcome.result.to_json();

@@ -25,9 +25,15 @@
 // MPI is initialised lazily, and only when the process was launched by mpirun (environment
 // variable OMPI_COMM_WORLD_SIZE > 1): a plain run never touches MPI. MPI_Finalize runs at exit;
 // at exit rank 0 also tells the workers to stop, so a master that fails early never strands them.
-// Workers run each simulation in a forked child process: a simulation that crashes (abort,
-// segfault, SIGKILL, out of memory) kills only the child; the master re-sends the task (to
-// another worker when there is one) up to `max_attempts` times, then records it as failed.
+// Fault tolerance, two levels:
+//  1. Workers run each simulation in a forked child process: a simulation that crashes (abort,
+//     segfault, SIGKILL, out of memory) or overruns task_timeout_s kills only the child; the
+//     master re-sends the task (to another worker when there is one) up to `max_attempts` times,
+//     then records it as failed. Works with any mpirun.
+//  2. A worker rank that dies outright (node lost, rank killed) stops sending its once-a-second
+//     heartbeat; after worker_timeout_s the master re-sends its task elsewhere and never uses
+//     that rank again. Open MPI 4 kills the whole job when a rank dies unless launched with
+//     `mpirun --enable-recovery ...` (tested on this machine): use it for long cluster jobs.
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -44,6 +50,7 @@ struct ExecutorOptions {
   int threads_per_simulation = 0;   // pin threads per simulation (0 = automatic split; MPI: 1)
   int max_attempts = 3;             // MPI: a crashed simulation is tried this often in total
   double task_timeout_s = 0.0;      // MPI: kill a simulation running longer than this; 0 = never
+  double worker_timeout_s = 60.0;   // MPI: a busy worker silent this long (no heartbeat) is dead
 };
 
 // The local pool, or the MPI master on rank 0 under mpirun. Throws std::runtime_error when the
