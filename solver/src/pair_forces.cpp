@@ -1,0 +1,146 @@
+// The linear contact law (PHYSICS §1, §3) over all ball–ball pairs. The parts of the law are
+// template parameters chosen once per evaluation, so a switched-off part costs nothing per contact.
+#include <algorithm>
+#include <cmath>
+
+#include "tilth/solver/system.hpp"
+
+namespace tilth::solver {
+
+namespace {
+
+template <StiffnessMode SM, DampingMode DM, bool Cutoff>
+void linear_pairs(const Balls& B, PairList& P, const ContactModel& c, double dt, ForceSink& sink, int threads) {
+  const std::size_t n = P.size();
+  const Vec3* x = B.x.data();
+  const Vec3* v = B.v.data();
+  const Vec3* w = B.w.data();
+  const double* r = B.r.data();
+  const double* im = B.inv_m.data();
+  const std::uint32_t* pa = P.a.data();
+  const std::uint32_t* pb = P.b.data();
+  Vec3* pfs = P.fs.data();
+  double* pfn = P.fn.data();
+  std::uint8_t* pfl = P.flags.data();
+  constexpr std::uint8_t kLive = pair_flag::kTouching | pair_flag::kSliding;
+#pragma omp parallel num_threads(threads)
+  {
+    const int tid = omp_get_thread_num();
+    const int nt = omp_get_num_threads();
+    // Fixed contiguous chunk per thread: the sum order depends only on the thread count.
+    const std::size_t p0 = n * static_cast<std::size_t>(tid) / static_cast<std::size_t>(nt);
+    const std::size_t p1 = n * static_cast<std::size_t>(tid + 1) / static_cast<std::size_t>(nt);
+    std::uint32_t cur = p0 < p1 ? pa[p0] : 0;
+    Vec3 fa = Vec3::Zero(), ta = Vec3::Zero();
+    for (std::size_t p = p0; p < p1; ++p) {
+      const std::uint32_t a = pa[p], b = pb[p];
+      if (a != cur) {
+        sink.add(tid, cur, fa, ta);
+        fa.setZero();
+        ta.setZero();
+        cur = a;
+      }
+      const Vec3 d = x[b] - x[a];
+      const double ra = r[a], rb = r[b], rs = ra + rb;
+      const double d2 = d.squaredNorm();
+      if (d2 >= rs * rs) {
+        if (pfl[p] & kLive) {
+          pfs[p].setZero();
+          pfn[p] = 0.0;
+          pfl[p] &= static_cast<std::uint8_t>(~kLive);
+        }
+        continue;
+      }
+      const double dist = std::sqrt(d2);
+      const Vec3 nrm = d / dist;
+      const double overlap = rs - dist;
+      double kn, ks;
+      if constexpr (SM == StiffnessMode::Fixed) {
+        kn = c.kn;
+        ks = c.ks;
+      } else {
+        const double rm = std::min(ra, rb);
+        kn = kPi * rm * rm * c.E / rs;
+        ks = kn / c.kappa;
+      }
+      const Vec3 vrel = (v[b] - v[a]) - (ra * w[a] + rb * w[b]).cross(nrm);
+      const double vn = vrel.dot(nrm);
+      const Vec3 vt = vrel - vn * nrm;
+      double fn = kn * overlap;
+      [[maybe_unused]] double cs = 0.0;
+      if constexpr (DM == DampingMode::Absolute) {
+        fn -= c.cn * vn;
+        cs = c.cs;
+      } else if constexpr (DM == DampingMode::CriticalRatio) {
+        const double mstar = 1.0 / (im[a] + im[b]);
+        fn -= 2.0 * c.beta_n * std::sqrt(mstar * kn) * vn;
+        cs = 2.0 * c.beta_s * std::sqrt(mstar * ks);
+      }
+      if constexpr (Cutoff) fn = fn > 0.0 ? fn : 0.0;
+      // Incremental shear: rotate last step's spring force into the new tangent plane
+      // (keeping its magnitude), then add -ks vt dt.
+      Vec3 fs = pfs[p];
+      if (pfl[p] & pair_flag::kTouching) {
+        const double fsn = fs.dot(nrm);
+        if (fsn != 0.0) {
+          const double m0 = fs.squaredNorm();
+          fs -= fsn * nrm;
+          const double m1 = fs.squaredNorm();
+          if (m1 > 0.0) fs *= std::sqrt(m0 / m1);
+        }
+      } else {
+        fs.setZero();
+      }
+      fs -= (ks * dt) * vt;
+      const double fmax = c.mu * (fn > 0.0 ? fn : 0.0);
+      const double fs2 = fs.squaredNorm();
+      std::uint8_t fl = pair_flag::kTouching;
+      Vec3 ft;
+      if (fs2 > fmax * fmax) {
+        fs *= fmax / std::sqrt(fs2);  // sliding: Coulomb limit, shear dashpot inactive
+        ft = fs;
+        fl |= pair_flag::kSliding;
+      } else {
+        ft = fs;
+        if constexpr (DM != DampingMode::None) ft -= cs * vt;
+      }
+      pfs[p] = fs;
+      pfn[p] = fn;
+      pfl[p] = static_cast<std::uint8_t>((pfl[p] & ~kLive) | fl);
+      const Vec3 F = fn * nrm + ft;  // on b
+      const Vec3 nxF = nrm.cross(F);
+      fa -= F;
+      ta -= ra * nxF;
+      sink.add(tid, b, F, -rb * nxF);
+    }
+    if (p0 < p1) sink.add(tid, cur, fa, ta);
+  }
+}
+
+template <StiffnessMode SM, DampingMode DM>
+void dispatch_cutoff(const Balls& B, PairList& P, const ContactModel& c, double dt, ForceSink& s, int t) {
+  if (c.tension_cutoff)
+    linear_pairs<SM, DM, true>(B, P, c, dt, s, t);
+  else
+    linear_pairs<SM, DM, false>(B, P, c, dt, s, t);
+}
+
+template <StiffnessMode SM>
+void dispatch_damping(const Balls& B, PairList& P, const ContactModel& c, double dt, ForceSink& s, int t) {
+  switch (c.damping) {
+    case DampingMode::None: linear_pairs<SM, DampingMode::None, false>(B, P, c, dt, s, t); break;
+    case DampingMode::Absolute: dispatch_cutoff<SM, DampingMode::Absolute>(B, P, c, dt, s, t); break;
+    case DampingMode::CriticalRatio: dispatch_cutoff<SM, DampingMode::CriticalRatio>(B, P, c, dt, s, t); break;
+  }
+}
+
+}  // namespace
+
+void System::pair_forces() {
+  if (contact.stiffness == StiffnessMode::Fixed)
+    dispatch_damping<StiffnessMode::Fixed>(balls, pairs_, contact, dt_, sink_, threads());
+  else
+    dispatch_damping<StiffnessMode::Deformability>(balls, pairs_, contact, dt_, sink_, threads());
+}
+
+}  // namespace tilth::solver
