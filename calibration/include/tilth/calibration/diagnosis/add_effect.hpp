@@ -1,0 +1,55 @@
+#pragma once
+// `tilth diagnose DIR --add EFFECT`: refit with the effect's parameters freed and compare.
+//
+// The refit is ONE joint stage over all data sets, freeing every parameter that was free in any
+// stage of the original fit (started at θ̂) plus the effect's parameters (started at the score
+// test's one-step estimate clamped into their bounds), with the job's optimiser and seed. The
+// comparison reports the error before and after (weighted SS and RMS whitened residual over the
+// fit's points), the actual drop in weighted SS against the predicted one (both on the same tested
+// rows as the diagnosis, so series aggregation is applied to both alike), and the new parameters
+// with their 95% intervals.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tilth/calibration/diagnosis/diagnosis.hpp"
+
+namespace tilth::calibration {
+
+struct ErrorSummary {
+  int n = 0;                 // fit points that succeeded
+  double weighted_ss = 0.0;  // Σ r² over them
+  double rms = 0.0;          // sqrt(weighted_ss / n)
+  double chi2_p_value = 1.0; // from the fit
+};
+
+struct AddEffectResult {
+  std::string effect;
+  ErrorSummary before, after;
+  double rows_ss_before = 0.0, rows_ss_after = 0.0;  // on the diagnosis' tested rows
+  double predicted_drop = 0.0, actual_drop = 0.0;     // rows_ss_before − rows_ss_after
+  double drop_ratio = 0.0;                            // actual / predicted (0 when predicted is 0)
+  Candidate candidate;                                // score test and one-step start
+  std::vector<FittedParameter> effect_parameters;     // after the refit, with intervals
+  std::vector<FittedParameter> before_parameters;     // the original free parameters before...
+  std::vector<FittedParameter> after_parameters;      // ...and after the refit
+  Job job;                                            // the refit job
+  FitResult fit;                                      // the refit result
+  std::size_t simulations = 0;                        // diagnosis runs + refit runs
+};
+
+// Throws std::invalid_argument for an unknown effect or one whose parameters are already free in
+// the fit, std::runtime_error when its sensitivity runs fail (with the reason).
+AddEffectResult add_effect(const Job& job, const FitResult& fit, const std::string& effect, Executor& executor,
+                           const DiagnosisOptions& options = {});
+
+// The "before_after" block (format "tilth.before_after/1"), incl. per-point predictions before and
+// after for side-by-side plots.
+nlohmann::json before_after_json(const AddEffectResult& r, const FitResult& before);
+std::string before_after_markdown(const AddEffectResult& r);
+// DIR/add_<effect>/ (job.json, fit.json, report.json of the refit) and
+// DIR/add_<effect>/before_after.json, before_after.md. Returns the sub-directory.
+std::string write_add_effect(const std::string& dir, const AddEffectResult& r, const FitResult& before);
+
+}  // namespace tilth::calibration

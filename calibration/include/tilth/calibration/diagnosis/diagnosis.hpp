@@ -1,0 +1,112 @@
+#pragma once
+// Where the model fails and which registered effect is missing (CALIBRATION.md §4).
+//
+//   FitDirectory d = read_fit_directory(dir);
+//   Diagnosis dg = diagnose(d.job, d.fit, executor);           // one parallel batch of runs
+//   write_diagnosis(dir, dg);                                  // DIR/diagnosis.json, .md
+//
+// For every registered effect that is off in the fit (its parameters absent, or fixed at neutral)
+// the sensitivities Z_k = ∂f/∂γ at (θ̂, neutral) come from finite differences of the job's model:
+// central where neutral is interior to the bounds, one-sided into the box where it sits on a bound
+// or the effect declares a kink there (EffectParameter::step_rule). The perturbed runs of ALL
+// candidates go to the executor in ONE batch with the job's seed (common random numbers); the
+// unperturbed predictions are the fit's own, so a candidate costs q_k (one-sided) to 2 q_k
+// (central) model evaluations. Then the score test ranks them.
+//
+// Decision rules, fixed a priori (never tuned on test data):
+//  - significance: Bonferroni-adjusted p < alpha (= 0.01), the family being every registered
+//    candidate tested; raw p is reported too. Generic covariate tests form a second family.
+//  - confounded: ν < nu_threshold (= 0.01): re-tuning mimics ≥ 99% of the effect's signature;
+//    such a candidate is reported, not ranked.
+//  - ranking: by predicted ΔBIC (−LM + q ln n), most negative first.
+//  - σ² = 1 (Σ stated by the data); rᵀr/n when the job's uncertainty.scale_by_chi2 says Σ is
+//    only relative.
+//  - a boundary-neutral parameter is tested two-sided with χ²(q): conservative (the exact
+//    boundary law is the mixture ½χ²₀ + ½χ²₁, whose tail is half as heavy).
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tilth/calibration/diagnosis/generic_tests.hpp"
+#include "tilth/calibration/diagnosis/score_test.hpp"
+#include "tilth/calibration/diagnosis/tested_rows.hpp"
+#include "tilth/calibration/fit/fit_result.hpp"
+#include "tilth/calibration/fit/job.hpp"
+#include "tilth/calibration/simulation.hpp"
+
+namespace tilth::calibration {
+
+struct DiagnosisOptions {
+  double alpha = 0.01;
+  double nu_threshold = 0.01;
+  AggregationOptions aggregation;
+  std::vector<std::string> effects;  // restrict to these (empty = every registered effect)
+  bool generic_tests = true;
+};
+
+struct CandidateParameter {
+  std::string name, unit;
+  double lower = 0, upper = 0, neutral = 0, step = 0;
+  std::string step_rule;     // forward | backward | central
+  double one_step = 0;       // neutral + γ̂₁ (unclamped)
+  double start = 0;          // one-step clamped into the bounds: where --add starts
+};
+
+// status: "ranked" (tested, not confounded), "confounded", "no_signature" (Z ≡ 0), "untested"
+// (a sensitivity run failed: reason), "in_model" (parameters already free, or fixed away from
+// neutral: the effect is on).
+struct Candidate {
+  std::string effect, description, citation, status, reason;
+  std::vector<std::string> covariates;
+  std::vector<CandidateParameter> parameters;
+  ScoreTest test;
+  double p_bonferroni = 1.0;
+  bool significant = false;
+  int rank = 0;                     // 1 = best; 0 = not ranked
+  std::size_t evaluations = 0;      // model evaluations (parameter sets) its Z cost
+  std::vector<std::string> mimicked_by;  // fitted parameters that absorb most of its signature
+  Eigen::MatrixXd Z;                // whitened sensitivities on the tested rows (not serialised)
+};
+
+struct ResidualEntry {
+  std::string dataset, observable, label, series_axis;
+  std::map<std::string, double> covariates;
+  double measured = 0, prediction = 0, sigma = 0, residual = 0;  // residual in σ units
+  bool ok = true, tested = true;  // tested: scalar, or inside a series' steady-state window
+};
+
+struct Diagnosis {
+  std::string job_name;
+  int n_points = 0, n_rows = 0, n_free = 0, rank_J = 0;
+  std::size_t n_series = 0, n_transient_points = 0, n_failed_points = 0;
+  double rss = 0, rms = 0, sigma2 = 1, chi2_p_value = 1;
+  bool sigma_known = true;
+  std::vector<std::string> free_parameters;
+  DiagnosisOptions options;
+  int family_size = 0;                     // candidates in the Bonferroni family
+  std::vector<Candidate> candidates;       // ranked first (by ΔBIC), then the others
+  std::vector<GenericTest> generic;        // against the fitted model
+  std::string conditional_on;              // best significant candidate, if any
+  std::vector<GenericTest> generic_after;  // with that candidate's Z added to J
+  std::vector<ResidualEntry> residuals;
+  std::vector<std::string> findings;       // sentences for people, most important first
+  std::size_t simulations = 0, requests = 0;  // beyond the fit
+  double wall_s = 0;
+  TestedRows rows;                         // what was tested (not serialised)
+};
+
+// Throws std::invalid_argument for an unknown effect in options.effects and for a fit whose
+// points or Jacobian are inconsistent. A candidate whose runs fail is "untested", never fatal.
+Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, const DiagnosisOptions& options = {});
+
+// The candidate of `effect` in a diagnosis, or throws std::invalid_argument.
+const Candidate& candidate(const Diagnosis& d, const std::string& effect);
+
+nlohmann::json diagnosis_to_json(const Diagnosis& d);   // "format": "tilth.diagnosis/1"
+std::string diagnosis_markdown(const Diagnosis& d);
+std::string diagnosis_summary_text(const Diagnosis& d); // the ranking the CLI prints
+// Writes DIR/diagnosis.json and DIR/diagnosis.md (atomically).
+void write_diagnosis(const std::string& dir, const Diagnosis& d);
+
+}  // namespace tilth::calibration

@@ -1,0 +1,192 @@
+#include "tilth/calibration/diagnosis/add_effect.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <set>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "tilth/calibration/effects/effect.hpp"
+#include "tilth/calibration/fit/fit.hpp"
+
+namespace tilth::calibration {
+
+namespace {
+ErrorSummary summarise(const FitResult& f) {
+  ErrorSummary s;
+  for (const auto& p : f.points) {
+    if (!p.ok) continue;
+    ++s.n;
+    s.weighted_ss += p.residual * p.residual;
+  }
+  s.rms = s.n ? std::sqrt(s.weighted_ss / s.n) : 0.0;
+  s.chi2_p_value = f.p_value;
+  return s;
+}
+
+nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json parameter_json(const FittedParameter& p) {
+  return {{"name", p.name},   {"unit", p.unit},  {"value", num(p.value)}, {"start", num(p.start)},
+          {"se", num(p.se)},  {"interval", {num(p.interval_lo), num(p.interval_hi)}},
+          {"identified", p.identified}, {"at_bound", p.at_bound}};
+}
+}  // namespace
+
+AddEffectResult add_effect(const Job& job, const FitResult& fit, const std::string& effect_name, Executor& executor,
+                           const DiagnosisOptions& options) {
+  register_builtin_effects();
+  const Effect& effect = find_effect(effect_name);  // unknown → std::invalid_argument
+  std::vector<std::string> already;
+  for (const auto& p : effect.parameters)
+    if (std::find(fit.free_parameters.begin(), fit.free_parameters.end(), p.name) != fit.free_parameters.end())
+      already.push_back(p.name);
+  if (!already.empty()) {
+    std::string names;
+    for (const auto& n : already) names += (names.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("effect '" + effect_name + "' is already in the fit: its parameters (" + names +
+                                ") are free; nothing to add");
+  }
+
+  const std::size_t sims0 = executor.simulations_run();
+  DiagnosisOptions dopt = options;
+  dopt.effects = {effect_name};
+  dopt.generic_tests = false;
+  const Diagnosis dg = diagnose(job, fit, executor, dopt);
+  AddEffectResult out;
+  out.effect = effect_name;
+  out.candidate = candidate(dg, effect_name);
+  const Candidate& c = out.candidate;
+  if (c.status == "untested") throw std::runtime_error("cannot add effect '" + effect_name + "': " + c.reason);
+  if (c.status == "no_signature") throw std::runtime_error("cannot add effect '" + effect_name + "': " + c.reason);
+
+  // The refit job: one joint stage, everything that was free plus the effect's parameters.
+  const ParameterMap theta = fit.values();
+  const std::set<std::string> was_free(fit.free_parameters.begin(), fit.free_parameters.end());
+  std::set<std::string> effect_names_set;
+  for (const auto& p : effect.parameters) effect_names_set.insert(p.name);
+  std::vector<ParameterSpec> specs;
+  for (ParameterSpec s : job.parameters.specs()) {
+    if (effect_names_set.count(s.name)) continue;
+    const auto it = theta.find(s.name);
+    if (!s.tie) {
+      if (it != theta.end()) s.start = std::clamp(it->second, s.lower, s.upper);
+      s.fixed = !was_free.count(s.name);
+    }
+    specs.push_back(s);
+  }
+  for (std::size_t j = 0; j < effect.parameters.size(); ++j) {
+    const EffectParameter& p = effect.parameters[j];
+    ParameterSpec s;
+    s.name = p.name;
+    s.unit = p.unit;
+    s.lower = p.lower;
+    s.upper = p.upper;
+    s.scale = p.scale == "log" ? Scale::log : Scale::linear;
+    const auto it = theta.find(p.name);
+    s.start = c.status == "in_model" && it != theta.end() ? it->second : c.parameters[j].start;
+    s.start = std::clamp(s.start, p.lower, p.upper);
+    s.fixed = false;
+    specs.push_back(s);
+  }
+  out.job = job;
+  out.job.parameters = ParameterSpace(specs);
+  out.job.stages.clear();
+  out.job.name = job.name + " + " + effect_name;
+  out.job.raw["name"] = out.job.name;
+
+  out.fit = run_fit(out.job, executor);
+  out.simulations = executor.simulations_run() - sims0;
+
+  out.before = summarise(fit);
+  out.after = summarise(out.fit);
+  out.rows_ss_before = dg.rss;
+  out.rows_ss_after = build_tested_rows(out.fit, options.aggregation).r.squaredNorm();
+  out.predicted_drop = c.test.predicted_drop;
+  out.actual_drop = out.rows_ss_before - out.rows_ss_after;
+  out.drop_ratio = out.predicted_drop > 0.0 ? out.actual_drop / out.predicted_drop : 0.0;
+  for (const auto& p : effect.parameters) out.effect_parameters.push_back(out.fit.parameter(p.name));
+  for (const auto& n : fit.free_parameters) {
+    out.before_parameters.push_back(fit.parameter(n));
+    out.after_parameters.push_back(out.fit.parameter(n));
+  }
+  return out;
+}
+
+nlohmann::json before_after_json(const AddEffectResult& r, const FitResult& before) {
+  nlohmann::json j;
+  j["format"] = "tilth.before_after/1";
+  j["effect"] = r.effect;
+  auto err = [](const ErrorSummary& e) {
+    return nlohmann::json{{"n", e.n}, {"weighted_ss", num(e.weighted_ss)}, {"rms_whitened_residual", num(e.rms)},
+                          {"chi2_p_value", num(e.chi2_p_value)}};
+  };
+  j["before"] = err(r.before);
+  j["after"] = err(r.after);
+  j["drop"] = {{"predicted", num(r.predicted_drop)},
+               {"actual", num(r.actual_drop)},
+               {"ratio", num(r.drop_ratio)},
+               {"rows_weighted_ss_before", num(r.rows_ss_before)},
+               {"rows_weighted_ss_after", num(r.rows_ss_after)}};
+  nlohmann::json start = nlohmann::json::object();
+  for (const auto& p : r.candidate.parameters) start[p.name] = {{"one_step", num(p.one_step)}, {"start", num(p.start)}};
+  j["one_step"] = start;
+  j["score_test"] = {{"LM", num(r.candidate.test.LM)}, {"p_value", num(r.candidate.test.p_value)},
+                     {"nu", num(r.candidate.test.nu)}};
+  j["effect_parameters"] = nlohmann::json::array();
+  for (const auto& p : r.effect_parameters) j["effect_parameters"].push_back(parameter_json(p));
+  j["parameters"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < r.before_parameters.size(); ++i)
+    j["parameters"].push_back({{"name", r.before_parameters[i].name},
+                               {"before", parameter_json(r.before_parameters[i])},
+                               {"after", parameter_json(r.after_parameters[i])}});
+  nlohmann::json pts = nlohmann::json::array();
+  for (std::size_t i = 0; i < before.points.size() && i < r.fit.points.size(); ++i) {
+    const auto& b = before.points[i];
+    const auto& a = r.fit.points[i];
+    pts.push_back({{"dataset", b.dataset}, {"label", b.label}, {"observable", b.observable},
+                   {"covariates", b.covariates}, {"series_axis", b.series_axis}, {"measured", num(b.measured)},
+                   {"sigma", num(b.sigma)}, {"prediction_before", num(b.prediction)},
+                   {"prediction_after", num(a.prediction)}, {"residual_before", num(b.residual)},
+                   {"residual_after", num(a.residual)}});
+  }
+  j["points"] = pts;
+  j["simulations"] = r.simulations;
+  return j;
+}
+
+std::string before_after_markdown(const AddEffectResult& r) {
+  std::string s = fmt::format("# Adding {}\n\n", r.effect);
+  s += "| | before | after |\n|---|---|---|\n";
+  s += fmt::format("| weighted SS | {:.4g} | {:.4g} |\n", r.before.weighted_ss, r.after.weighted_ss);
+  s += fmt::format("| RMS whitened residual | {:.3g} | {:.3g} |\n", r.before.rms, r.after.rms);
+  s += fmt::format("| chi2 p-value | {:.3g} | {:.3g} |\n\n", r.before.chi2_p_value, r.after.chi2_p_value);
+  s += fmt::format("Drop in weighted SS: actual {:.4g}, predicted by the score test {:.4g} (ratio {:.3g}).\n\n",
+                   r.actual_drop, r.predicted_drop, r.drop_ratio);
+  s += "| parameter | one-step start | fitted | 95% interval |\n|---|---|---|---|\n";
+  for (std::size_t i = 0; i < r.effect_parameters.size(); ++i) {
+    const auto& p = r.effect_parameters[i];
+    s += fmt::format("| {} [{}] | {:.4g} | {:.4g} | [{:.4g}, {:.4g}]{} |\n", p.name, p.unit, r.candidate.parameters[i].start,
+                     p.value, p.interval_lo, p.interval_hi, p.identified ? "" : " (not identified)");
+  }
+  s += "\n| re-tuned parameter | before | after | 95% interval after |\n|---|---|---|---|\n";
+  for (std::size_t i = 0; i < r.before_parameters.size(); ++i)
+    s += fmt::format("| {} | {:.5g} | {:.5g} | [{:.4g}, {:.4g}] |\n", r.before_parameters[i].name,
+                     r.before_parameters[i].value, r.after_parameters[i].value, r.after_parameters[i].interval_lo,
+                     r.after_parameters[i].interval_hi);
+  s += fmt::format("\n{} simulations (sensitivities and refit).\n", r.simulations);
+  return s;
+}
+
+std::string write_add_effect(const std::string& dir, const AddEffectResult& r, const FitResult& before) {
+  const std::string sub = (std::filesystem::path(dir) / ("add_" + r.effect)).string();
+  std::filesystem::create_directories(sub);
+  write_fit_directory(sub, r.job, r.fit);
+  write_file_atomically(sub + "/before_after.json", before_after_json(r, before).dump(2) + "\n");
+  write_file_atomically(sub + "/before_after.md", before_after_markdown(r));
+  return sub;
+}
+
+}  // namespace tilth::calibration

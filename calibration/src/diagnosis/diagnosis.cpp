@@ -1,0 +1,319 @@
+#include "tilth/calibration/diagnosis/diagnosis.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <set>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "tilth/calibration/diagnosis/distributions.hpp"
+#include "tilth/calibration/effects/effect.hpp"
+#include "tilth/calibration/models/evaluate.hpp"
+
+namespace tilth::calibration {
+
+namespace {
+struct Run {
+  std::size_t candidate, parameter;
+  int sign;  // +1: neutral + h, −1: neutral − h
+};
+
+int status_order(const std::string& s) {
+  if (s == "ranked") return 0;
+  if (s == "confounded") return 1;
+  if (s == "no_signature") return 2;
+  if (s == "untested") return 3;
+  return 4;
+}
+
+// Fitted parameters that absorb most of a signature: the least-squares coefficients of Z on J,
+// weighted by the size of each J column.
+std::vector<std::string> absorbing_parameters(const Eigen::MatrixXd& J, const Eigen::MatrixXd& Z,
+                                              const std::vector<std::string>& names) {
+  if (J.cols() == 0 || Z.squaredNorm() == 0.0) return {};
+  const Eigen::MatrixXd coef = J.completeOrthogonalDecomposition().solve(Z);
+  std::vector<std::pair<double, std::string>> w;
+  for (Eigen::Index j = 0; j < J.cols(); ++j)
+    w.emplace_back(J.col(j).norm() * coef.row(j).norm(), names[static_cast<std::size_t>(j)]);
+  std::sort(w.begin(), w.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::vector<std::string> out;
+  for (const auto& [v, name] : w)
+    if (v > 0.0 && v >= 0.2 * w.front().first) out.push_back(name);
+  return out;
+}
+
+std::string join(const std::vector<std::string>& v, const std::string& sep = ", ") {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
+  return s;
+}
+
+std::string one_step_text(const Candidate& c) {
+  std::string s;
+  for (const auto& p : c.parameters) s += (s.empty() ? "" : ", ") + fmt::format("{} = {:.4g}", p.name, p.one_step);
+  return s;
+}
+}  // namespace
+
+Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, const DiagnosisOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  register_builtin_effects();
+  Diagnosis d;
+  d.options = opt;
+  d.job_name = fit.job_name;
+  d.rows = build_tested_rows(fit, opt.aggregation);
+  const TestedRows& rows = d.rows;
+  d.n_points = static_cast<int>(fit.points.size());
+  d.n_rows = static_cast<int>(rows.rows.size());
+  d.n_series = rows.n_series;
+  d.n_transient_points = rows.n_transient_points;
+  d.n_failed_points = rows.n_failed_points;
+  d.free_parameters = fit.free_parameters;
+  d.n_free = static_cast<int>(fit.free_parameters.size());
+  if (d.n_rows == 0) throw std::invalid_argument("diagnosis: every point of the fit failed; nothing to test");
+  const ResidualProjector M(rows.J);
+  d.rank_J = M.rank();
+  d.rss = rows.r.squaredNorm();
+  d.rms = std::sqrt(d.rss / d.n_rows);
+  d.sigma_known = !job.uncertainty.scale_by_chi2;
+  d.sigma2 = d.sigma_known ? 1.0 : std::max(d.rss / d.n_rows, 1e-300);
+  d.chi2_p_value = chi2_upper_tail(d.rss, std::max(1, d.n_rows - d.rank_J));
+  ScoreTestOptions so;
+  so.sigma2 = d.sigma2;
+  so.nu_threshold = opt.nu_threshold;
+
+  // Residuals of every point, and whether it takes part in the tests.
+  std::set<std::size_t> tested;
+  for (const auto& row : rows.rows) tested.insert(row.members.begin(), row.members.end());
+  for (std::size_t i = 0; i < fit.points.size(); ++i) {
+    const PointResult& p = fit.points[i];
+    d.residuals.push_back({p.dataset, p.observable, p.label, p.series_axis, p.covariates, p.measured,
+                           p.prediction, p.sigma, p.residual, p.ok, tested.count(i) > 0});
+  }
+
+  // Candidates and the perturbed parameter sets they need.
+  std::vector<std::string> names = opt.effects.empty() ? effect_names() : opt.effects;
+  for (const auto& n : names) find_effect(n);  // unknown name → std::invalid_argument
+  const ParameterMap theta = fit.values();
+  const std::set<std::string> free(fit.free_parameters.begin(), fit.free_parameters.end());
+  std::vector<ParameterMap> maps;
+  std::vector<Run> runs;
+  for (const auto& name : names) {
+    const Effect& e = find_effect(name);
+    Candidate c;
+    c.effect = e.name;
+    c.description = e.description;
+    c.citation = e.citation;
+    c.covariates = e.covariates;
+    std::vector<std::string> free_here, on_here;
+    for (const auto& p : e.parameters) {
+      if (free.count(p.name)) free_here.push_back(p.name);
+      const auto it = theta.find(p.name);
+      if (it != theta.end() && it->second != p.neutral) on_here.push_back(fmt::format("{} = {:.6g}", p.name, it->second));
+      CandidateParameter cp;
+      cp.name = p.name;
+      cp.unit = p.unit;
+      cp.lower = p.lower;
+      cp.upper = p.upper;
+      cp.neutral = p.neutral;
+      cp.step = p.step();
+      cp.step_rule = to_string(p.resolved_step_rule());
+      cp.one_step = cp.start = p.neutral;
+      c.parameters.push_back(cp);
+    }
+    if (!free_here.empty()) {
+      c.status = "in_model";
+      c.reason = "its parameters are already free in the fit: " + join(free_here);
+    } else if (!on_here.empty()) {
+      c.status = "in_model";
+      c.reason = "the effect is already on in the fit (fixed at " + join(on_here) + ")";
+    } else {
+      const std::size_t ci = d.candidates.size();
+      for (std::size_t j = 0; j < e.parameters.size(); ++j) {
+        const EffectParameter& p = e.parameters[j];
+        const StepRule rule = p.resolved_step_rule();
+        for (int sign : {+1, -1}) {
+          if ((sign > 0 && rule == StepRule::Backward) || (sign < 0 && rule == StepRule::Forward)) continue;
+          ParameterMap m = theta;
+          for (const auto& q : e.parameters) m[q.name] = q.neutral;
+          m[p.name] = p.neutral + sign * p.step();
+          maps.push_back(std::move(m));
+          runs.push_back({ci, j, sign});
+          ++c.evaluations;
+        }
+      }
+    }
+    d.candidates.push_back(std::move(c));
+  }
+
+  // ONE batch for every candidate, with the job's seed (common random numbers).
+  const std::size_t sims_before = executor.simulations_run();
+  std::vector<Predictions> preds;
+  std::string batch_error;
+  if (!maps.empty()) {
+    try {
+      preds = evaluate_batch(job, maps, executor);
+      for (const auto& p : preds) {
+        d.requests += p.requests;
+        if (p.points.size() != fit.points.size())
+          throw std::runtime_error(fmt::format("the model gave {} predictions, the fit has {} points",
+                                               p.points.size(), fit.points.size()));
+      }
+    } catch (const std::exception& ex) {
+      batch_error = ex.what();
+    }
+  }
+  d.simulations = executor.simulations_run() - sims_before;
+
+  const Eigen::Index np = static_cast<Eigen::Index>(fit.points.size());
+  for (std::size_t ci = 0; ci < d.candidates.size(); ++ci) {
+    Candidate& c = d.candidates[ci];
+    if (c.status == "in_model") continue;
+    if (!batch_error.empty()) {
+      c.status = "untested";
+      c.reason = "sensitivity runs failed: " + batch_error;
+      continue;
+    }
+    const Effect& e = find_effect(c.effect);
+    Eigen::MatrixXd plus = Eigen::MatrixXd::Constant(np, static_cast<Eigen::Index>(c.parameters.size()), NAN);
+    Eigen::MatrixXd minus = plus;
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      if (runs[k].candidate != ci) continue;
+      const auto& pts = preds[k].points;
+      for (std::size_t i : tested) {
+        if (!pts[i].ok && c.reason.empty())
+          c.reason = fmt::format("sensitivity run {} = {:.6g} failed at {} ({}): {}", c.parameters[runs[k].parameter].name,
+                                 maps[k].at(c.parameters[runs[k].parameter].name), fit.points[i].label,
+                                 fit.points[i].dataset, pts[i].error);
+      }
+      for (Eigen::Index i = 0; i < np; ++i)
+        (runs[k].sign > 0 ? plus : minus)(i, static_cast<Eigen::Index>(runs[k].parameter)) = preds[k].points[i].value;
+    }
+    if (!c.reason.empty()) {
+      c.status = "untested";
+      continue;
+    }
+    Eigen::MatrixXd D = Eigen::MatrixXd::Zero(np, plus.cols());
+    for (Eigen::Index j = 0; j < plus.cols(); ++j) {
+      const EffectParameter& p = e.parameters[static_cast<std::size_t>(j)];
+      const double h = p.step();
+      const StepRule rule = p.resolved_step_rule();
+      for (std::size_t i : tested) {
+        const Eigen::Index ii = static_cast<Eigen::Index>(i);
+        const double f0 = fit.points[i].prediction;
+        D(ii, j) = rule == StepRule::Central    ? (plus(ii, j) - minus(ii, j)) / (2 * h)
+                   : rule == StepRule::Forward ? (plus(ii, j) - f0) / h
+                                                : (f0 - minus(ii, j)) / h;
+      }
+    }
+    c.Z = rows.whiten(D);
+    if (!c.Z.allFinite()) {
+      c.status = "untested";
+      c.reason = "the sensitivity runs gave non-finite predictions";
+      continue;
+    }
+    if (c.Z.squaredNorm() == 0.0) {
+      c.status = "no_signature";
+      c.reason = "switching the effect on does not change any prediction at the fitted parameters";
+      continue;
+    }
+    c.test = score_test(rows.r, M, c.Z, so);
+    c.status = c.test.confounded ? "confounded" : "ranked";
+    c.mimicked_by = absorbing_parameters(rows.J, c.Z, fit.free_parameters);
+    for (std::size_t j = 0; j < c.parameters.size(); ++j) {
+      CandidateParameter& cp = c.parameters[j];
+      cp.one_step = cp.neutral + c.test.gamma_one_step(static_cast<Eigen::Index>(j));
+      cp.start = std::clamp(cp.one_step, cp.lower, cp.upper);
+    }
+  }
+
+  // Bonferroni family: every candidate that received a test.
+  for (const auto& c : d.candidates)
+    if (c.status == "ranked" || c.status == "confounded") ++d.family_size;
+  for (auto& c : d.candidates) {
+    if (c.status != "ranked" && c.status != "confounded") continue;
+    c.p_bonferroni = bonferroni(c.test.p_value, d.family_size);
+    c.significant = c.status == "ranked" && c.p_bonferroni < opt.alpha;
+  }
+  std::stable_sort(d.candidates.begin(), d.candidates.end(), [](const Candidate& a, const Candidate& b) {
+    if (status_order(a.status) != status_order(b.status)) return status_order(a.status) < status_order(b.status);
+    if (a.status == "ranked") return a.test.delta_bic < b.test.delta_bic;
+    if (a.status == "confounded") return a.test.p_value < b.test.p_value;
+    return false;
+  });
+  int rank = 0;
+  for (auto& c : d.candidates)
+    if (c.status == "ranked") c.rank = ++rank;
+
+  // Generic covariate tests, against the fit and (if an effect is significant) conditional on it.
+  const Candidate* best = (!d.candidates.empty() && d.candidates.front().significant) ? &d.candidates.front() : nullptr;
+  if (opt.generic_tests) {
+    d.generic = generic_covariate_tests(rows, M, so, opt.alpha);
+    if (best) {
+      Eigen::MatrixXd Jb(rows.J.rows(), rows.J.cols() + best->Z.cols());
+      Jb << rows.J, best->Z;
+      d.conditional_on = best->effect;
+      d.generic_after = generic_covariate_tests(rows, ResidualProjector(Jb), so, opt.alpha);
+    }
+  }
+
+  // Findings, most important first.
+  auto& F = d.findings;
+  F.push_back(fmt::format("baseline fit: weighted SS {:.4g} over {} tested rows ({} free parameters), RMS whitened "
+                          "residual {:.3g}, chi2 p = {:.3g}",
+                          d.rss, d.n_rows, d.n_free, d.rms, d.chi2_p_value));
+  if (best) {
+    F.push_back(fmt::format("{} explains the misfit best: predicted drop in weighted SS {:.4g} (LM = {:.4g}, p = {:.3g}, "
+                            "Bonferroni p = {:.3g}), one-step estimate {}; refit with `tilth diagnose DIR --add {}`",
+                            best->effect, best->test.predicted_drop, best->test.LM, best->test.p_value,
+                            best->p_bonferroni, one_step_text(*best), best->effect));
+    for (std::size_t i = 1; i < d.candidates.size(); ++i)
+      if (d.candidates[i].significant)
+        F.push_back(fmt::format("{} is also significant (Bonferroni p = {:.3g}, delta BIC {:.4g} vs {:.4g})",
+                                d.candidates[i].effect, d.candidates[i].p_bonferroni, d.candidates[i].test.delta_bic,
+                                best->test.delta_bic));
+  } else {
+    F.push_back(fmt::format("no registered effect is significant at Bonferroni p < {} ({} tested)", opt.alpha,
+                            d.family_size));
+  }
+  int shown = 0;
+  for (const auto& g : d.generic) {
+    if (!g.significant || !g.best_for_covariate || shown >= 3) continue;
+    ++shown;
+    F.push_back(fmt::format("{}{} (p = {:.3g}, Bonferroni p = {:.3g})",
+                            best ? "generic test: " : "no registered effect explains it: ", g.sentence, g.test.p_value,
+                            g.p_bonferroni));
+  }
+  shown = 0;
+  for (const auto& g : d.generic_after) {
+    if (!g.significant || !g.best_for_covariate || shown >= 3) continue;
+    ++shown;
+    F.push_back(fmt::format("even with {} added, {} (p = {:.3g}, Bonferroni p = {:.3g}): something else is missing",
+                            d.conditional_on, g.sentence, g.test.p_value, g.p_bonferroni));
+  }
+  for (const auto& c : d.candidates) {
+    if (c.status == "confounded")
+      F.push_back(fmt::format("{} is confounded with re-tuning (nu = {:.3g} < {}): its signature is mimicked by {}; "
+                              "not ranked",
+                              c.effect, c.test.nu, opt.nu_threshold,
+                              c.mimicked_by.empty() ? std::string("the fitted parameters") : join(c.mimicked_by)));
+    if (c.status == "untested") F.push_back(fmt::format("{} is untested: {}", c.effect, c.reason));
+    if (c.status == "no_signature") F.push_back(fmt::format("{} cannot be tested here: {}", c.effect, c.reason));
+  }
+  if (d.n_series > 0)
+    F.push_back(fmt::format("{} time series tested as steady-state means with batch-means errors ({} transient samples "
+                            "shown, not tested)",
+                            d.n_series, d.n_transient_points));
+  d.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return d;
+}
+
+const Candidate& candidate(const Diagnosis& d, const std::string& effect) {
+  for (const auto& c : d.candidates)
+    if (c.effect == effect) return c;
+  throw std::invalid_argument("the diagnosis has no candidate '" + effect + "'");
+}
+
+}  // namespace tilth::calibration
