@@ -1,0 +1,177 @@
+#include "document.hpp"
+
+namespace tilth::calibration::report {
+
+void Document::heading(int level, const std::string& text) {
+  Block b;
+  b.kind = Block::Kind::heading;
+  b.level = level;
+  b.text = text;
+  blocks_.push_back(std::move(b));
+}
+
+void Document::paragraph(const std::string& text) {
+  Block b;
+  b.kind = Block::Kind::paragraph;
+  b.text = text;
+  blocks_.push_back(std::move(b));
+}
+
+void Document::table(std::vector<std::string> header, std::vector<std::vector<std::string>> rows) {
+  Block b;
+  b.kind = Block::Kind::table;
+  b.header = std::move(header);
+  b.rows = std::move(rows);
+  blocks_.push_back(std::move(b));
+}
+
+void Document::plots(std::vector<Plot> plots) {
+  if (plots.empty()) return;
+  Block b;
+  b.kind = Block::Kind::plots;
+  b.plots = std::move(plots);
+  blocks_.push_back(std::move(b));
+}
+
+namespace {
+std::string md_cell(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '|') out += "\\|";
+    else if (c == '\n') out += ' ';
+    else out += c;
+  }
+  return out;
+}
+}  // namespace
+
+std::string Document::markdown() const {
+  std::string md;
+  for (const auto& b : blocks_) {
+    switch (b.kind) {
+      case Block::Kind::heading:
+        md += std::string(static_cast<std::size_t>(b.level), '#') + " " + b.text + "\n\n";
+        break;
+      case Block::Kind::paragraph:
+        md += b.text + "\n\n";
+        break;
+      case Block::Kind::table: {
+        md += "|";
+        for (const auto& h : b.header) md += " " + md_cell(h) + " |";
+        md += "\n|";
+        for (std::size_t i = 0; i < b.header.size(); ++i) md += "---|";
+        md += "\n";
+        for (const auto& row : b.rows) {
+          md += "|";
+          for (std::size_t i = 0; i < b.header.size(); ++i) md += " " + md_cell(i < row.size() ? row[i] : "") + " |";
+          md += "\n";
+        }
+        md += "\n";
+        break;
+      }
+      case Block::Kind::plots:
+        for (const auto& p : b.plots) {
+          if (!p.svg.empty())
+            md += "![" + p.title + "](plots/" + p.name + ".svg)\n\n";
+          else
+            md += "*Plot \"" + p.title + "\" is missing: " + p.missing + "*\n\n";
+        }
+        break;
+    }
+  }
+  return md;
+}
+
+std::string html_escape(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string base64(const std::string& bytes) {
+  static const char* alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8) |
+                       static_cast<unsigned char>(bytes[i + 2]);
+    out += alphabet[(v >> 18) & 63];
+    out += alphabet[(v >> 12) & 63];
+    out += alphabet[(v >> 6) & 63];
+    out += alphabet[v & 63];
+  }
+  if (i + 1 == bytes.size()) {
+    const unsigned v = static_cast<unsigned char>(bytes[i]) << 16;
+    out += alphabet[(v >> 18) & 63];
+    out += alphabet[(v >> 12) & 63];
+    out += "==";
+  } else if (i + 2 == bytes.size()) {
+    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8);
+    out += alphabet[(v >> 18) & 63];
+    out += alphabet[(v >> 12) & 63];
+    out += alphabet[(v >> 6) & 63];
+    out += '=';
+  }
+  return out;
+}
+
+std::string Document::html(const std::string& title) const {
+  std::string h =
+      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" + html_escape(title) +
+      "</title>\n<style>\n"
+      "body{font-family:sans-serif;max-width:1200px;margin:2em auto;padding:0 1em;color:#222}\n"
+      "table{border-collapse:collapse;margin:1em 0;font-size:90%}\n"
+      "th,td{border:1px solid #bbb;padding:3px 8px;text-align:right}\n"
+      "th{background:#eee}td:first-child,th:first-child{text-align:left}\n"
+      ".plots{display:flex;flex-wrap:wrap;gap:1em}.plots figure{margin:0}\n"
+      "figcaption{font-size:85%;color:#555}.missing{color:#a00;font-style:italic}\n"
+      "</style>\n</head>\n<body>\n";
+  for (const auto& b : blocks_) {
+    switch (b.kind) {
+      case Block::Kind::heading: {
+        const std::string tag = "h" + std::to_string(b.level);
+        h += "<" + tag + ">" + html_escape(b.text) + "</" + tag + ">\n";
+        break;
+      }
+      case Block::Kind::paragraph:
+        h += "<p>" + html_escape(b.text) + "</p>\n";
+        break;
+      case Block::Kind::table:
+        h += "<table>\n<tr>";
+        for (const auto& c : b.header) h += "<th>" + html_escape(c) + "</th>";
+        h += "</tr>\n";
+        for (const auto& row : b.rows) {
+          h += "<tr>";
+          for (std::size_t i = 0; i < b.header.size(); ++i) h += "<td>" + html_escape(i < row.size() ? row[i] : "") + "</td>";
+          h += "</tr>\n";
+        }
+        h += "</table>\n";
+        break;
+      case Block::Kind::plots:
+        h += "<div class=\"plots\">\n";
+        for (const auto& p : b.plots) {
+          if (!p.svg.empty())
+            h += "<figure><img alt=\"" + html_escape(p.title) + "\" src=\"data:image/svg+xml;base64," + base64(p.svg) +
+                 "\"><figcaption>" + html_escape(p.title) + "</figcaption></figure>\n";
+          else
+            h += "<p class=\"missing\">Plot \"" + html_escape(p.title) + "\" is missing: " + html_escape(p.missing) + "</p>\n";
+        }
+        h += "</div>\n";
+        break;
+    }
+  }
+  h += "</body>\n</html>\n";
+  return h;
+}
+
+}  // namespace tilth::calibration::report
