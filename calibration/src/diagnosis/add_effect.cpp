@@ -108,6 +108,28 @@ AddEffectResult add_effect(const Job& job, const FitResult& fit, const std::stri
   out.actual_drop = out.rows_ss_before - out.rows_ss_after;
   out.drop_ratio = out.predicted_drop > 0.0 ? out.actual_drop / out.predicted_drop : 0.0;
   for (const auto& p : effect.parameters) out.effect_parameters.push_back(out.fit.parameter(p.name));
+  {
+    const TestedRows after_rows = build_tested_rows(out.fit, options.aggregation);
+    ScoreTestOptions so;
+    so.sigma2 = dg.sigma_known ? 1.0 : std::max(after_rows.r.squaredNorm() / after_rows.r.size(), 1e-300);
+    so.nu_threshold = options.nu_threshold;
+    out.generic_after = generic_covariate_tests(after_rows, ResidualProjector(after_rows.J), so, options.alpha);
+  }
+  out.findings.push_back(fmt::format("adding {}: weighted SS {:.4g} -> {:.4g}, RMS whitened residual {:.3g} -> {:.3g}; "
+                                     "actual drop {:.4g} vs predicted {:.4g} (ratio {:.3g})",
+                                     effect_name, out.before.weighted_ss, out.after.weighted_ss, out.before.rms,
+                                     out.after.rms, out.actual_drop, out.predicted_drop, out.drop_ratio));
+  for (const auto& p : out.effect_parameters)
+    out.findings.push_back(fmt::format("{} = {:.4g} {} (95% interval [{:.4g}, {:.4g}]{})", p.name, p.value, p.unit,
+                                       p.interval_lo, p.interval_hi, p.identified ? "" : ", not identified"));
+  int shown = 0;
+  for (const auto& g : out.generic_after) {
+    if (!g.significant || !g.best_for_covariate || shown >= 3) continue;
+    ++shown;
+    out.findings.push_back(fmt::format("with {} on, still: {} (p = {:.3g}, Bonferroni p = {:.3g}): something else is missing",
+                                       effect_name, g.sentence, g.test.p_value, g.p_bonferroni));
+  }
+  if (shown == 0) out.findings.push_back("with " + effect_name + " on, no generic covariate test is significant");
   for (const auto& n : fit.free_parameters) {
     out.before_parameters.push_back(fit.parameter(n));
     out.after_parameters.push_back(out.fit.parameter(n));
@@ -153,12 +175,16 @@ nlohmann::json before_after_json(const AddEffectResult& r, const FitResult& befo
                    {"residual_after", num(a.residual)}});
   }
   j["points"] = pts;
+  j["generic_tests_after"] = generic_tests_json(r.generic_after);
+  j["findings"] = r.findings;
   j["simulations"] = r.simulations;
   return j;
 }
 
 std::string before_after_markdown(const AddEffectResult& r) {
   std::string s = fmt::format("# Adding {}\n\n", r.effect);
+  for (const auto& f : r.findings) s += "- " + f + "\n";
+  s += "\n";
   s += "| | before | after |\n|---|---|---|\n";
   s += fmt::format("| weighted SS | {:.4g} | {:.4g} |\n", r.before.weighted_ss, r.after.weighted_ss);
   s += fmt::format("| RMS whitened residual | {:.3g} | {:.3g} |\n", r.before.rms, r.after.rms);
@@ -176,6 +202,10 @@ std::string before_after_markdown(const AddEffectResult& r) {
     s += fmt::format("| {} | {:.5g} | {:.5g} | [{:.4g}, {:.4g}] |\n", r.before_parameters[i].name,
                      r.before_parameters[i].value, r.after_parameters[i].value, r.after_parameters[i].interval_lo,
                      r.after_parameters[i].interval_hi);
+  if (!r.generic_after.empty()) {
+    s += "\n## Generic covariate tests after the refit\n\n";
+    s += generic_tests_table(r.generic_after, 20);
+  }
   s += fmt::format("\n{} simulations (sensitivities and refit).\n", r.simulations);
   return s;
 }

@@ -247,17 +247,10 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
   for (auto& c : d.candidates)
     if (c.status == "ranked") c.rank = ++rank;
 
-  // Generic covariate tests, against the fit and (if an effect is significant) conditional on it.
+  // Generic covariate tests against the fitted model. (What remains once an effect is added is
+  // tested on the refit's own residuals by add_effect, not on a linearisation.)
   const Candidate* best = (!d.candidates.empty() && d.candidates.front().significant) ? &d.candidates.front() : nullptr;
-  if (opt.generic_tests) {
-    d.generic = generic_covariate_tests(rows, M, so, opt.alpha);
-    if (best) {
-      Eigen::MatrixXd Jb(rows.J.rows(), rows.J.cols() + best->Z.cols());
-      Jb << rows.J, best->Z;
-      d.conditional_on = best->effect;
-      d.generic_after = generic_covariate_tests(rows, ResidualProjector(Jb), so, opt.alpha);
-    }
-  }
+  if (opt.generic_tests) d.generic = generic_covariate_tests(rows, M, so, opt.alpha);
 
   // Findings, most important first.
   auto& F = d.findings;
@@ -285,13 +278,6 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
     F.push_back(fmt::format("{}{} (p = {:.3g}, Bonferroni p = {:.3g})",
                             best ? "generic test: " : "no registered effect explains it: ", g.sentence, g.test.p_value,
                             g.p_bonferroni));
-  }
-  shown = 0;
-  for (const auto& g : d.generic_after) {
-    if (!g.significant || !g.best_for_covariate || shown >= 3) continue;
-    ++shown;
-    F.push_back(fmt::format("even with {} added, {} (p = {:.3g}, Bonferroni p = {:.3g}): something else is missing",
-                            d.conditional_on, g.sentence, g.test.p_value, g.p_bonferroni));
   }
   for (const auto& c : d.candidates) {
     if (c.status == "confounded")

@@ -31,7 +31,9 @@ nlohmann::json test_json(const ScoreTest& t) {
           {"delta_bic", num(t.delta_bic)}};
 }
 
-nlohmann::json generic_json(const std::vector<GenericTest>& v) {
+}  // namespace
+
+nlohmann::json generic_tests_json(const std::vector<GenericTest>& v) {
   nlohmann::json a = nlohmann::json::array();
   for (const auto& g : v) {
     nlohmann::json j = {{"observable", g.observable}, {"covariate", g.covariate}, {"shape", g.shape},
@@ -44,9 +46,11 @@ nlohmann::json generic_json(const std::vector<GenericTest>& v) {
   return a;
 }
 
+namespace {
 std::string fmt_p(double p) { return p < 1e-300 ? std::string("<1e-300") : fmt::format("{:.3g}", p); }
+}  // namespace
 
-std::string generic_table(const std::vector<GenericTest>& v, std::size_t limit) {
+std::string generic_tests_table(const std::vector<GenericTest>& v, std::size_t limit) {
   std::string s = "| observable | covariate | shape | LM | p | Bonferroni p | significant | reading |\n"
                   "|---|---|---|---|---|---|---|---|\n";
   std::size_t k = 0;
@@ -59,7 +63,6 @@ std::string generic_table(const std::vector<GenericTest>& v, std::size_t limit) 
   }
   return s;
 }
-}  // namespace
 
 nlohmann::json diagnosis_to_json(const Diagnosis& d) {
   nlohmann::json j;
@@ -100,9 +103,7 @@ nlohmann::json diagnosis_to_json(const Diagnosis& d) {
     cands.push_back(cj);
   }
   j["candidates"] = cands;
-  j["generic_tests"] = generic_json(d.generic);
-  j["conditional_on"] = d.conditional_on;
-  j["generic_tests_after"] = generic_json(d.generic_after);
+  j["generic_tests"] = generic_tests_json(d.generic);
   nlohmann::json res = nlohmann::json::array();
   for (const auto& r : d.residuals)
     res.push_back({{"dataset", r.dataset}, {"observable", r.observable}, {"label", r.label},
@@ -169,11 +170,7 @@ std::string diagnosis_markdown(const Diagnosis& d) {
   }
   if (!d.generic.empty()) {
     s += "\n## Generic covariate tests (best shape per observable and covariate)\n\n";
-    s += generic_table(d.generic, 20);
-  }
-  if (!d.generic_after.empty()) {
-    s += fmt::format("\n## Generic covariate tests with {} added\n\n", d.conditional_on);
-    s += generic_table(d.generic_after, 20);
+    s += generic_tests_table(d.generic, 20);
   }
   // Residuals against each covariate, in σ units.
   std::set<std::string> covs;

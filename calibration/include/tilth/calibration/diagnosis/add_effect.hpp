@@ -37,6 +37,9 @@ struct AddEffectResult {
   Job job;                                            // the refit job
   FitResult fit;                                      // the refit result
   std::size_t simulations = 0;                        // diagnosis runs + refit runs
+  // Generic covariate tests on the refit's residuals: what is still missing with the effect on.
+  std::vector<GenericTest> generic_after;
+  std::vector<std::string> findings;
 };
 
 // Throws std::invalid_argument for an unknown effect or one whose parameters are already free in

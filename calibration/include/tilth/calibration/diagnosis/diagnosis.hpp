@@ -87,8 +87,6 @@ struct Diagnosis {
   int family_size = 0;                     // candidates in the Bonferroni family
   std::vector<Candidate> candidates;       // ranked first (by ΔBIC), then the others
   std::vector<GenericTest> generic;        // against the fitted model
-  std::string conditional_on;              // best significant candidate, if any
-  std::vector<GenericTest> generic_after;  // with that candidate's Z added to J
   std::vector<ResidualEntry> residuals;
   std::vector<std::string> findings;       // sentences for people, most important first
   std::size_t simulations = 0, requests = 0;  // beyond the fit

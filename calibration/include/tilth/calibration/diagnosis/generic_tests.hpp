@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "tilth/calibration/diagnosis/score_test.hpp"
 #include "tilth/calibration/diagnosis/tested_rows.hpp"
 
@@ -35,5 +37,9 @@ struct GenericTest {
 // (the baseline's J, or J augmented with an effect's Z for a conditional test).
 std::vector<GenericTest> generic_covariate_tests(const TestedRows& rows, const ResidualProjector& M,
                                                  const ScoreTestOptions& options, double alpha);
+
+// JSON array of the tests, and a markdown table of the best shape per (observable, covariate).
+nlohmann::json generic_tests_json(const std::vector<GenericTest>& tests);
+std::string generic_tests_table(const std::vector<GenericTest>& tests, std::size_t limit);
 
 }  // namespace tilth::calibration
