@@ -16,6 +16,12 @@ option(TILTH_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(TILTH_NATIVE "Tune for the build machine (-march=native)" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# GCC 12 reports known false positives from inside libstdc++ and Eigen at -O3 (std::string
+# concatenation trips -Wrestrict, GCC bug 105329; fixed-size Eigen temporaries trip
+# -Warray-bounds / -Wstringop-overflow). They are not in our code, so they must not fail -Werror.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-restrict -Wno-array-bounds -Wno-stringop-overflow)
+endif()
 if(TILTH_WERROR)
   add_compile_options(-Werror)
 endif()
