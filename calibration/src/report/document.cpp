@@ -57,13 +57,14 @@ std::string Document::markdown() const {
         break;
       case Block::Kind::table: {
         md += "|";
-        for (const auto& h : b.header) md += " " + md_cell(h) + " |";
+        for (const auto& h : b.header) md.append(" ").append(md_cell(h)).append(" |");
         md += "\n|";
         for (std::size_t i = 0; i < b.header.size(); ++i) md += "---|";
         md += "\n";
         for (const auto& row : b.rows) {
           md += "|";
-          for (std::size_t i = 0; i < b.header.size(); ++i) md += " " + md_cell(i < row.size() ? row[i] : "") + " |";
+          for (std::size_t i = 0; i < b.header.size(); ++i)
+            md.append(" ").append(md_cell(i < row.size() ? row[i] : "")).append(" |");
           md += "\n";
         }
         md += "\n";
@@ -139,7 +140,7 @@ std::string Document::html(const std::string& title) const {
   for (const auto& b : blocks_) {
     switch (b.kind) {
       case Block::Kind::heading: {
-        const std::string tag = "h" + std::to_string(b.level);
+        const std::string tag = std::string("h") + std::to_string(b.level);
         h += "<" + tag + ">" + html_escape(b.text) + "</" + tag + ">\n";
         break;
       }

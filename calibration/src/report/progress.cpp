@@ -116,7 +116,7 @@ std::string Progress::status_text() const {
   std::string s = std::to_string(done_);
   if (total_ > 0) {
     const int pct = static_cast<int>(100 * std::min(done_, total_) / total_);
-    s += "/" + std::to_string(total_) + " (" + std::to_string(pct) + "%)";
+    s.append("/").append(std::to_string(total_)).append(" (").append(std::to_string(pct)).append("%)");
   }
   s += "  best " + format_objective(best_) + "  elapsed " + format_duration(elapsed);
   if (total_ > 0 && done_ > 0 && done_ < total_)
@@ -131,7 +131,7 @@ void Progress::draw_bar(bool final_draw) {
     const int width = std::max(4, options_.bar_width);
     const auto filled = static_cast<int>(static_cast<double>(width) * static_cast<double>(std::min(done_, total_)) /
                                          static_cast<double>(total_));
-    bar = "[" + std::string(static_cast<std::size_t>(filled), '#') + std::string(static_cast<std::size_t>(width - filled), '.') + "] ";
+    bar = std::string("[") + std::string(static_cast<std::size_t>(filled), '#') + std::string(static_cast<std::size_t>(width - filled), '.') + "] ";
   }
   // \r returns to the line start, ESC[K clears what a longer previous draw left behind.
   *out_ << "\r" << label_ << " " << bar << status_text() << "\x1b[K";
