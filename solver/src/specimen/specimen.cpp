@@ -1,0 +1,258 @@
+// Specimen generation: insertion at reduced radius, growth to the target porosity, equilibrium,
+// HDF5 cache keyed by the inputs.
+#include "tilth/solver/specimen.hpp"
+
+#include <algorithm>
+#include <memory>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+
+#include <unistd.h>
+
+#include "tilth/solver/checkpoint.hpp"
+#include "tilth/solver/measure.hpp"
+#include "tilth/solver/version.hpp"
+
+namespace tilth::solver {
+
+namespace {
+
+[[noreturn]] void bad(const std::string& field, const std::string& what) {
+  throw std::invalid_argument("specimen." + field + ": " + what);
+}
+
+std::uint64_t fnv1a(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+constexpr int kGrowthIncrements = 40;
+constexpr std::int64_t kCheckEvery = 200;
+
+}  // namespace
+
+void SpecimenSpec::validate() const {
+  if (!(porosity > 0.0 && porosity < 1.0)) bad("porosity", "must lie in (0, 1) (got " + std::to_string(porosity) + ")");
+  if (!(r_min > 0.0)) bad("r_min", "must be > 0");
+  if (!(r_max >= r_min)) bad("r_max", "must be >= r_min");
+  if (!(density > 0.0)) bad("density", "must be > 0 kg/m^3");
+  if (!(E_gen > 0.0)) bad("E_gen", "must be > 0 Pa");
+  const Vec3 ext = hi - lo;
+  if (!(ext.minCoeff() > 2.0 * r_max))
+    bad("box", "container " + std::to_string(ext.x()) + " x " + std::to_string(ext.y()) + " x " + std::to_string(ext.z()) +
+                   " m is smaller than the largest ball (diameter " + std::to_string(2.0 * r_max) + " m)");
+  if (!(local_damping >= 0.0 && local_damping < 1.0)) bad("local_damping", "must be in [0, 1)");
+  if (!(equilibrium_ratio > 0.0)) bad("equilibrium_ratio", "must be > 0");
+  if (growth_steps < kGrowthIncrements) bad("growth_steps", "must be >= 40");
+  if (max_steps <= 0) bad("max_steps", "must be > 0");
+}
+
+std::string specimen_hash(const SpecimenSpec& s) {
+  std::ostringstream o;
+  o.precision(17);
+  o << "specimen-v1|" << version() << '|' << s.lo.transpose() << '|' << s.hi.transpose() << '|' << s.r_min << '|'
+    << s.r_max << '|' << s.porosity << '|' << s.density << '|' << s.E_gen << '|' << s.local_damping << '|'
+    << s.equilibrium_ratio << '|' << s.growth_steps << '|' << s.max_steps << '|' << s.max_mean_overlap << '|'
+    << s.porosity_tolerance << '|' << s.gravity.transpose() << '|' << s.seed << '|' << s.threads;
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv1a(o.str())));
+  return buf;
+}
+
+double unbalanced_force_ratio(const System& s) {
+  const Balls& B = s.balls;
+  const PairList& P = s.pairs();
+  std::vector<Vec3> F(B.size(), Vec3::Zero());
+  double sum_contact = 0.0;
+  std::size_t n_contact = 0;
+  for (std::size_t p = 0; p < P.size(); ++p) {
+    if (!(P.flags[p] & pair_flag::kTouching)) continue;
+    const Vec3 n = (B.x[P.b[p]] - B.x[P.a[p]]).normalized();
+    const Vec3 f = P.fn[p] * n + P.fs[p];  // on b (generation has no dashpot)
+    F[P.b[p]] += f;
+    F[P.a[p]] -= f;
+    sum_contact += f.norm();
+    ++n_contact;
+  }
+  const WallContacts& W = s.wall_contacts();
+  for (std::size_t k = 0; k < W.size(); ++k) {
+    if (!W.touching[k]) continue;
+    F[W.ball[k]] += W.force[k];
+    sum_contact += W.force[k].norm();
+    ++n_contact;
+  }
+  if (n_contact == 0 || sum_contact == 0.0) return 1.0;
+  double sum_unbal = 0.0;
+  std::size_t movable = 0;
+  for (std::size_t i = 0; i < B.size(); ++i) {
+    if (B.inv_m[i] == 0.0) continue;
+    sum_unbal += (F[i] + B.m[i] * s.options.gravity).norm();
+    ++movable;
+  }
+  if (movable == 0) return 0.0;
+  return (sum_unbal / static_cast<double>(movable)) / (sum_contact / static_cast<double>(n_contact));
+}
+
+double mean_overlap_fraction(const System& s) {
+  const Balls& B = s.balls;
+  const PairList& P = s.pairs();
+  double sum = 0.0, rsum = 0.0;
+  std::size_t n = 0;
+  for (std::size_t p = 0; p < P.size(); ++p) {
+    if (!(P.flags[p] & pair_flag::kTouching)) continue;
+    const double d = (B.x[P.b[p]] - B.x[P.a[p]]).norm();
+    sum += std::max(0.0, B.r[P.a[p]] + B.r[P.b[p]] - d);
+    ++n;
+  }
+  for (double r : B.r) rsum += r;
+  if (n == 0) return 0.0;
+  return (sum / static_cast<double>(n)) / (rsum / static_cast<double>(B.size()));
+}
+
+namespace {
+
+System generate(const SpecimenSpec& spec, Specimen& out) {
+  System s;
+  s.options.gravity = spec.gravity;
+  s.options.threads = spec.threads;
+  s.options.local_damping = spec.local_damping;
+  s.contact.stiffness = StiffnessMode::Deformability;
+  s.contact.E = spec.E_gen;
+  s.contact.kappa = 2.0;
+  s.contact.mu = 0.0;
+  ContactModel wall = s.contact;
+  s.add_box(spec.lo, spec.hi, wall, /*open_top=*/false, "container");
+
+  const Vec3 ext = spec.hi - spec.lo;
+  const double volume = ext.prod();
+  const double a = spec.r_min, b = spec.r_max;
+  const double mean_r3 = a == b ? a * a * a : (std::pow(b, 4) - std::pow(a, 4)) / (4.0 * (b - a));
+  const double solid = (1.0 - spec.porosity) * volume;
+  const auto count = static_cast<std::size_t>(std::llround(solid / (4.0 / 3.0 * kPi * mean_r3)));
+  if (count < 1) bad("porosity", "the container holds no ball at this porosity");
+  // Insert at a radius scale giving a 25% solid fraction, which random insertion reaches easily.
+  const double s0 = std::min(1.0, std::cbrt(0.25 / (1.0 - spec.porosity)));
+  InsertionRegion reg;
+  reg.lo = spec.lo;
+  reg.hi = spec.hi;
+  reg.count = count;
+  reg.sizes = SizeDistribution::uniform(s0 * a, s0 * b);
+  reg.density = spec.density;
+  reg.seed = spec.seed;
+  try {
+    insert_random(s.balls, reg);
+  } catch (const std::exception& e) {
+    bad("porosity", "target " + std::to_string(spec.porosity) + " unreachable: cannot place " + std::to_string(count) +
+                        " balls (" + e.what() + ")");
+  }
+  double vins = 0.0;
+  for (double r : s.balls.r) vins += 4.0 / 3.0 * kPi * r * r * r;
+  const double f = std::cbrt(solid / vins);  // final radius = f x inserted radius: exact porosity
+  // Inserted radii by stable id (slots are permuted by the spatial re-sort).
+  std::vector<double> r0(s.balls.next_id, 0.0);
+  for (std::size_t i = 0; i < s.balls.size(); ++i) r0[s.balls.id[i]] = s.balls.r[i];
+  const std::int64_t per = spec.growth_steps / kGrowthIncrements;
+  std::int64_t steps = 0;
+  for (int k = 1; k <= kGrowthIncrements; ++k) {
+    const double scale = 1.0 + (f - 1.0) * static_cast<double>(k) / kGrowthIncrements;
+    for (std::size_t i = 0; i < s.balls.size(); ++i) s.balls.set_radius(i, scale * r0[s.balls.id[i]]);
+    s.prepare();  // time step and lists follow the new radii and masses
+    s.run(per);
+    steps += per;
+  }
+  double ratio = 1.0;
+  for (;;) {
+    ratio = unbalanced_force_ratio(s);
+    if (ratio < spec.equilibrium_ratio) break;
+    if (steps >= spec.max_steps) {
+      std::ostringstream m;
+      m << "specimen: no equilibrium within the step limit max_steps = " << spec.max_steps
+        << " (mean unbalanced force ratio " << ratio << ", required < " << spec.equilibrium_ratio << ")";
+      throw std::runtime_error(m.str());
+    }
+    s.run(kCheckEvery);
+    steps += kCheckEvery;
+  }
+  out.steps = steps;
+  out.unbalanced_ratio = ratio;
+  return s;
+}
+
+void check_reachable(const SpecimenSpec& spec, Specimen& sp) {
+  sp.mean_overlap = mean_overlap_fraction(sp.system);
+  // Porosity in a central sphere over the lower 80% of the container (the top may be loose).
+  const Vec3 ext = spec.hi - spec.lo;
+  const double R = 0.4 * std::min({ext.x(), ext.y(), 0.8 * ext.z()});
+  const Vec3 c(0.5 * (spec.lo.x() + spec.hi.x()), 0.5 * (spec.lo.y() + spec.hi.y()), spec.lo.z() + 0.4 * ext.z());
+  sp.measured_porosity = measure(sp.system, MeasureSphere{c, R}).porosity;
+  std::ostringstream m;
+  if (sp.mean_overlap > spec.max_mean_overlap) {
+    m << "specimen.porosity: target " << spec.porosity << " unreachable: the settled packing needs a mean overlap of "
+      << 100.0 * sp.mean_overlap << "% of the radius (limit " << 100.0 * spec.max_mean_overlap
+      << "%), i.e. it is denser than random close packing";
+    throw std::invalid_argument(m.str());
+  }
+  // Too loose: the balls settle into the lower part of the container; the porosity of the filled
+  // height (up to the highest ball top) is then well below the target.
+  double top = spec.lo.z(), solid = 0.0;
+  for (std::size_t i = 0; i < sp.system.balls.size(); ++i) {
+    top = std::max(top, sp.system.balls.x[i].z() + sp.system.balls.r[i]);
+    solid += 4.0 / 3.0 * kPi * std::pow(sp.system.balls.r[i], 3);
+  }
+  const double filled = 1.0 - solid / (ext.x() * ext.y() * (std::min(top, spec.hi.z()) - spec.lo.z()));
+  if (spec.porosity - filled > spec.porosity_tolerance) {
+    m << "specimen.porosity: target " << spec.porosity << " unreachable: the packing settles to porosity " << filled
+      << " under gravity, filling " << 100.0 * (top - spec.lo.z()) / ext.z() << "% of the container height (tolerance "
+      << spec.porosity_tolerance << ")";
+    throw std::invalid_argument(m.str());
+  }
+}
+
+}  // namespace
+
+Specimen make_specimen(const SpecimenSpec& spec) {
+  spec.validate();
+  Specimen sp;
+  sp.hash = specimen_hash(spec);
+  if (!spec.cache_dir.empty()) {
+    sp.cache_file = (std::filesystem::path(spec.cache_dir) / ("specimen-" + sp.hash + ".h5")).string();
+    if (std::filesystem::exists(sp.cache_file)) {
+      sp.system.options.threads = spec.threads;
+      load_checkpoint(sp.system, sp.cache_file);
+      sp.system.options.threads = spec.threads;
+      sp.from_cache = true;
+      sp.unbalanced_ratio = unbalanced_force_ratio(sp.system);
+      sp.mean_overlap = mean_overlap_fraction(sp.system);
+      check_reachable(spec, sp);
+      return sp;
+    }
+  }
+  sp.system = generate(spec, sp);
+  check_reachable(spec, sp);
+  if (!sp.cache_file.empty()) {
+    std::filesystem::create_directories(spec.cache_dir);
+    // Write to a temporary name and rename: a reader never sees a half-written specimen.
+    const std::string tmp = sp.cache_file + ".tmp" + std::to_string(::getpid());
+    save_checkpoint(sp.system, tmp);
+    std::filesystem::rename(tmp, sp.cache_file);
+  }
+  return sp;
+}
+
+BondPart& install_bonds(System& system, const BondModel& model) {
+  auto& part = static_cast<BondPart&>(system.add_part(std::make_unique<BondPart>(model)));
+  system.prepare();
+  part.install(system);
+  system.options.local_damping = 0.0;
+  system.prepare();
+  return part;
+}
+
+}  // namespace tilth::solver
