@@ -114,55 +114,63 @@ void System::rebuild(bool resort) {
   // 3. Pairs.
   Grid grid;
   grid.build(balls.x, cell);
-  std::vector<std::uint32_t> count(n + 1, 0);
+  // Half stencil: the ball's own cell (partners of higher slot only) and 13 forward cells, so each
+  // pair is seen once. One pass: each thread fills its own buffer for a contiguous range of balls;
+  // the buffers are concatenated in thread order, which is the serial order.
+  static constexpr int kForward[13][3] = {{1, 0, 0},  {-1, 1, 0}, {0, 1, 0},  {1, 1, 0},  {-1, -1, 1},
+                                          {0, -1, 1}, {1, -1, 1}, {-1, 0, 1}, {0, 0, 1},  {1, 0, 1},
+                                          {-1, 1, 1}, {0, 1, 1},  {1, 1, 1}};
   const double reach = range_ + skin_;
-  auto visit = [&](std::size_t i, auto&& emit) {
-    const auto c = grid.cell_of(balls.x[i]);
-    const Vec3 xi = balls.x[i];
-    const double ri = balls.r[i];
-    for (int dz = -1; dz <= 1; ++dz) {
-      const int kz = c[2] + dz;
-      if (kz < 0 || kz >= grid.nz) continue;
-      for (int dy = -1; dy <= 1; ++dy) {
-        const int ky = c[1] + dy;
-        if (ky < 0 || ky >= grid.ny) continue;
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int kx = c[0] + dx;
-          if (kx < 0 || kx >= grid.nx) continue;
-          const std::size_t cc = grid.index(kx, ky, kz);
-          for (std::uint32_t q = grid.start[cc]; q < grid.start[cc + 1]; ++q) {
-            const std::uint32_t j = grid.items[q];
-            if (j <= i) continue;
-            const double cut = ri + balls.r[j] + reach;
-            if ((balls.x[j] - xi).squaredNorm() < cut * cut) emit(j);
+  const int nt = threads();
+  if (static_cast<int>(build_buf_.size()) < nt) build_buf_.resize(static_cast<std::size_t>(nt));
+#pragma omp parallel num_threads(nt)
+  {
+    const int tid = omp_get_thread_num();
+    const int nth = omp_get_num_threads();
+    auto& buf = build_buf_[static_cast<std::size_t>(tid)];
+    buf.clear();
+    // contiguous range of cells per thread, balls visited in cell order (cache friendly)
+    const std::size_t ncell = grid.start.size() - 1;
+    const std::size_t c0 = ncell * static_cast<std::size_t>(tid) / static_cast<std::size_t>(nth);
+    const std::size_t c1 = ncell * static_cast<std::size_t>(tid + 1) / static_cast<std::size_t>(nth);
+    for (std::size_t cc = c0; cc < c1; ++cc) {
+      const int kx = static_cast<int>(cc % static_cast<std::size_t>(grid.nx));
+      const int ky = static_cast<int>((cc / static_cast<std::size_t>(grid.nx)) % static_cast<std::size_t>(grid.ny));
+      const int kz = static_cast<int>(cc / (static_cast<std::size_t>(grid.nx) * static_cast<std::size_t>(grid.ny)));
+      for (std::uint32_t q = grid.start[cc]; q < grid.start[cc + 1]; ++q) {
+        const std::uint32_t i = grid.items[q];
+        const Vec3 xi = balls.x[i];
+        const double ri = balls.r[i] + reach;
+        for (std::uint32_t u = q + 1; u < grid.start[cc + 1]; ++u) {
+          const std::uint32_t j = grid.items[u];
+          const double cut = ri + balls.r[j];
+          if ((balls.x[j] - xi).squaredNorm() < cut * cut) buf.push_back({i, j});
+        }
+        for (const auto& o : kForward) {
+          const int ax = kx + o[0], ay = ky + o[1], az = kz + o[2];
+          if (ax < 0 || ax >= grid.nx || ay < 0 || ay >= grid.ny || az >= grid.nz) continue;
+          const std::size_t nc = grid.index(ax, ay, az);
+          for (std::uint32_t u = grid.start[nc]; u < grid.start[nc + 1]; ++u) {
+            const std::uint32_t j = grid.items[u];
+            const double cut = ri + balls.r[j];
+            if ((balls.x[j] - xi).squaredNorm() < cut * cut) buf.push_back({i, j});
           }
         }
       }
     }
-  };
-  const std::int64_t ni = static_cast<std::int64_t>(n);
-#pragma omp parallel for schedule(static) num_threads(threads())
-  for (std::int64_t i = 0; i < ni; ++i) {
-    std::uint32_t k = 0;
-    visit(static_cast<std::size_t>(i), [&](std::uint32_t) { ++k; });
-    count[i + 1] = k;
   }
-  for (std::size_t i = 0; i < n; ++i) count[i + 1] += count[i];
-  const std::size_t np = count[n];
+  std::size_t np = 0;
+  for (int t = 0; t < nt; ++t) np += build_buf_[static_cast<std::size_t>(t)].size();
   pairs_.resize(0);
   pairs_.resize(np);
-  std::fill(pairs_.flags.begin(), pairs_.flags.end(), 0);
-  std::fill(pairs_.fs.begin(), pairs_.fs.end(), Vec3::Zero());
-  std::fill(pairs_.fn.begin(), pairs_.fn.end(), 0.0);
-  std::fill(pairs_.extra.begin(), pairs_.extra.end(), 0.0);
-#pragma omp parallel for schedule(static) num_threads(threads())
-  for (std::int64_t i = 0; i < ni; ++i) {
-    std::uint32_t k = count[i];
-    visit(static_cast<std::size_t>(i), [&](std::uint32_t j) {
-      pairs_.a[k] = static_cast<std::uint32_t>(i);
-      pairs_.b[k] = j;
-      ++k;
-    });
+  {
+    std::size_t k = 0;
+    for (int t = 0; t < nt; ++t)
+      for (const auto& pr : build_buf_[static_cast<std::size_t>(t)]) {
+        pairs_.a[k] = pr[0];
+        pairs_.b[k] = pr[1];
+        ++k;
+      }
   }
 
   // 4. Carry history over, by ids. Bucket the old entries by their smaller id.

@@ -2,6 +2,7 @@
 #include "tilth/solver/system.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -31,14 +32,23 @@ ContactPart& System::add_part(std::unique_ptr<ContactPart> part) {
   if (!part) throw std::invalid_argument("System::add_part: null part");
   parts_.push_back(std::move(part));
   parts_.back()->attach(*this);
-  if (prepared_) rebuild_requested_ = true;
+  if (prepared_) {
+    range_ = std::max(range_, parts_.back()->interaction_range(*this));
+    rebuild_requested_ = true;
+  }
   return *parts_.back();
 }
 
 std::size_t System::add_wall(Wall w) {
   if (w.kind == WallKind::Mesh) w.update_world_vertices();
   walls.push_back(std::move(w));
-  prepared_ = false;
+  if (prepared_) {
+    // Mid-run: the new wall joins at the next step's rebuild; the step must suit its stiffness.
+    walls.back().material.validate("walls[" + std::to_string(walls.size() - 1) + "] '" + walls.back().name + "'");
+    compute_wall_materials();
+    choose_time_step();
+    rebuild_requested_ = true;
+  }
   return walls.size() - 1;
 }
 
@@ -212,6 +222,7 @@ void System::integrate_second_half() {
   const double alpha = options.local_damping;
   const Vec3 g = options.gravity;
   const double limit = options.max_step_travel;
+  const double dt2 = dt_ * dt_;
   int bad = 0;
 #pragma omp parallel for schedule(static) num_threads(threads()) reduction(| : bad)
   for (std::int64_t i = 0; i < n; ++i) {
@@ -230,8 +241,10 @@ void System::integrate_second_half() {
     balls.t[i] = T;
     v += (h * balls.inv_m[i]) * F;
     w += (h * balls.inv_I[i]) * T;
-    const double travel = v.norm() * dt_ / balls.r[i];
-    bad |= !(travel <= limit) || !(w.norm() * dt_ <= 1.0) || !balls.x[i].allFinite();
+    // squared forms: no sqrt/division in the loop; NaN fails every comparison
+    const double reach = limit * balls.r[i];
+    bad |= !(v.squaredNorm() * dt2 <= reach * reach) || !(w.squaredNorm() * dt2 <= 1.0) ||
+           !(std::abs(balls.x[i].sum()) < std::numeric_limits<double>::infinity());
   }
   unstable_ = bad != 0;
 }
@@ -287,15 +300,36 @@ bool System::needs_rebuild() const {
 void System::step() {
   if (!prepared_) prepare();
   for (auto& h : before_) h(*this);
+  using clock = std::chrono::steady_clock;
+  auto t0 = clock::now();
+  auto lap = [&t0](double& acc) {
+    const auto t1 = clock::now();
+    acc += std::chrono::duration<double>(t1 - t0).count();
+    t0 = t1;
+  };
   integrate_first_half();
+  lap(times_.kick_drift);
   move_walls();
+  lap(times_.walls_move);
   if (needs_rebuild()) {
-    const bool resort = options.resort_every > 0 && (rebuilds_ % options.resort_every) == 0 && rebuilds_ > 0;
+    const bool resort = options.resort_every > 0 && (rebuilds_ % options.resort_every) == 1;
     rebuild(resort);
     rebuild_requested_ = false;
   }
-  compute_forces();
+  lap(times_.rebuild);
+  for (auto& w : walls) {
+    w.force.setZero();
+    w.torque.setZero();
+    w.contacts = 0;
+  }
+  pair_forces();
+  lap(times_.pair_forces);
+  for (auto& p : parts_) p->add_forces(*this, sink_);
+  lap(times_.parts);
+  wall_forces();
+  lap(times_.wall_forces);
   integrate_second_half();
+  lap(times_.kick);
   time_ += dt_;
   ++step_;
   if (unstable_) check_stability();

@@ -1,7 +1,7 @@
 #pragma once
 // Ball–ball candidate pairs (the Verlet list) with their contact history in flat arrays.
 //
-// Pair p joins slots a[p] < b[p]. The base contact law keeps the shear spring force `fs` (force on
+// Pair p joins slots a[p] and b[p] (pairs of one owner a are consecutive). The base contact law keeps the shear spring force `fs` (force on
 // b, in N), the last normal force `fn` and `flags`. Extension parts (bonds, capillary bridges...)
 // register extra per-pair doubles with add_field(); they live in `extra` (stride extra_stride()) and
 // are carried across rebuilds and re-sorts like `fs`, keyed by the pair of ball ids. A field marked
@@ -29,7 +29,7 @@ struct PairField {
 };
 
 struct PairList {
-  std::vector<std::uint32_t> a, b;  // slots, a < b at build time
+  std::vector<std::uint32_t> a, b;  // slots; pairs grouped by a
   std::vector<Vec3> fs;             // shear spring force on b [N]
   std::vector<double> fn;           // normal force on b along n (last evaluation) [N]
   std::vector<std::uint8_t> flags;

@@ -10,6 +10,7 @@
 //   forces: linear contact law on every pair, extension parts, ball–wall contacts, gravity,
 //           local damping (settling only)
 //   v += dt/2 F/m, w += dt/2 T/I                    (second half kick)
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -64,6 +65,11 @@ struct WallContacts {
   void resize(std::size_t n);
 };
 
+// Wall-clock seconds spent per phase of step() since construction (for benchmarks).
+struct PhaseTimes {
+  double kick_drift = 0, walls_move = 0, rebuild = 0, pair_forces = 0, parts = 0, wall_forces = 0, kick = 0;
+};
+
 struct Energy {
   double kinetic = 0, rotational = 0, normal_spring = 0, shear_spring = 0, gravitational = 0;
   double total() const { return kinetic + rotational + normal_spring + shear_spring + gravitational; }
@@ -108,6 +114,7 @@ class System {
   double critical_time_step() const;
   double skin() const { return skin_; }
   std::int64_t rebuilds() const { return rebuilds_; }
+  const PhaseTimes& phase_times() const { return times_; }
   int threads() const { return options.threads < 1 ? 1 : options.threads; }
 
   // Contact state.
@@ -167,11 +174,13 @@ class System {
   std::vector<Vec3> x_ref_;                         // positions at the last rebuild
   std::vector<std::vector<Vec3>> wall_ref_;         // wall vertices / point at the last rebuild
   std::vector<std::uint32_t> index_of_id_;
+  std::vector<std::vector<std::array<std::uint32_t, 2>>> build_buf_;  // per-thread pair buffers
   double max_disp_ = 0.0;                           // max ball displacement since rebuild
   double time_ = 0.0, dt_ = 0.0, skin_ = 0.0, range_ = 0.0;
   std::int64_t step_ = 0, rebuilds_ = 0;
   bool prepared_ = false, rebuild_requested_ = false;
   bool unstable_ = false;
+  PhaseTimes times_;
 };
 
 }  // namespace tilth::solver

@@ -1,0 +1,29 @@
+#pragma once
+// Effect `tool_friction` (NAMES.md `tool_mu_ratio`): the ball–tool Coulomb friction is its own
+// coefficient, μ_tool = tool_mu_ratio · μ (μ = ball–ball friction). Neutral ratio 1 = the paper's
+// set-up (μ 0.6 for ball–ball and ball–tool). It only sets the tool wall's material; the wall
+// contact loop is unchanged, so the effect costs nothing.
+#include <stdexcept>
+#include <string>
+
+#include "tilth/solver/contact_model.hpp"
+
+namespace tilth::solver {
+
+inline double tool_friction_mu(double mu, double tool_mu_ratio) {
+  if (!(tool_mu_ratio >= 0.0)) throw std::invalid_argument("tool_mu_ratio: must be >= 0 (got " + std::to_string(tool_mu_ratio) + ")");
+  return tool_mu_ratio * mu;
+}
+
+// The tool's contact material: its own stiffness (the paper's mesh: Kn 1e9, Ks 0.5e9 N/m, limited by
+// SystemOptions::wall_stiffness_cap, see solver/README.md) and μ_tool.
+inline ContactModel tool_contact_material(double kn, double ks, double mu, double tool_mu_ratio) {
+  ContactModel m;
+  m.stiffness = StiffnessMode::Fixed;
+  m.kn = kn;
+  m.ks = ks;
+  m.mu = tool_friction_mu(mu, tool_mu_ratio);
+  return m;
+}
+
+}  // namespace tilth::solver
