@@ -109,9 +109,20 @@ void apply_fidelity(SoilBinSpec& s, const std::string& f, const std::string& sou
 
 }  // namespace
 
+BondModel paper_soil_bin_bonds() {
+  BondModel b;  // section 3.9's final values; lambda 1 as Table 2
+  b.kn = 5e6;
+  b.ks = 2.5e6;
+  b.sigma_c = 2e4;
+  b.tau_c = 1e4;
+  b.lambda = 1.0;
+  return b;
+}
+
 SoilBinSpec soil_bin_spec_from_json(const json& j, const std::string& source) {
   SoilBinSpec s;
   s.source = source;
+  s.bond = paper_soil_bin_bonds();
   Reader r(j, source, "");
   std::string fid = "reduced", ignored;
   r.str("fidelity", fid);
@@ -201,6 +212,16 @@ SoilBinSpec soil_bin_spec_from_json(const json& j, const std::string& source) {
     t.num("mu_ratio", s.tool_mu_ratio);
     t.finish();
   }
+  if (r.has("bonds")) {
+    Reader b(r.raw("bonds"), source, "bonds");
+    b.boolean("enabled", s.bonds);
+    b.num("pb_kn", s.bond.kn);
+    b.num("pb_ks", s.bond.ks);
+    b.num("pb_sigma", s.bond.sigma_c);
+    b.num("pb_tau", s.bond.tau_c);
+    b.num("pb_lambda", s.bond.lambda);
+    b.finish();
+  }
   if (r.has("damping")) {
     const json& d = r.raw("damping");
     if (d.is_string()) {
@@ -271,6 +292,7 @@ void validate_soil_bin(const SoilBinSpec& s) {
   if (!(s.settle_time_s > 0.0)) bad("numerics.settle_time_s", "must be > 0 s");
   if (!(s.dt_safety > 0.0 && s.dt_safety <= 1.0)) bad("numerics.dt_safety", "must be in (0, 1]");
   if (s.threads < 1) bad("threads", "must be >= 1");
+  if (s.bonds) s.bond.validate(s.source + ": bonds");
   if (2.0 * s.sizes.largest() >= std::min({s.length, s.width, s.height}))
     bad("soil.sizes", "balls are too large for the bin");
 }

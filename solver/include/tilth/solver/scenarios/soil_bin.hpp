@@ -29,6 +29,9 @@
 
 namespace tilth::solver {
 
+// The paper's final bond values (section 3.9): k̄n 5e6, k̄s 2.5e6 Pa/m, σ̄ 2e4, τ̄ 1e4 Pa, λ̄ 1.
+BondModel paper_soil_bin_bonds();
+
 struct SoilBinSpec {
   std::string source = "soil_bin";  // for messages (file name)
   std::string fidelity = "reduced";
@@ -56,7 +59,7 @@ struct SoilBinSpec {
   // Parallel bonds (bonded's BondPart), installed on the settled specimen before the cut, so one
   // cached packing serves every bond parameter set. Bonds share the contacts' dashpot c(v).
   bool bonds = false;
-  BondModel bond;  // pb_kn, pb_ks (per area), pb_sigma, pb_tau, pb_lambda
+  BondModel bond = paper_soil_bin_bonds();  // pb_kn, pb_ks (per area), pb_sigma, pb_tau, pb_lambda
   // Effects.
   DampingLine damping;        // damping_line (off by default)
   double rolling_mu_r = 0.0;  // rolling_resistance
