@@ -1,0 +1,199 @@
+// Triaxial test scenario (paper Table 2, static); see the header.
+#include "tilth/solver/scenarios/triaxial.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "../specimen/servo.hpp"
+#include "../specimen/static_test_stats.hpp"
+#include "tilth/solver/specimen.hpp"
+
+namespace tilth::solver {
+
+namespace {
+
+constexpr double kMaxOverlapRatio = 0.25;  // as in the shear box: δ/r ≈ 8σ/(π E_c)
+
+[[noreturn]] void bad(const std::string& field, const std::string& what) {
+  throw std::invalid_argument("triaxial." + field + ": " + what);
+}
+
+}  // namespace
+
+BondModel TriaxialSpec::default_bond() {
+  BondModel b;
+  b.kn = 5e6;
+  b.ks = 2.5e6;
+  b.sigma_c = 2e4;
+  b.tau_c = 1e4;
+  b.lambda = 1.0;
+  return b;
+}
+
+void TriaxialSpec::validate() const {
+  if (fidelity != "reduced" && fidelity != "paper") bad("fidelity", "expected \"reduced\" or \"paper\" (got \"" + fidelity + "\")");
+  if (!(E_c > 0.0)) bad("E_c", "must be > 0 Pa");
+  if (!(kappa > 0.0)) bad("kappa", "must be > 0");
+  if (!(mu >= 0.0)) bad("mu", "must be >= 0");
+  if (!(porosity > 0.0 && porosity < 1.0)) bad("porosity", "must lie in (0, 1)");
+  if (!(density >= 0.0)) bad("density", "must be > 0 kg/m^3 (0 = from the bulk density)");
+  if (!(confining > 0.0)) bad("confining", "must be > 0 Pa");
+  const double limit = kMaxOverlapRatio * kPi * E_c / 8.0;
+  if (confining > limit) {
+    std::ostringstream m;
+    m << "the servo cannot hold " << confining << " Pa with E_c = " << E_c << " Pa: contacts would overlap by more than "
+      << 100.0 * kMaxOverlapRatio << "% of the radius (limit " << limit << " Pa)";
+    bad("confining", m.str());
+  }
+  if (!(strain_rate > 0.0)) bad("strain_rate", "must be > 0 1/s");
+  if (!(max_axial_strain > 0.0 && max_axial_strain < 0.3)) bad("max_axial_strain", "must be in (0, 0.3)");
+  if (consolidation_steps <= 0) bad("consolidation_steps", "must be > 0");
+  if (sample_every <= 0) bad("sample_every", "must be > 0");
+  if (bonded) bond.validate("triaxial.bond");
+}
+
+TriaxialResult run_triaxial(const TriaxialSpec& sp) {
+  sp.validate();
+  const auto t0 = std::chrono::steady_clock::now();
+  const double W = sp.fidelity == "paper" ? 0.4 : 0.25, H = 2.0 * W;
+  SpecimenSpec ss;
+  ss.lo = Vec3::Zero();
+  ss.hi = Vec3(W, W, H);
+  ss.r_min = 0.020;
+  ss.r_max = 0.026;
+  ss.porosity = sp.porosity;
+  ss.density = sp.density > 0.0 ? sp.density : 1850.0 / (1.0 - sp.porosity);
+  ss.E_gen = 1e6;  // Table 2's E_c, fixed: the packing does not change with the fitted E_c
+  ss.seed = sp.seed;
+  ss.threads = sp.threads;
+  ss.cache_dir = sp.cache_dir;
+  Specimen spc = make_specimen(ss);
+  System& s = spc.system;
+  TriaxialResult res;
+  res.specimen_from_cache = spc.from_cache;
+  res.balls = s.balls.size();
+
+  // No gravity in the test (as PFC triaxial tests): the self-weight (about 9 kPa over 0.5 m) would
+  // otherwise make the bottom platen carry more than the top and the stress state non-uniform.
+  s.options.gravity = Vec3::Zero();
+  s.contact = ContactModel{};
+  s.contact.stiffness = StiffnessMode::Deformability;
+  s.contact.E = sp.E_c;
+  s.contact.kappa = sp.kappa;
+  s.contact.mu = sp.mu;
+  const double strain_v = sp.strain_rate * 0.5 * H;  // speed of each axial wall
+  const double c = std::max(0.0, sp.damping_c0 + sp.damping_c1 * strain_v);
+  if (c > 0.0) {
+    s.contact.damping = DampingMode::Absolute;
+    s.contact.cn = s.contact.cs = c;
+  }
+  ContactModel wall = s.contact;
+  wall.mu = 0.0;  // frictionless platens and membranes
+  wall.damping = DampingMode::None;
+
+  // Walls: x0, x1, y0, y1 (lateral), z0, z1 (axial). The container's planes are replaced.
+  s.walls.clear();
+  const std::array<Vec3, 6> inward{Vec3::UnitX(), -Vec3::UnitX(), Vec3::UnitY(), -Vec3::UnitY(), Vec3::UnitZ(), -Vec3::UnitZ()};
+  const std::array<const char*, 6> names{"x0", "x1", "y0", "y1", "z0", "z1"};
+  for (int k = 0; k < 6; ++k) s.add_wall(Wall::plane(names[k], (k % 2 == 0) ? Vec3::Zero() : Vec3(W, W, H), inward[k], wall));
+  double rsum = 0.0;
+  for (double r : s.balls.r) rsum += r;
+  const double rmean = rsum / static_cast<double>(s.balls.size());
+  auto extent = [&](int axis) {
+    return (s.walls[2 * axis + 1].position - s.walls[2 * axis].position)[axis];
+  };
+  auto area = [&](int k) {
+    const int axis = k / 2;
+    return extent((axis + 1) % 3) * extent((axis + 2) % 3);
+  };
+  std::array<detail::Servo, 6> servo;
+  s.options.local_damping = 0.8;
+  s.prepare();
+  for (int k = 0; k < 6; ++k) {
+    servo[k].wall = static_cast<std::size_t>(k);
+    servo[k].inward = inward[k];  // a wall moves along its ball-side normal to raise the stress
+    servo[k].target = sp.confining;
+    servo[k].k = s.effective_wall_material(k).normal_stiffness(rmean, 0.0);
+  }
+  bool axial_servo = true;
+  s.on_before_step([&](System& sys) {
+    for (int k = 0; k < (axial_servo ? 6 : 4); ++k) servo[k].update(sys, area(k));
+  });
+  auto stress = [&](int k) { return servo[k].stress(s, area(k)); };
+  std::int64_t settled = 0, n = 0;
+  for (; n < sp.consolidation_steps && settled < 200; ++n) {
+    s.step();
+    bool ok = true;
+    for (int k = 0; k < 6; ++k) ok = ok && std::abs(stress(k) - sp.confining) < 0.02 * sp.confining;
+    settled = ok ? settled + 1 : 0;
+  }
+  if (settled < 200) {
+    std::ostringstream m;
+    m << "triaxial.confining: the servos cannot hold " << sp.confining << " Pa: wall stresses";
+    for (int k = 0; k < 6; ++k) m << ' ' << names[k] << '=' << stress(k);
+    m << " Pa after consolidation_steps = " << sp.consolidation_steps << " steps";
+    throw std::runtime_error(m.str());
+  }
+  res.steps = n;
+
+  BondPart* bonds = nullptr;
+  if (sp.bonded) {
+    BondModel bm = sp.bond;
+    if (c > 0.0) {
+      bm.damping = DampingMode::Absolute;
+      bm.cn = bm.cs = c;
+    }
+    bonds = &install_bonds(s, bm);
+    res.bonds = bonds->installed();
+  } else {
+    s.options.local_damping = 0.0;
+    s.prepare();
+  }
+
+  // Axial loading.
+  axial_servo = false;
+  s.walls[4].velocity = Vec3(0.0, 0.0, strain_v);
+  s.walls[5].velocity = Vec3(0.0, 0.0, -strain_v);
+  const double H0 = extent(2);
+  const double V0 = extent(0) * extent(1) * H0;
+  const auto nsteps = static_cast<std::int64_t>(std::ceil(sp.max_axial_strain * H0 / (2.0 * strain_v * s.dt())));
+  for (std::int64_t q = 1; q <= nsteps; ++q) {
+    s.step();
+    if (q % sp.sample_every != 0) continue;
+    const double lateral = 0.25 * (stress(0) + stress(1) + stress(2) + stress(3));
+    const double axial = 0.5 * (stress(4) + stress(5));
+    res.axial_strain.push_back(1.0 - extent(2) / H0);
+    res.deviator.push_back(axial - lateral);
+    res.volumetric_strain.push_back(1.0 - extent(0) * extent(1) * extent(2) / V0);
+    res.lateral_stress.push_back(lateral);
+  }
+  res.steps += nsteps;
+  res.dt = s.dt();
+  const detail::CurveStats st = detail::curve_stats(res.axial_strain, res.deviator);
+  res.peak_deviator = st.peak;
+  res.peak_deviator_se = st.peak_se;
+  res.peak_strain = st.peak_x;
+  res.young_modulus = st.secant_half_peak;
+  for (std::size_t i = 0; i < res.deviator.size(); ++i) {
+    if (res.deviator[i] >= 0.5 * st.peak && res.axial_strain[i] > 0.0) {
+      res.poisson_ratio = (res.axial_strain[i] - res.volumetric_strain[i]) / (2.0 * res.axial_strain[i]);
+      break;
+    }
+  }
+  res.inertial_number = sp.strain_rate * 2.0 * rmean * std::sqrt(ss.density / sp.confining);
+  res.bonds_broken_fraction = bonds && bonds->installed() ? static_cast<double>(bonds->broken()) / bonds->installed() : 0.0;
+  res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!sp.keep_series) {
+    res.axial_strain.clear();
+    res.deviator.clear();
+    res.volumetric_strain.clear();
+    res.lateral_stress.clear();
+  }
+  return res;
+}
+
+}  // namespace tilth::solver
