@@ -30,7 +30,8 @@ struct Law {
 std::vector<Law> parse_laws(const nlohmann::json& j, const std::string& file, std::vector<Fault>& faults);
 nlohmann::json laws_to_json(const std::vector<Law>& laws);
 
-// params + laws evaluated at one point's covariates → the request's parameter map.
+// params + laws evaluated at one point's covariates → the request's parameter map. A law whose
+// covariate the point lacks is skipped (its output stays absent: effect off).
 ParameterMap apply_laws(const std::vector<Law>& laws, const ParameterMap& params,
                         const std::map<std::string, double>& covariates);
 

@@ -1,0 +1,15 @@
+// One line per simulator family. Explicit (not static initialisers), because static libraries
+// drop unreferenced registration objects.
+#include "tilth/calibration/builtin_simulators.hpp"
+
+#include "tilth/calibration/models/analytic.hpp"
+#include "tilth/calibration/models/dem_static.hpp"
+
+namespace tilth::calibration {
+
+void register_builtin_simulators() {
+  register_analytic_simulators();
+  register_dem_static_simulators();
+}
+
+}  // namespace tilth::calibration

@@ -1,0 +1,325 @@
+// Runs a job's stages, then the final Jacobian, covariance, identifiability and residuals.
+#include "tilth/calibration/fit/fit.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "tilth/calibration/fit/objective.hpp"
+#include "tilth/calibration/fit/optimisers.hpp"
+#include "tilth/calibration/uncertainty/chi2.hpp"
+#include "tilth/calibration/uncertainty/covariance.hpp"
+
+namespace tilth::calibration {
+
+namespace {
+
+constexpr double kZ95 = 1.959963984540054;
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The job's space with exactly `free` free (at their bounds) and everything else fixed at `current`.
+ParameterSpace stage_space(const ParameterSpace& base, const std::vector<std::string>& free, const ParameterMap& current) {
+  ParameterSpace s = base;
+  for (const auto& spec : base.specs()) {
+    if (spec.tie) continue;
+    s.set_value(spec.name, current.at(spec.name));
+    s.set_fixed(spec.name, std::find(free.begin(), free.end(), spec.name) == free.end());
+  }
+  return s;
+}
+
+std::vector<const ParameterSpec*> free_specs(const ParameterSpace& s) {
+  std::vector<const ParameterSpec*> out;
+  for (const auto& spec : s.specs())
+    if (spec.free()) out.push_back(&spec);
+  return out;
+}
+
+struct Tally {
+  std::size_t requests = 0, failed = 0;
+  std::vector<HistoryEntry> history;
+  void absorb(const StageObjective& o) {
+    requests += o.requests();
+    failed += o.failed_requests();
+    for (auto h : o.history()) {
+      h.evaluation = static_cast<int>(history.size()) + 1;
+      h.best = history.empty() || h.stage != history.back().stage ? h.objective : std::min(h.objective, history.back().best);
+      history.push_back(h);
+    }
+  }
+};
+
+void hook_progress(StageObjective& obj, const FitOptions& options, const std::string& stage, int budget) {
+  if (!options.progress) return;
+  obj.on_evaluation = [&options, stage, budget](const HistoryEntry& h) {
+    options.progress({stage, h.evaluation, budget, h.objective, h.best});
+  };
+}
+
+// Standard errors of a stage's free parameters from its own Jacobian.
+std::map<std::string, double> stage_errors(StageObjective& obj, const std::vector<double>& u, const Job& job,
+                                           const OptimiserOptions& opt) {
+  const auto J = unit_jacobian(obj, u, opt.diff_step);
+  const auto specs = free_specs(obj.space());
+  std::vector<double> theta;
+  const auto phys = obj.physical(u);
+  for (const auto* s : specs) theta.push_back(phys.at(s->name));
+  const auto cov = covariance_from_jacobian(J, specs, theta, job.uncertainty.rank_tolerance, 1.0);
+  std::map<std::string, double> se;
+  for (std::size_t j = 0; j < specs.size(); ++j) se[specs[j]->name] = cov.se[j];
+  return se;
+}
+
+// The paper's way for c(v): a 1-D fit of the level at each covariate value, then a weighted line.
+StageResult run_per_point_then_line(const Job& job, const Stage& stage, const ParameterSpace& space, ParameterMap& current,
+                                    Executor& executor, const FitOptions& options, Tally& tally) {
+  StageResult sr;
+  sr.name = stage.name;
+  sr.type = "per_point_then_line";
+  sr.datasets = stage.datasets;
+  sr.free = {stage.intercept, stage.slope};
+  const DataSelection sel = stage.datasets.empty() ? DataSelection{} : select_datasets(job, stage.datasets);
+  std::set<double> xs;
+  for (const auto* p : selected_points(job, sel)) {
+    auto it = p->covariates.find(stage.covariate);
+    if (it != p->covariates.end()) xs.insert(it->second);
+  }
+  if (xs.size() < 2)
+    throw std::invalid_argument("job '" + job.path + "': stage '" + stage.name + "' needs points at two or more values of " +
+                                stage.covariate);
+  ParameterMap level = current;
+  level[stage.slope] = 0.0;  // c(x) = max(0, c + 0·x) = c at every x
+  const ParameterSpace ss = stage_space(space, {stage.intercept}, level);
+  const auto& spec = ss.spec(stage.intercept);
+  const double clamp_floor = std::max(0.0, spec.lower);
+  std::vector<double> lx, ly, lw;
+  for (double x : xs) {
+    Job sub = job;  // the points at this x only
+    sub.datasets.clear();
+    for (std::size_t d = 0; d < job.datasets.size(); ++d) {
+      if (!sel.empty() && std::find(sel.begin(), sel.end(), d) == sel.end()) continue;
+      JobDataSet jd = job.datasets[d];
+      std::erase_if(jd.data.points, [&](const DataPoint& p) {
+        auto it = p.covariates.find(stage.covariate);
+        return it == p.covariates.end() || it->second != x;
+      });
+      if (!jd.data.points.empty()) sub.datasets.push_back(std::move(jd));
+    }
+    const std::string name = stage.name + "@" + stage.covariate + "=" + nlohmann::json(x).dump();
+    StageObjective obj(sub, ss, {}, executor, name);
+    hook_progress(obj, options, name, default_max_evaluations(stage.optimiser, 1));
+    const auto out = optimise_1d(obj, ss.to_unit(ss.start_values())[0], stage.optimiser);
+    const double c = ss.expand(out.u).at(stage.intercept);
+    const auto se = stage_errors(obj, out.u, sub, stage.optimiser).at(stage.intercept);
+    tally.absorb(obj);
+    sr.evaluations += obj.evaluations();
+    sr.objective += out.objective;
+    // A level at (or within 2 se of) the clamp says only "c(x) ≤ 0 here": the clamped line is flat
+    // there, so such a value carries no information on the line and would bias it.
+    const bool used = std::isfinite(se) && se > 0 && c > clamp_floor + 2 * se;
+    sr.per_point.push_back({stage.covariate, x, c, se, used});
+    if (used) {
+      lx.push_back(x);
+      ly.push_back(c);
+      lw.push_back(1.0 / (se * se));
+    }
+  }
+  if (lx.size() < 2)
+    throw std::runtime_error("job '" + job.path + "': stage '" + stage.name + "': fewer than two " + stage.covariate +
+                             " values have a level above the clamp; the line cannot be fitted");
+  // Weighted least squares c = a + b x, covariance (XᵀWX)⁻¹.
+  double S = 0, Sx = 0, Sxx = 0, Sy = 0, Sxy = 0;
+  for (std::size_t k = 0; k < lx.size(); ++k) {
+    S += lw[k];
+    Sx += lw[k] * lx[k];
+    Sxx += lw[k] * lx[k] * lx[k];
+    Sy += lw[k] * ly[k];
+    Sxy += lw[k] * lx[k] * ly[k];
+  }
+  const double det = S * Sxx - Sx * Sx;
+  // The line must lie in the parameters' boxes (the final Jacobian works in the unit box).
+  const auto& sspec = space.spec(stage.slope);
+  const double a = std::clamp((Sxx * Sy - Sx * Sxy) / det, spec.lower, spec.upper);
+  const double b = std::clamp((S * Sxy - Sx * Sy) / det, sspec.lower, sspec.upper);
+  current[stage.intercept] = a;
+  current[stage.slope] = b;
+  sr.values = {{stage.intercept, a}, {stage.slope, b}};
+  sr.se = {{stage.intercept, std::sqrt(Sxx / det)}, {stage.slope, std::sqrt(S / det)}};
+  return sr;
+}
+
+}  // namespace
+
+FitResult run_fit(const Job& job, Executor& executor, const FitOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::size_t sims0 = executor.simulations_run();
+  FitResult res;
+  res.job_file = job.path;
+  res.job_name = job.name;
+  res.seed = job.seed;
+  res.loss = job.loss;
+
+  std::vector<Stage> stages = job.stages;
+  if (stages.empty()) {
+    Stage s;
+    s.name = "fit";
+    s.free = job.parameters.free_names();
+    s.optimiser = job.optimiser;
+    stages.push_back(s);
+  }
+  ParameterMap current = job.parameters.start_values();
+  std::vector<std::string> ever_free;
+  auto note_free = [&](const std::string& n) {
+    if (std::find(ever_free.begin(), ever_free.end(), n) == ever_free.end()) ever_free.push_back(n);
+  };
+  Tally tally;
+  bool converged = true;
+  std::vector<std::string> methods;
+  for (const auto& stage : stages) {
+    if (std::find(methods.begin(), methods.end(), stage.optimiser.method) == methods.end()) methods.push_back(stage.optimiser.method);
+    if (stage.type == StageType::per_point_then_line) {
+      res.stages.push_back(run_per_point_then_line(job, stage, job.parameters, current, executor, options, tally));
+      note_free(stage.intercept);
+      note_free(stage.slope);
+      if (!res.message.empty()) res.message += "; ";
+      res.message += stage.name + ": 1-D fits then weighted line";
+      continue;
+    }
+    const ParameterSpace ss = stage_space(job.parameters, stage.free, current);
+    const DataSelection sel = stage.datasets.empty() ? DataSelection{} : select_datasets(job, stage.datasets);
+    StageObjective obj(job, ss, sel, executor, stage.name);
+    hook_progress(obj, options, stage.name, default_max_evaluations(stage.optimiser, ss.n_free()));
+    const auto out = optimise(obj, ss.to_unit(current), stage.optimiser, job.seed, job.loss);
+    current = ss.expand(out.u);
+    StageResult sr;
+    sr.name = stage.name;
+    sr.type = "fit";
+    sr.datasets = stage.datasets;
+    sr.free = ss.free_names();
+    for (const auto& n : sr.free) {
+      sr.values[n] = current.at(n);
+      note_free(n);
+    }
+    if (stages.size() > 1) sr.se = stage_errors(obj, out.u, job, stage.optimiser);
+    sr.objective = out.objective;
+    sr.evaluations = obj.evaluations();
+    tally.absorb(obj);
+    converged = converged && out.converged;
+    if (!res.message.empty()) res.message += "; ";
+    res.message += stage.name + ": " + out.message;
+    res.stages.push_back(sr);
+  }
+  res.optimiser = methods.size() == 1 ? methods.front() : nlohmann::json(methods).dump();
+  res.converged = converged;
+
+  // Final evaluation and Jacobian over all data and every parameter free in some stage.
+  // Keep the job's parameter order for the columns.
+  std::vector<std::string> cols;
+  for (const auto& s : job.parameters.specs())
+    if (std::find(ever_free.begin(), ever_free.end(), s.name) != ever_free.end()) cols.push_back(s.name);
+  const ParameterSpace fs = stage_space(job.parameters, cols, current);
+  StageObjective fobj(job, fs, {}, executor, "final");
+  const auto u_star = fs.to_unit(current);
+  const auto centre = fobj.evaluate_one(u_star);
+  const auto points = selected_points(job);
+  const auto Jr = cols.empty() ? std::vector<std::vector<double>>(fobj.n_residuals())
+                               : unit_jacobian(fobj, u_star, job.optimiser.diff_step);
+  const std::size_t n = points.size(), p = cols.size();
+  double chi2 = 0;
+  for (std::size_t i = 0; i < n; ++i) chi2 += centre.residuals[i] * centre.residuals[i];
+  res.chi2 = chi2;
+  res.n_points = static_cast<int>(n);
+  res.dof = static_cast<int>(n) - static_cast<int>(p);
+  res.p_value = res.dof > 0 ? chi2_sf(chi2, res.dof) : kNaN;
+  res.objective = centre.objective;
+  const double var_scale = job.uncertainty.scale_by_chi2 && res.dof > 0 ? chi2 / res.dof : 1.0;
+  const auto specs = free_specs(fs);
+  std::vector<double> theta;
+  for (const auto* s : specs) theta.push_back(current.at(s->name));
+  const auto cov = covariance_from_jacobian(Jr, specs, theta, job.uncertainty.rank_tolerance, var_scale);
+  res.free_parameters = cols;
+  res.covariance = cov.covariance;
+  res.correlation = cov.correlation;
+  res.identifiability = cov.identifiability;
+  // fit.json's J = L⁻¹ ∂f/∂θ = −∂r/∂θ, in physical units of θ.
+  res.jacobian.assign(n, std::vector<double>(p, 0.0));
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < p; ++j) res.jacobian[i][j] = -Jr[i][j] / specs[j]->dtheta_du(theta[j]);
+
+  std::map<std::string, std::size_t> col_of;
+  for (std::size_t j = 0; j < p; ++j) col_of[cols[j]] = j;
+  for (const auto& spec : job.parameters.specs()) {
+    FittedParameter fp;
+    fp.name = spec.name;
+    fp.unit = spec.unit;
+    fp.value = current.at(spec.name);
+    fp.start = spec.tie ? job.parameters.start_values().at(spec.name) : spec.start;
+    fp.lower = spec.lower;
+    fp.upper = spec.upper;
+    fp.scale = spec.scale;
+    if (spec.tie)
+      fp.tie = (spec.tie->factor == 1.0 ? std::string() : nlohmann::json(spec.tie->factor).dump() + "*") + spec.tie->target;
+    // A tied parameter inherits its target's uncertainty, scaled by the factor.
+    const std::string& src = spec.tie ? spec.tie->target : spec.name;
+    const double factor = spec.tie ? std::abs(spec.tie->factor) : 1.0;
+    auto it = col_of.find(src);
+    fp.free = !spec.tie && it != col_of.end();
+    fp.fixed = !spec.tie && it == col_of.end();
+    fp.se = kNaN;
+    fp.interval_lo = fp.interval_hi = fp.value;
+    if (it != col_of.end()) {
+      const std::size_t j = it->second;
+      const auto& sspec = fs.spec(src);
+      fp.identified = cov.identified[j];
+      if (!fp.identified) {
+        fp.interval_lo = factor * sspec.lower;
+        fp.interval_hi = factor * sspec.upper;
+      } else if (sspec.scale == Scale::log) {
+        fp.se = factor * cov.se[j];
+        fp.interval_lo = fp.value * std::exp(-kZ95 * cov.se_log[j]);
+        fp.interval_hi = fp.value * std::exp(kZ95 * cov.se_log[j]);
+      } else {
+        fp.se = factor * cov.se[j];
+        fp.interval_lo = fp.value - kZ95 * fp.se;
+        fp.interval_hi = fp.value + kZ95 * fp.se;
+      }
+      const double u = u_star[j];
+      fp.at_bound = u < 1e-6 || u > 1 - 1e-6;
+    }
+    res.parameters.push_back(fp);
+  }
+  std::size_t i = 0;
+  for (const auto& jd : job.datasets)
+    for (const auto& pt : jd.data.points) {
+      PointResult pr;
+      pr.dataset = jd.id;
+      pr.label = pt.label;
+      pr.observable = pt.observable;
+      pr.series_axis = pt.series_axis;
+      pr.covariates = pt.covariates;
+      pr.measured = pt.value;
+      pr.sigma = pt.sigma;
+      const auto& pred = centre.predictions.points[i];
+      pr.prediction = pred.ok ? pred.value : kNaN;
+      pr.prediction_se = pred.ok ? pred.std_error : kNaN;
+      pr.ok = pred.ok;
+      pr.error = pred.error;
+      pr.residual = centre.residuals[i];
+      res.points.push_back(pr);
+      ++i;
+    }
+  tally.absorb(fobj);
+  res.history = tally.history;
+  res.requests = tally.requests;
+  res.failed_simulations = tally.failed;
+  res.simulations = executor.simulations_run() - sims0;
+  // Single-stage jobs: the stage's errors are the final ones.
+  if (stages.size() == 1 && res.stages.front().type == "fit")
+    for (const auto& name : res.stages.front().free) res.stages.front().se[name] = res.parameter(name).se;
+  res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+}  // namespace tilth::calibration

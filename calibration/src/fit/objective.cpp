@@ -1,0 +1,105 @@
+#include "tilth/calibration/fit/objective.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace tilth::calibration {
+
+double robust_rho(const LossOptions& loss, double s) {
+  const double a = loss.scale, a2 = a * a;
+  switch (loss.type) {
+    case LossType::huber: return s <= a2 ? s : 2 * a * std::sqrt(s) - a2;
+    case LossType::cauchy: return a2 * std::log1p(s / a2);
+    case LossType::none: break;
+  }
+  return s;
+}
+
+StageObjective::StageObjective(const Job& job, const ParameterSpace& space, DataSelection selection, Executor& executor,
+                               std::string stage_name)
+    : job_(job), space_(space), selection_(std::move(selection)), executor_(executor), stage_(std::move(stage_name)) {
+  free_ = space_.free_names();
+  points_ = selected_points(job_, selection_);
+  best_ = std::numeric_limits<double>::infinity();
+}
+
+std::size_t StageObjective::n_residuals() const {
+  std::size_t n = points_.size();
+  for (const auto& name : free_)
+    if (space_.spec(name).prior) ++n;
+  return n;
+}
+
+std::vector<StageObjective::Evaluation> StageObjective::evaluate(const std::vector<std::vector<double>>& us) {
+  // Clamp into the box first so that equal physical points share one memo entry.
+  std::vector<std::vector<double>> keys;
+  for (auto u : us) {
+    for (auto& x : u) x = std::clamp(x, 0.0, 1.0);
+    keys.push_back(std::move(u));
+  }
+  std::vector<std::vector<double>> todo;
+  for (const auto& u : keys)
+    if (!memo_.count(u) && std::find(todo.begin(), todo.end(), u) == todo.end()) todo.push_back(u);
+  if (!todo.empty()) {
+    std::vector<ParameterMap> maps;
+    for (const auto& u : todo) maps.push_back(space_.expand(u));
+    auto preds = evaluate_batch(job_, maps, executor_, selection_);
+    for (std::size_t k = 0; k < todo.size(); ++k) {
+      Evaluation e;
+      e.residuals = whitened_residuals(points_, preds[k]);
+      double phi = 0;
+      for (double r : e.residuals) phi += robust_rho(job_.loss, r * r);
+      for (const auto& name : free_) {
+        const auto& s = space_.spec(name);
+        if (!s.prior) continue;
+        const double r = (maps[k].at(name) - s.prior->mean) / s.prior->sd;
+        e.residuals.push_back(r);
+        phi += r * r;
+      }
+      e.objective = 0.5 * phi;
+      failed_ += preds[k].failed_requests;
+      requests_ += preds[k].requests;
+      e.predictions = std::move(preds[k]);
+      if (e.objective < best_) {
+        best_ = e.objective;
+        best_u_ = todo[k];
+      }
+      HistoryEntry h{static_cast<int>(history_.size()) + 1, stage_, e.objective, best_};
+      history_.push_back(h);
+      if (on_evaluation) on_evaluation(h);
+      memo_.emplace(todo[k], std::move(e));
+    }
+  }
+  std::vector<Evaluation> out;
+  for (const auto& u : keys) out.push_back(memo_.at(u));
+  return out;
+}
+
+std::vector<std::vector<double>> unit_jacobian(StageObjective& objective, const std::vector<double>& u, double step) {
+  const std::size_t p = u.size();
+  std::vector<std::vector<double>> pts;
+  std::vector<double> h(p);
+  for (std::size_t j = 0; j < p; ++j) {
+    // Shift the stencil inside the box at an edge; the quotient uses the actual spacing.
+    double up = std::min(1.0, u[j] + step), dn = std::max(0.0, u[j] - step);
+    if (up - dn < step) {  // pinned at an edge: one-sided of full width
+      if (u[j] + step > 1.0) dn = std::max(0.0, up - 2 * step);
+      else up = std::min(1.0, dn + 2 * step);
+    }
+    auto a = u, b = u;
+    a[j] = up;
+    b[j] = dn;
+    pts.push_back(a);
+    pts.push_back(b);
+    h[j] = up - dn;
+  }
+  auto ev = objective.evaluate(pts);
+  const std::size_t n = ev.front().residuals.size();
+  std::vector<std::vector<double>> J(n, std::vector<double>(p, 0.0));
+  for (std::size_t j = 0; j < p; ++j)
+    for (std::size_t i = 0; i < n; ++i) J[i][j] = (ev[2 * j].residuals[i] - ev[2 * j + 1].residuals[i]) / h[j];
+  return J;
+}
+
+}  // namespace tilth::calibration

@@ -1,0 +1,88 @@
+#pragma once
+// Helpers shared by the calibration-core tests: temporary directories, synthetic data sets made
+// with the analytic models, and job files.
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include "tilth/calibration/builtin_simulators.hpp"
+#include "tilth/calibration/executors.hpp"
+#include "tilth/calibration/simulation.hpp"
+
+namespace tilth::calibration::testing {
+
+namespace fs = std::filesystem;
+
+inline fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("tilth_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+inline void write_json(const fs::path& p, const nlohmann::json& j) {
+  std::ofstream(p) << j.dump(2);
+}
+
+inline std::unique_ptr<Executor> executor(int threads = 2) {
+  ExecutorOptions o;
+  o.threads = threads;
+  o.quiet = true;
+  return make_executor(o);
+}
+
+// Gaussian noise of relative size `rel` on a value: deterministic per seed.
+struct Noise {
+  std::mt19937_64 rng;
+  std::normal_distribution<double> normal{0.0, 1.0};
+  explicit Noise(std::uint64_t seed) : rng(seed) {}
+  double operator()() { return normal(rng); }
+};
+
+inline nlohmann::json provenance_synthetic(std::uint64_t seed, double noise, const nlohmann::json& params) {
+  return {{"type", "synthetic"}, {"source", "test generator"}, {"command", "in-test"}, {"parameters", params},
+          {"seed", seed}, {"noise", noise}};
+}
+
+// Soil-bin draft points from analytic.draft at `truth`, relative noise `rel` (σ = rel · value).
+inline nlohmann::json draft_dataset(const std::map<std::string, double>& truth, std::uint64_t seed, double rel,
+                                    const std::vector<double>& depths = {0.1, 0.2, 0.3},
+                                    const std::vector<double>& speeds = {0.8, 1.5, 2.8, 4.1}) {
+  Noise noise(seed);
+  nlohmann::json pts = nlohmann::json::array();
+  for (double d : depths)
+    for (double v : speeds) {
+      SimulationRequest r;
+      r.simulator = "analytic.draft";
+      r.parameters = truth;
+      r.scenario = {{"depth_m", d}, {"speed_m_s", v}};
+      const double f = simulator("analytic.draft")(r, 1).observables.at("draft_N").value;
+      const double sigma = rel * f;
+      pts.push_back({{"observable", "draft_N"}, {"value", f + sigma * noise()}, {"sigma", sigma},
+                     {"covariates", {{"depth_m", d}, {"speed_m_s", v}}}});
+    }
+  return {{"kind", "soil_bin"}, {"provenance", provenance_synthetic(seed, rel, truth)},
+          {"units", {{"draft_N", "N"}, {"depth_m", "m"}, {"speed_m_s", "m/s"}}}, {"points", pts}};
+}
+
+// A simulator wrapper that counts its calls (to prove that bad input runs no simulation).
+inline std::atomic<int>& counted_calls() {
+  static std::atomic<int> n{0};
+  return n;
+}
+inline void register_counting(const std::string& name, const std::string& inner) {
+  register_simulator(name, [inner](const SimulationRequest& r, int t) {
+    ++counted_calls();
+    SimulationRequest q = r;
+    q.simulator = inner;
+    return simulator(inner)(q, t);
+  });
+}
+
+}  // namespace tilth::calibration::testing

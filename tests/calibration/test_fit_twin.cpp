@@ -1,0 +1,112 @@
+// Twin tests on the analytic earthmoving model: data generated at known parameters with 2% noise;
+// fits from starts 50% off recover the truth within the reported 95% intervals, with every
+// optimiser; over 50 noisy replicates the intervals cover the truth 88–99% of the time.
+#include <gtest/gtest.h>
+
+#include "test_fit_support.hpp"
+#include "tilth/calibration/fit/fit.hpp"
+#include "tilth/calibration/fit/job.hpp"
+
+using namespace tilth::calibration;
+using namespace tilth::calibration::testing;
+
+namespace {
+const std::map<std::string, double> kTruth = {{"phi_deg", 28.0}, {"cohesion_Pa", 4000.0}, {"gamma_kg_m3", 1700.0},
+                                               {"delta_deg", 20.0}};
+
+Job twin_job(const std::string& name, const nlohmann::json& optimiser, std::uint64_t data_seed) {
+  register_builtin_simulators();
+  const auto dir = temp_dir("twin_" + name);
+  write_json(dir / "bin.json", draft_dataset(kTruth, data_seed, 0.02));
+  // Starts 50% off the truth.
+  write_json(dir / "job.json",
+             {{"simulator", "analytic.draft"},
+              {"datasets", {"bin.json"}},
+              {"parameters",
+               {{"phi_deg", {{"bounds", {15, 45}}, {"start", 42.0}}},
+                {"cohesion_Pa", {{"bounds", {200, 5e4}}, {"scale", "log"}, {"start", 2000.0}}},
+                {"gamma_kg_m3", {{"bounds", {600, 3000}}, {"scale", "log"}, {"start", 850.0}}},
+                {"delta_deg", 20.0}}},
+              {"optimiser", optimiser},
+              {"seed", 7}});
+  return load_job((dir / "job.json").string());
+}
+
+void expect_recovered(const FitResult& r, const std::string& label) {
+  for (const char* name : {"phi_deg", "cohesion_Pa", "gamma_kg_m3"}) {
+    const auto& p = r.parameter(name);
+    EXPECT_TRUE(p.identified) << label << " " << name;
+    EXPECT_LE(p.interval_lo, kTruth.at(name)) << label << " " << name << " = " << p.value << " ± " << p.se;
+    EXPECT_GE(p.interval_hi, kTruth.at(name)) << label << " " << name << " = " << p.value << " ± " << p.se;
+    EXPECT_LT(std::abs(p.value - kTruth.at(name)) / kTruth.at(name), 0.25) << label << " " << name;
+  }
+  EXPECT_EQ(r.identifiability.rank, 3) << label;
+  EXPECT_EQ(r.n_points, 12);
+  EXPECT_EQ(r.dof, 9);
+  EXPECT_GT(r.p_value, 0.001) << label << " chi2 " << r.chi2;
+  EXPECT_GT(r.simulations, 0u);
+  EXPECT_EQ(r.failed_simulations, 0u);
+  EXPECT_FALSE(r.history.empty());
+  // Covariance is symmetric with a unit-diagonal correlation.
+  for (std::size_t a = 0; a < 3; ++a) {
+    EXPECT_NEAR(r.correlation[a][a], 1.0, 1e-12);
+    for (std::size_t b = 0; b < 3; ++b) EXPECT_NEAR(r.covariance[a][b], r.covariance[b][a], 1e-9 * std::abs(r.covariance[a][b]) + 1e-300);
+  }
+}
+}  // namespace
+
+TEST(TwinAnalytic, Bobyqa) {
+  auto ex = executor();
+  const auto r = run_fit(twin_job("bobyqa", {{"method", "bobyqa"}}, 11), *ex);
+  expect_recovered(r, "bobyqa");
+  EXPECT_EQ(r.optimiser, "bobyqa");
+}
+
+TEST(TwinAnalytic, Sbplx) {
+  auto ex = executor();
+  const auto r = run_fit(twin_job("sbplx", {{"method", "sbplx"}, {"xtol", 1e-6}}, 11), *ex);
+  expect_recovered(r, "sbplx");
+}
+
+TEST(TwinAnalytic, LevenbergMarquardt) {
+  auto ex = executor();
+  const auto r = run_fit(twin_job("lm", {{"method", "lm"}, {"diff_step", 0.01}}, 11), *ex);
+  expect_recovered(r, "lm");
+}
+
+TEST(TwinAnalytic, GlobalThenPolish) {
+  auto ex = executor();
+  const auto r = run_fit(twin_job("global", {{"method", "global"}, {"points", 24}, {"design", "sobol"}}, 11), *ex);
+  expect_recovered(r, "global");
+  // The whole design is one batch: the history starts with 25 evaluations (24 points + the start).
+  ASSERT_GE(r.history.size(), 25u);
+}
+
+TEST(TwinAnalytic, SameSeedSameResult) {
+  auto ex1 = executor(1), ex2 = executor(2);
+  const auto a = run_fit(twin_job("det1", {{"method", "bobyqa"}}, 5), *ex1);
+  const auto b = run_fit(twin_job("det2", {{"method", "bobyqa"}}, 5), *ex2);
+  for (std::size_t k = 0; k < a.parameters.size(); ++k) EXPECT_EQ(a.parameters[k].value, b.parameters[k].value);
+  EXPECT_EQ(a.chi2, b.chi2);
+}
+
+TEST(TwinAnalytic, IntervalsCoverTheTruthAtTheNominalRate) {
+  auto ex = executor();
+  int covered = 0, total = 0;
+  std::map<std::string, int> per;
+  for (std::uint64_t rep = 0; rep < 50; ++rep) {
+    const auto r = run_fit(twin_job("cov", {{"method", "bobyqa"}, {"xtol", 1e-6}}, 1000 + rep), *ex);
+    for (const char* name : {"phi_deg", "cohesion_Pa", "gamma_kg_m3"}) {
+      const auto& p = r.parameter(name);
+      const bool in = p.interval_lo <= kTruth.at(name) && kTruth.at(name) <= p.interval_hi;
+      covered += in;
+      per[name] += in;
+      ++total;
+    }
+  }
+  const double rate = static_cast<double>(covered) / total;
+  std::cout << "coverage " << rate << " (phi " << per["phi_deg"] << "/50, c " << per["cohesion_Pa"] << "/50, gamma "
+            << per["gamma_kg_m3"] << "/50)\n";
+  EXPECT_GE(rate, 0.88);
+  EXPECT_LE(rate, 0.99);
+}
