@@ -5,6 +5,7 @@
 
 #include "command.hpp"
 #include "tilth/solver/scenario.hpp"
+#include "tilth/solver/stl.hpp"
 
 namespace {
 
@@ -24,7 +25,7 @@ tilth::app::Registration reg{{"bench", "Benchmarks of the solver (soilbin: the L
     long long seed = 1, settle = 25000, cut = 12500;
     double v = 1.0, c = 5.0;
     bool series = false;
-    std::string out;
+    std::string out, tool_stl;
   };
   auto o = std::make_shared<Opts>();
   sub.add_option("work", o->work, "benchmark to run")->check(CLI::IsMember({"soilbin"}))->capture_default_str();
@@ -36,6 +37,7 @@ tilth::app::Registration reg{{"bench", "Benchmarks of the solver (soilbin: the L
   sub.add_option("--v", o->v, "tool speed [m/s]")->check(CLI::PositiveNumber)->capture_default_str();
   sub.add_option("--c", o->c, "viscous damping c [Ns/m], normal and shear")->check(CLI::NonNegativeNumber)->capture_default_str();
   sub.add_flag("--series", o->series, "include the tool force time series");
+  sub.add_option("--write-tool-stl", o->tool_stl, "only write the scenario's tool mesh as an ASCII STL and exit");
   sub.add_option("--out", o->out, "directory for VTK snapshots of the final state (optional)");
   return [o]() {
     using namespace tilth::solver;
@@ -49,6 +51,15 @@ tilth::app::Registration reg{{"bench", "Benchmarks of the solver (soilbin: the L
     cut["steps"] = o->cut;
     cut["wall_velocity"]["tool"] = {o->v, 0.0, 0.0};
     const Scenario sc = parse_scenario(j, o->scenario);
+    if (!o->tool_stl.empty()) {
+      for (const auto& w : sc.walls)
+        if (w.wall.name == "tool") {
+          save_stl_ascii(w.wall.mesh, o->tool_stl, "tool");
+          std::cout << "wrote " << o->tool_stl << "\n";
+          return 0;
+        }
+      throw std::invalid_argument(o->scenario + ": no wall named \"tool\"");
+    }
     RunSettings rs;
     rs.out_dir = o->out;
     rs.vtk_every = 0;

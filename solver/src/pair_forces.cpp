@@ -10,7 +10,7 @@ namespace tilth::solver {
 namespace {
 
 template <StiffnessMode SM, DampingMode DM, bool Cutoff>
-void linear_pairs(const Balls& B, PairList& P, const ContactModel& c, double dt, ForceSink& sink, int threads) {
+void linear_pairs(const Balls& B, PairList& P, const ContactModel& c, double dt, ForceSink& sink, int tid, int nt) {
   const std::size_t n = P.size();
   const Vec3* x = B.x.data();
   const Vec3* v = B.v.data();
@@ -23,10 +23,7 @@ void linear_pairs(const Balls& B, PairList& P, const ContactModel& c, double dt,
   double* pfn = P.fn.data();
   std::uint8_t* pfl = P.flags.data();
   constexpr std::uint8_t kLive = pair_flag::kTouching | pair_flag::kSliding;
-#pragma omp parallel num_threads(threads)
   {
-    const int tid = omp_get_thread_num();
-    const int nt = omp_get_num_threads();
     // Fixed contiguous chunk per thread: the sum order depends only on the thread count.
     const std::size_t p0 = n * static_cast<std::size_t>(tid) / static_cast<std::size_t>(nt);
     const std::size_t p1 = n * static_cast<std::size_t>(tid + 1) / static_cast<std::size_t>(nt);
@@ -118,29 +115,30 @@ void linear_pairs(const Balls& B, PairList& P, const ContactModel& c, double dt,
 }
 
 template <StiffnessMode SM, DampingMode DM>
-void dispatch_cutoff(const Balls& B, PairList& P, const ContactModel& c, double dt, ForceSink& s, int t) {
+void dispatch_cutoff(const Balls& B, PairList& P, const ContactModel& c, double dt, ForceSink& s, int t, int nt) {
   if (c.tension_cutoff)
-    linear_pairs<SM, DM, true>(B, P, c, dt, s, t);
+    linear_pairs<SM, DM, true>(B, P, c, dt, s, t, nt);
   else
-    linear_pairs<SM, DM, false>(B, P, c, dt, s, t);
+    linear_pairs<SM, DM, false>(B, P, c, dt, s, t, nt);
 }
 
 template <StiffnessMode SM>
-void dispatch_damping(const Balls& B, PairList& P, const ContactModel& c, double dt, ForceSink& s, int t) {
+void dispatch_damping(const Balls& B, PairList& P, const ContactModel& c, double dt, ForceSink& s, int t, int nt) {
   switch (c.damping) {
-    case DampingMode::None: linear_pairs<SM, DampingMode::None, false>(B, P, c, dt, s, t); break;
-    case DampingMode::Absolute: dispatch_cutoff<SM, DampingMode::Absolute>(B, P, c, dt, s, t); break;
-    case DampingMode::CriticalRatio: dispatch_cutoff<SM, DampingMode::CriticalRatio>(B, P, c, dt, s, t); break;
+    case DampingMode::None: linear_pairs<SM, DampingMode::None, false>(B, P, c, dt, s, t, nt); break;
+    case DampingMode::Absolute: dispatch_cutoff<SM, DampingMode::Absolute>(B, P, c, dt, s, t, nt); break;
+    case DampingMode::CriticalRatio: dispatch_cutoff<SM, DampingMode::CriticalRatio>(B, P, c, dt, s, t, nt); break;
   }
 }
 
 }  // namespace
 
-void System::pair_forces() {
+// Runs inside an OpenMP parallel region: thread tid of nt handles its chunk of the pairs.
+void System::pair_forces_chunk(int tid, int nt) {
   if (contact.stiffness == StiffnessMode::Fixed)
-    dispatch_damping<StiffnessMode::Fixed>(balls, pairs_, contact, dt_, sink_, threads());
+    dispatch_damping<StiffnessMode::Fixed>(balls, pairs_, contact, dt_, sink_, tid, nt);
   else
-    dispatch_damping<StiffnessMode::Deformability>(balls, pairs_, contact, dt_, sink_, threads());
+    dispatch_damping<StiffnessMode::Deformability>(balls, pairs_, contact, dt_, sink_, tid, nt);
 }
 
 }  // namespace tilth::solver

@@ -302,7 +302,7 @@ void System::step() {
   for (auto& h : before_) h(*this);
   using clock = std::chrono::steady_clock;
   auto t0 = clock::now();
-  auto lap = [&t0](double& acc) {
+  const std::function<void(double&)> lap = [&t0](double& acc) {
     const auto t1 = clock::now();
     acc += std::chrono::duration<double>(t1 - t0).count();
     t0 = t1;
@@ -317,17 +317,7 @@ void System::step() {
     rebuild_requested_ = false;
   }
   lap(times_.rebuild);
-  for (auto& w : walls) {
-    w.force.setZero();
-    w.torque.setZero();
-    w.contacts = 0;
-  }
-  pair_forces();
-  lap(times_.pair_forces);
-  for (auto& p : parts_) p->add_forces(*this, sink_);
-  lap(times_.parts);
-  wall_forces();
-  lap(times_.wall_forces);
+  compute_forces(&lap);
   integrate_second_half();
   lap(times_.kick);
   time_ += dt_;
@@ -340,15 +330,35 @@ void System::run(std::int64_t n) {
   for (std::int64_t k = 0; k < n; ++k) step();
 }
 
-void System::compute_forces() {
+void System::compute_forces(const std::function<void(double&)>* lap) {
   for (auto& w : walls) {
     w.force.setZero();
     w.torque.setZero();
     w.contacts = 0;
   }
-  pair_forces();
-  for (auto& p : parts_) p->add_forces(*this, sink_);
-  wall_forces();
+  prepare_wall_forces();
+  const int nt = threads();
+  if (parts_.empty()) {
+    // One parallel region, no barrier between the ball-ball and ball-wall loops (both only add
+    // into the thread's own buffer).
+#pragma omp parallel num_threads(nt)
+    {
+      const int tid = omp_get_thread_num(), n = omp_get_num_threads();
+      pair_forces_chunk(tid, n);
+      wall_forces_chunk(tid, n);
+    }
+    if (lap) (*lap)(times_.pair_forces);
+  } else {
+#pragma omp parallel num_threads(nt)
+    pair_forces_chunk(omp_get_thread_num(), omp_get_num_threads());
+    if (lap) (*lap)(times_.pair_forces);
+    for (auto& p : parts_) p->add_forces(*this, sink_);
+    if (lap) (*lap)(times_.parts);
+#pragma omp parallel num_threads(nt)
+    wall_forces_chunk(omp_get_thread_num(), omp_get_num_threads());
+  }
+  wall_totals();
+  if (lap) (*lap)(times_.wall_forces);
 }
 
 std::size_t System::touching_pairs() const {

@@ -41,17 +41,19 @@ bool tri_has_vertex(const TriangleMesh& m, std::int32_t tri, std::uint32_t v) {
 
 }  // namespace
 
-void System::wall_forces() {
+void System::prepare_wall_forces() {
+  wall_normal_.resize(walls.size());
+  for (std::size_t k = 0; k < walls.size(); ++k) wall_normal_[k] = walls[k].normal();
+}
+
+// Runs inside an OpenMP parallel region: thread tid of nt handles a contiguous range of balls.
+void System::wall_forces_chunk(int tid, int nt) {
   auto& wc = wall_contacts_;
   if (wc.size() == 0) return;
   const std::size_t n = balls.size();
-  std::vector<Vec3> wall_normal(walls.size());
-  for (std::size_t k = 0; k < walls.size(); ++k) wall_normal[k] = walls[k].normal();
+  const std::vector<Vec3>& wall_normal = wall_normal_;
   const double dt = dt_;
-#pragma omp parallel num_threads(threads())
   {
-    const int tid = omp_get_thread_num();
-    const int nt = omp_get_num_threads();
     const std::size_t i0 = n * static_cast<std::size_t>(tid) / static_cast<std::size_t>(nt);
     const std::size_t i1 = n * static_cast<std::size_t>(tid + 1) / static_cast<std::size_t>(nt);
     for (std::size_t i = i0; i < i1; ++i) {
@@ -211,6 +213,10 @@ void System::wall_forces() {
       sink_.add(tid, i, F_sum, T_sum);
     }
   }
+}
+
+void System::wall_totals() {
+  auto& wc = wall_contacts_;
   // Wall totals in candidate order (deterministic).
   for (std::size_t k = 0; k < wc.size(); ++k) {
     if (!(wc.overlap[k] > 0.0)) continue;

@@ -81,10 +81,11 @@ ShearBoxResult run_shear_box(const ShearBoxSpec& sp) {
   ss.density = sp.density > 0.0 ? sp.density : 1850.0 / (1.0 - sp.porosity);
   ss.E_gen = 2.2e6;  // Table 1's E_c, fixed: the packing does not change with the fitted E_c
   ss.seed = sp.seed;
-  ss.threads = sp.threads;
+  ss.threads = 1;  // one packing per seed whatever the thread count of the test (common random numbers)
   ss.cache_dir = sp.cache_dir;
   Specimen spc = make_specimen(ss);
   System& s = spc.system;
+  s.options.threads = sp.threads;
   ShearBoxResult res;
   res.specimen_from_cache = spc.from_cache;
   res.balls = s.balls.size();

@@ -1,4 +1,4 @@
-// The soil bin's specimen: random insertion at 60 % of the radii, frictionless radius growth in the closed bin to
+// The soil bin's specimen: random insertion at 60 % of the radii, radius growth in the closed bin to
 // the target porosity (counting the overlaps, as PFC's growth does), then gravity settling with
 // local damping 0.8 (the paper's α, section 3.2) and the lid lifted away. Settled specimens are
 // checkpointed in HDF5 under cache_dir, keyed by everything that shapes them (see
@@ -80,7 +80,7 @@ std::size_t soil_bin_ball_count(const SoilBinSpec& s) {
 
 std::string specimen_key(const SoilBinSpec& s) {
   nlohmann::json j;
-  j["v"] = std::string(version()) + "|growth mu 0";
+  j["v"] = std::string(version()) + "|growth mu ramp";
   j["bin"] = {s.length, s.width, s.height};
   j["sizes"] = {static_cast<int>(s.sizes.kind), s.sizes.r_min, s.sizes.r_max, s.sizes.radii, s.sizes.mass_fractions};
   j["soil"] = {s.density, s.porosity, s.E_c, s.kappa, s.mu, s.kn, s.ks, s.tension_cutoff};
@@ -126,12 +126,13 @@ void build_specimen(const SoilBinSpec& s, Specimen& out) {
     sys.options.dt_safety = s.dt_safety;
     sys.options.gravity = Vec3::Zero();
     sys.options.local_damping = 0.8;
-    // Growth without friction, so that the target porosity is reached by rearrangement rather than
-    // by overlaps that would spring the packing open once the lid is lifted; friction comes on
-    // for settling.
+    // Growth friction ramps from 0 for dense targets (<= 36 %: reached by frictionless
+    // rearrangement rather than by overlaps that would spring open once the lid is lifted) to the
+    // soil's mu for loose targets (>= 42 %: held open by friction instead of collapsing to the
+    // frictionless density); full friction comes on for settling.
     const ContactModel law = soil_bin_ball_law(s);
     sys.contact = law;
-    sys.contact.mu = 0.0;
+    sys.contact.mu = law.mu * std::clamp((s.porosity - 0.36) / 0.06, 0.0, 1.0);
     sys.add_box(Vec3::Zero(), Vec3(s.length, s.width, s.height), sys.contact, /*open_top=*/false, "bin");
     InsertionRegion reg;
     reg.lo = Vec3::Zero();

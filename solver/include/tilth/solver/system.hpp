@@ -155,9 +155,11 @@ class System {
   void rebuild(bool resort);
   void build_pairs(const std::vector<std::uint32_t>& old_ida, const std::vector<std::uint32_t>& old_idb);
   void build_wall_candidates();
-  void compute_forces();
-  void pair_forces();
-  void wall_forces();
+  void compute_forces(const std::function<void(double&)>* lap = nullptr);
+  void pair_forces_chunk(int tid, int nt);
+  void prepare_wall_forces();
+  void wall_forces_chunk(int tid, int nt);
+  void wall_totals();
   void integrate_first_half();
   void integrate_second_half();
   bool needs_rebuild() const;
@@ -171,6 +173,7 @@ class System {
   WallContacts wall_contacts_;
   ForceSink sink_;
   std::vector<ContactModel> wall_material_;
+  std::vector<Vec3> wall_normal_;  // world normals of the walls for this evaluation
   std::vector<Vec3> x_ref_;                         // positions at the last rebuild
   std::vector<std::vector<Vec3>> wall_ref_;         // wall vertices / point at the last rebuild
   std::vector<std::uint32_t> index_of_id_;

@@ -1,0 +1,47 @@
+// tilth simulate SCENARIO.json: runs a solver scenario file (schema: solver/README.md).
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#include "command.hpp"
+#include "tilth/solver/scenario.hpp"
+
+namespace {
+
+tilth::app::Registration reg{{"simulate", "Run a DEM scenario file (JSON) and write its results", [](CLI::App& sub) {
+  struct Opts {
+    std::string scenario, out, checkpoint;
+    int threads = 0;
+    long long vtk_every = -1;
+    bool series = false;
+  };
+  auto o = std::make_shared<Opts>();
+  sub.add_option("scenario", o->scenario, "scenario file (JSON)")->required();
+  sub.add_option("--out", o->out, "output directory: result.json, vtk/ snapshots");
+  sub.add_option("--threads", o->threads, "OpenMP threads (default: the scenario's)")->check(CLI::NonNegativeNumber);
+  sub.add_option("--vtk-every", o->vtk_every, "VTK snapshot interval in steps (default: the scenario's; 0 = none)")
+      ->check(CLI::NonNegativeNumber);
+  sub.add_option("--checkpoint", o->checkpoint, "write an HDF5 checkpoint of the final state here");
+  sub.add_flag("--series", o->series, "include recorded force series in the printed JSON");
+  return [o]() {
+    using namespace tilth::solver;
+    const Scenario sc = load_scenario(o->scenario);
+    RunSettings rs;
+    rs.out_dir = o->out;
+    rs.threads = o->threads;
+    rs.vtk_every = o->vtk_every;
+    rs.checkpoint_path = o->checkpoint;
+    const ScenarioResult r = run_scenario(sc, rs);
+    if (!o->out.empty()) {
+      const auto path = std::filesystem::path(o->out) / "result.json";
+      std::ofstream f(path);
+      f << r.to_json(true).dump(2) << "\n";
+      if (!f) throw std::runtime_error("cannot write " + path.string());
+    }
+    std::cout << r.to_json(o->series).dump(2) << std::endl;
+    return 0;
+  };
+}}};
+
+}  // namespace
