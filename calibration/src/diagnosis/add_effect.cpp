@@ -145,8 +145,14 @@ nlohmann::json before_after_json(const AddEffectResult& r, const FitResult& befo
     return nlohmann::json{{"n", e.n}, {"weighted_ss", num(e.weighted_ss)}, {"rms_whitened_residual", num(e.rms)},
                           {"chi2_p_value", num(e.chi2_p_value)}};
   };
-  j["before"] = err(r.before);
-  j["after"] = err(r.after);
+  // The report writer's before_after block: both fits whole, and the drops at top level.
+  j["labels"] = {"baseline", "with " + r.effect};
+  j["before"] = fit_result_to_json(before);
+  j["after"] = fit_result_to_json(r.fit);
+  j["predicted_drop"] = num(r.predicted_drop);
+  j["actual_drop"] = num(r.actual_drop);
+  j["error_before"] = err(r.before);
+  j["error_after"] = err(r.after);
   j["drop"] = {{"predicted", num(r.predicted_drop)},
                {"actual", num(r.actual_drop)},
                {"ratio", num(r.drop_ratio)},
@@ -214,8 +220,11 @@ std::string write_add_effect(const std::string& dir, const AddEffectResult& r, c
   const std::string sub = (std::filesystem::path(dir) / ("add_" + r.effect)).string();
   std::filesystem::create_directories(sub);
   write_fit_directory(sub, r.job, r.fit);
-  write_file_atomically(sub + "/before_after.json", before_after_json(r, before).dump(2) + "\n");
+  const std::string text = before_after_json(r, before).dump(2) + "\n";
+  write_file_atomically(sub + "/before_after.json", text);
   write_file_atomically(sub + "/before_after.md", before_after_markdown(r));
+  // Also beside the original fit, where the report writer merges it into DIR/report.*.
+  write_file_atomically((std::filesystem::path(dir) / "before_after.json").string(), text);
   return sub;
 }
 

@@ -50,6 +50,9 @@ std::string join(const std::vector<std::string>& v, const std::string& sep = ", 
   return s;
 }
 
+// p-values far in the tail underflow to 0 in double; say so instead of printing "p = 0".
+std::string p_text(double p) { return p < 1e-300 ? std::string("< 1e-300") : fmt::format("{:.3g}", p); }
+
 std::string one_step_text(const Candidate& c) {
   std::string s;
   for (const auto& p : c.parameters) s += (s.empty() ? "" : ", ") + fmt::format("{} = {:.4g}", p.name, p.one_step);
@@ -255,17 +258,17 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
   // Findings, most important first.
   auto& F = d.findings;
   F.push_back(fmt::format("baseline fit: weighted SS {:.4g} over {} tested rows ({} free parameters), RMS whitened "
-                          "residual {:.3g}, chi2 p = {:.3g}",
-                          d.rss, d.n_rows, d.n_free, d.rms, d.chi2_p_value));
+                          "residual {:.3g}, chi2 p = {}",
+                          d.rss, d.n_rows, d.n_free, d.rms, p_text(d.chi2_p_value)));
   if (best) {
-    F.push_back(fmt::format("{} explains the misfit best: predicted drop in weighted SS {:.4g} (LM = {:.4g}, p = {:.3g}, "
-                            "Bonferroni p = {:.3g}), one-step estimate {}; refit with `tilth diagnose DIR --add {}`",
-                            best->effect, best->test.predicted_drop, best->test.LM, best->test.p_value,
-                            best->p_bonferroni, one_step_text(*best), best->effect));
+    F.push_back(fmt::format("{} explains the misfit best: predicted drop in weighted SS {:.4g} (LM = {:.4g}, p = {}, "
+                            "Bonferroni p = {}), one-step estimate {}; refit with `tilth diagnose DIR --add {}`",
+                            best->effect, best->test.predicted_drop, best->test.LM, p_text(best->test.p_value),
+                            p_text(best->p_bonferroni), one_step_text(*best), best->effect));
     for (std::size_t i = 1; i < d.candidates.size(); ++i)
       if (d.candidates[i].significant)
-        F.push_back(fmt::format("{} is also significant (Bonferroni p = {:.3g}, delta BIC {:.4g} vs {:.4g})",
-                                d.candidates[i].effect, d.candidates[i].p_bonferroni, d.candidates[i].test.delta_bic,
+        F.push_back(fmt::format("{} is also significant (Bonferroni p = {}, delta BIC {:.4g} vs {:.4g})",
+                                d.candidates[i].effect, p_text(d.candidates[i].p_bonferroni), d.candidates[i].test.delta_bic,
                                 best->test.delta_bic));
   } else {
     F.push_back(fmt::format("no registered effect is significant at Bonferroni p < {} ({} tested)", opt.alpha,
@@ -275,9 +278,9 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
   for (const auto& g : d.generic) {
     if (!g.significant || !g.best_for_covariate || shown >= 3) continue;
     ++shown;
-    F.push_back(fmt::format("{}{} (p = {:.3g}, Bonferroni p = {:.3g})",
-                            best ? "generic test: " : "no registered effect explains it: ", g.sentence, g.test.p_value,
-                            g.p_bonferroni));
+    F.push_back(fmt::format("{}{} (p = {}, Bonferroni p = {})",
+                            best ? "generic test: " : "no registered effect explains it: ", g.sentence,
+                            p_text(g.test.p_value), p_text(g.p_bonferroni)));
   }
   for (const auto& c : d.candidates) {
     if (c.status == "confounded")

@@ -37,7 +37,8 @@ nlohmann::json generic_tests_json(const std::vector<GenericTest>& v) {
   nlohmann::json a = nlohmann::json::array();
   for (const auto& g : v) {
     nlohmann::json j = {{"observable", g.observable}, {"covariate", g.covariate}, {"shape", g.shape},
-                        {"n_rows", g.n_rows},         {"test", test_json(g.test)}, {"p_bonferroni", num(g.p_bonferroni)},
+                        {"n_rows", g.n_rows},         {"test", test_json(g.test)}, {"LM", num(g.test.LM)},
+                        {"p_value", num(g.test.p_value)}, {"p_bonferroni", num(g.p_bonferroni)},
                         {"significant", g.significant}, {"best_for_covariate", g.best_for_covariate},
                         {"sentence", g.sentence}};
     if (g.shape == "step") j["step_at"] = g.step_at;
@@ -99,11 +100,16 @@ nlohmann::json diagnosis_to_json(const Diagnosis& d) {
                          {"p_bonferroni", num(c.p_bonferroni)},                {"evaluations", c.evaluations},
                          {"description", c.description}, {"citation", c.citation}, {"covariates", c.covariates},
                          {"parameters", ps},         {"mimicked_by", c.mimicked_by}};
-    if (c.status == "ranked" || c.status == "confounded") cj["test"] = test_json(c.test);
+    if (c.status == "ranked" || c.status == "confounded") {
+      cj["test"] = test_json(c.test);
+      // Flat copies of the main numbers, for table renderers (report_writer.hpp).
+      for (const char* k : {"LM", "p_value", "predicted_drop", "nu", "delta_aic", "delta_bic", "F", "p_value_F"})
+        cj[k] = cj["test"][k];
+    }
     cands.push_back(cj);
   }
   j["candidates"] = cands;
-  j["generic_tests"] = generic_tests_json(d.generic);
+  j["generic"] = generic_tests_json(d.generic);
   nlohmann::json res = nlohmann::json::array();
   for (const auto& r : d.residuals)
     res.push_back({{"dataset", r.dataset}, {"observable", r.observable}, {"label", r.label},

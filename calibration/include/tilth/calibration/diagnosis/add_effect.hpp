@@ -47,12 +47,18 @@ struct AddEffectResult {
 AddEffectResult add_effect(const Job& job, const FitResult& fit, const std::string& effect, Executor& executor,
                            const DiagnosisOptions& options = {});
 
-// The "before_after" block (format "tilth.before_after/1"), incl. per-point predictions before and
-// after for side-by-side plots.
+// The "before_after" block (format "tilth.before_after/1"), in the report writer's layout
+// (report_writer.hpp): effect, labels, before/after = the two fit.json objects, predicted_drop,
+// actual_drop; plus error_before/error_after {n, weighted_ss, rms_whitened_residual,
+// chi2_p_value}, drop {predicted, actual, ratio, rows_weighted_ss_before/after}, one_step,
+// score_test, effect_parameters [{name, unit, value, start, se, interval, identified, at_bound}],
+// parameters [{name, before, after}], points [per-point predictions before and after],
+// generic_tests_after, findings, simulations.
 nlohmann::json before_after_json(const AddEffectResult& r, const FitResult& before);
 std::string before_after_markdown(const AddEffectResult& r);
-// DIR/add_<effect>/ (job.json, fit.json, report.json of the refit) and
-// DIR/add_<effect>/before_after.json, before_after.md. Returns the sub-directory.
+// DIR/add_<effect>/ (job.json, fit.json, report.json of the refit),
+// DIR/add_<effect>/before_after.{json,md}, and a copy DIR/before_after.json (merged into the
+// directory's report by write_reports_from_directory). Returns the sub-directory.
 std::string write_add_effect(const std::string& dir, const AddEffectResult& r, const FitResult& before);
 
 }  // namespace tilth::calibration

@@ -1,0 +1,48 @@
+// Null case: data from the baseline model itself (2% noise, many seeds). No effect may reach
+// significance more often than the level allows, and the raw p-values must look uniform.
+#include <gtest/gtest.h>
+
+#include "test_diag_support.hpp"
+#include "tilth/calibration/diagnosis/diagnosis.hpp"
+
+using namespace tilth::calibration;
+
+TEST(DiagnosisNull, FalsePositiveRateIsConsistentWithTheLevel) {
+  diagtest::register_all();
+  auto exec = diagtest::executor();
+  const int seeds = 40;
+  int family_rejections = 0, raw_rejections = 0, tests = 0, generic_family_rejections = 0;
+  double p_sum = 0.0;
+  for (int s = 0; s < seeds; ++s) {
+    const auto dir = diagtest::temp_dir("null");
+    const auto data = diagtest::write_draft_data(dir, diagtest::soil(), 1000 + s);
+    const auto f = diagtest::fit_job(diagtest::write_job(dir, data, {"gamma_kg_m3"}), *exec);
+    const Diagnosis d = diagnose(f.job, f.fit, *exec);
+    bool any = false, any_generic = false;
+    for (const auto& c : d.candidates) {
+      if (c.status != "ranked") continue;
+      ++tests;
+      p_sum += c.test.p_value;
+      if (c.test.p_value < 0.01) ++raw_rejections;
+      if (c.significant) any = true;
+    }
+    for (const auto& g : d.generic)
+      if (g.significant) any_generic = true;
+    family_rejections += any;
+    generic_family_rejections += any_generic;
+    std::filesystem::remove_all(dir);
+  }
+  std::cout << "family-wise rejections " << family_rejections << "/" << seeds << ", raw p<0.01: " << raw_rejections
+            << "/" << tests << ", generic family-wise " << generic_family_rejections << "/" << seeds
+            << ", mean p " << p_sum / tests << "\n";
+  EXPECT_EQ(tests, 4 * seeds);  // every registered effect is testable on this design
+  // Family-wise level 1%: Binomial(40, ≤ 0.01) ≥ 3 has probability < 0.008.
+  EXPECT_LE(family_rejections, 2);
+  EXPECT_LE(generic_family_rejections, 2);
+  // Per test 1%: Binomial(160, 0.01) has mean 1.6; ≥ 7 has probability < 0.002.
+  EXPECT_LE(raw_rejections, 6);
+  // Raw p-values of a valid test are uniform under the null: mean 0.5 (sd of the mean ≈ 0.023
+  // for independent tests; the candidates share data, so allow a wide band).
+  EXPECT_GT(p_sum / tests, 0.35);
+  EXPECT_LT(p_sum / tests, 0.65);
+}
