@@ -97,7 +97,8 @@ MorrisResult morris_screening(const Job& job, Executor& executor, int trajectori
       }
     }
   }
-  m.point_mu_star.assign(n, std::vector<double>(p, 0.0));
+  m.point_mu_star.resize(n);
+  for (auto& row : m.point_mu_star) row.assign(p, 0.0);
   for (std::size_t j = 0; j < p; ++j) {
     double ms = 0, mu = 0, cnt = 0;
     std::vector<double> per_traj;

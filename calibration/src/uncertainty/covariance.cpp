@@ -7,6 +7,9 @@
 #include <cstdio>
 #include <limits>
 
+// GCC 12 at -O3 -march=native reports -Wmaybe-uninitialized from inside Eigen's AVX-512 SVD
+// kernels (a known false positive, not in this file's code); it must not fail -Werror.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <Eigen/Dense>
 
 namespace tilth::calibration {
