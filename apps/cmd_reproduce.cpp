@@ -1,0 +1,81 @@
+// `tilth reproduce`: the paper's whole calibration (static stage, undamped dynamic baseline,
+// diagnosis, added damping line and refit) on the committed reference data, driven by a plan
+// file (experiments_data/reference/reproduce_<fidelity>.json), with a report beside the paper's
+// values. Resumable from its run store (OUT/store).
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+#include "command.hpp"
+#include "tilth/calibration/executors.hpp"
+#include "tilth/calibration/reproduce/pipeline.hpp"
+#include "tilth/calibration/reproduce/plan.hpp"
+#include "tilth/calibration/reproduce/standin.hpp"
+
+namespace {
+
+using namespace tilth::calibration;
+
+struct Args {
+  std::string fidelity = "reduced", plan, out;
+  bool resume = false, quiet = false, refresh = false;
+  int threads = 0, threads_per_simulation = 0;
+};
+
+int run(const Args& a) {
+  if (mpi_active() && mpi_rank() != 0) {
+    register_reproduce_simulators();
+    run_mpi_worker();
+    return 0;
+  }
+  register_reproduce_simulators();
+  const std::string plan_path = a.plan.empty() ? default_plan_path(TILTH_SOURCE_DIR, a.fidelity) : a.plan;
+  if (!std::filesystem::exists(plan_path))
+    throw std::runtime_error("plan file '" + plan_path + "' does not exist (--plan, or --fidelity reduced|paper)");
+  if (a.refresh) {
+    const int changed = refresh_plan_checksums(plan_path);
+    std::cerr << "tilth reproduce: " << plan_path << ": " << changed << " checksum(s) updated\n";
+    return 0;
+  }
+  const ReproducePlan plan = load_plan(plan_path);
+  if (!a.plan.empty() && a.fidelity != "reduced" && plan.fidelity != a.fidelity)
+    throw std::runtime_error("plan '" + plan_path + "' is for fidelity '" + plan.fidelity + "', not '" + a.fidelity + "'");
+  verify_plan_files(plan);  // before the store is even opened
+  const std::string out = a.out.empty() ? "out/reproduce_" + plan.fidelity : a.out;
+  ExecutorOptions eo;
+  eo.threads = a.threads;
+  eo.quiet = a.quiet;
+  eo.store_path = (std::filesystem::path(out) / "store").string();
+  eo.resume = a.resume;
+  eo.threads_per_simulation = a.threads_per_simulation;
+  auto exec = make_executor(eo);
+  ReproduceOptions o;
+  o.out_dir = out;
+  o.progress.quiet = a.quiet;
+  if (!a.quiet) o.log = [](const std::string& s) { std::cerr << "tilth reproduce: " << s << "\n"; };
+  const Reproduction r = run_reproduction(plan, *exec, o);
+  if (!a.quiet) {
+    for (const auto& f : r.report["findings"]) std::cerr << "tilth reproduce: " << f.get<std::string>() << "\n";
+    std::cerr << "tilth reproduce: " << r.simulations << " simulations run, " << r.cache_hits << " from the store, "
+              << r.wall_s << " s; report: " << out << "/report.html\n";
+  }
+  return 0;
+}
+
+const tilth::app::Registration reg{
+    {"reproduce", "reproduce the paper's calibration (static, baseline, diagnosis, damping line, refit) with a report",
+     [](CLI::App& sub) {
+       auto a = std::make_shared<Args>();
+       sub.add_option("--fidelity", a->fidelity, "reduced (minutes) or paper (the paper's sizes)")
+           ->check(CLI::IsMember({"reduced", "paper"}));
+       sub.add_option("--plan", a->plan, "plan file (default experiments_data/reference/reproduce_<fidelity>.json)");
+       sub.add_option("--out", a->out, "output directory (default out/reproduce_<fidelity>)");
+       sub.add_flag("--resume", a->resume, "reuse the run store of an interrupted run (redoes no finished run)");
+       sub.add_option("--threads", a->threads, "threads of the local pool (0 = all cores)");
+       sub.add_option("--threads-per-simulation", a->threads_per_simulation, "pin threads per simulation (0 = automatic)");
+       sub.add_flag("--quiet", a->quiet, "no progress or messages");
+       sub.add_flag("--refresh-checksums", a->refresh, "rewrite the plan's data-file checksums (after an intended regeneration) and exit");
+       return [a] { return run(*a); };
+     }}};
+
+}  // namespace

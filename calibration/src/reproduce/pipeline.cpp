@@ -1,0 +1,206 @@
+// The reproduction pipeline: verify → static stage → dynamic baseline → diagnosis → add the
+// effect and refit → report. Every stage is an ordinary job of the fitting engine, so what
+// `tilth reproduce` does can be redone stage by stage with `tilth fit` and `tilth diagnose`.
+#include "tilth/calibration/reproduce/pipeline.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+
+#include "tilth/calibration/fit/fit.hpp"
+#include "tilth/calibration/reproduce/report.hpp"
+
+namespace tilth::calibration {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Counts what actually ran (not cache hits) and its simulator wall time, for the report's
+// "wall time per run" beside the paper's 1–28 hours.
+class CountingExecutor final : public Executor {
+ public:
+  explicit CountingExecutor(Executor& inner) : inner_(inner) {}
+  std::vector<SimulationResult> run(const std::vector<SimulationRequest>& batch) override {
+    auto results = inner_.run(batch);
+    std::lock_guard lock(mutex_);
+    for (const auto& r : results) {
+      if (r.from_cache) {
+        ++hits_;
+      } else {
+        ++runs_;
+        wall_ += r.wall_s;
+      }
+    }
+    return results;
+  }
+  std::size_t simulations_run() const override { return runs_; }
+  std::size_t cache_hits() const override { return hits_; }
+  double wall() const { return wall_; }
+
+ private:
+  Executor& inner_;
+  std::mutex mutex_;
+  std::size_t runs_ = 0, hits_ = 0;
+  double wall_ = 0.0;
+};
+
+bool contains(const std::vector<std::string>& v, const std::string& s) { return std::find(v.begin(), v.end(), s) != v.end(); }
+
+double plan_value(const nlohmann::json& v) {
+  if (v.is_number()) return v.get<double>();
+  if (v.is_object() && v.contains("start")) return v.at("start").get<double>();
+  if (v.is_object() && v.contains("value")) return v.at("value").get<double>();
+  return 0.0;
+}
+
+nlohmann::json stage_parameters(const ReproducePlan& plan, const std::vector<std::string>& free, const ParameterMap& held) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& [name, v] : plan.parameters.items()) {
+    if (v.is_object() && v.contains("tie")) {
+      out[name] = v;
+      continue;
+    }
+    const auto h = held.find(name);
+    if (contains(free, name)) {
+      nlohmann::json p = v;
+      if (h != held.end()) {
+        const double lo = v.at("bounds")[0].get<double>(), hi = v.at("bounds")[1].get<double>();
+        p["start"] = std::clamp(h->second, lo, hi);
+        p.erase("value");
+      }
+      out[name] = p;
+    } else {
+      out[name] = h != held.end() ? h->second : plan_value(v);
+    }
+  }
+  return out;
+}
+
+nlohmann::json stage_datasets(const ReproducePlan& plan, const std::vector<std::string>& ids) {
+  nlohmann::json ds = nlohmann::json::array();
+  for (const auto& id : ids) {
+    const auto& d = plan.dataset(id);
+    nlohmann::json e = {{"id", d.id}, {"file", d.file}, {"simulator", d.simulator}};
+    if (!d.scenario.is_null()) e["scenario"] = d.scenario;
+    ds.push_back(e);
+  }
+  return ds;
+}
+
+nlohmann::json job_document(const ReproducePlan& plan, const std::string& stage, const PlanStage& s, const ParameterMap& held) {
+  nlohmann::json j = {{"name", plan.name + ": " + stage},
+                      {"description", "stage '" + stage + "' of the reproduction plan " + plan.path},
+                      {"datasets", stage_datasets(plan, s.datasets)},
+                      {"parameters", stage_parameters(plan, s.free, held)},
+                      {"seed", plan.seed}};
+  const nlohmann::json& opt = s.optimiser.is_null() ? plan.optimiser : s.optimiser;
+  if (!opt.is_null()) j["optimiser"] = opt;
+  if (!plan.uncertainty.is_null()) j["uncertainty"] = plan.uncertainty;
+  return j;
+}
+
+// Runs one job with a progress display; writes its fit directory.
+FitResult fit_stage(const Job& job, Executor& exec, const std::string& dir, const ReproduceOptions& o,
+                    const std::string& label) {
+  Progress progress(o.progress);
+  bool started = false;
+  FitOptions fo;
+  fo.progress = [&](const FitProgress& p) {
+    if (!started) {
+      progress.start(static_cast<std::size_t>(std::max(0, p.max_evaluations)), label);
+      started = true;
+    }
+    progress.tick(p.best);
+  };
+  FitResult r = run_fit(job, exec, fo);
+  progress.finish();
+  write_fit_directory(dir, job, r);
+  return r;
+}
+
+void say(const ReproduceOptions& o, const std::string& s) {
+  if (o.log) o.log(s);
+}
+
+}  // namespace
+
+nlohmann::json static_job_document(const ReproducePlan& plan) { return job_document(plan, "static stage", plan.static_stage, {}); }
+
+nlohmann::json dynamic_job_document(const ReproducePlan& plan, const ParameterMap& static_values) {
+  return job_document(plan, "dynamic baseline", plan.dynamic_stage, static_values);
+}
+
+Reproduction run_reproduction(const ReproducePlan& plan, Executor& executor, const ReproduceOptions& options) {
+  if (options.out_dir.empty()) throw std::invalid_argument("run_reproduction: no output directory");
+  const auto t0 = std::chrono::steady_clock::now();
+  verify_plan_files(plan);  // before any simulation
+  const auto names = simulator_names();
+  for (const auto& d : plan.datasets)
+    if (!contains(names, d.simulator)) {
+      std::string list;
+      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+      throw std::runtime_error("plan '" + plan.path + "': data set '" + d.id + "' needs simulator '" + d.simulator +
+                               "', which this build does not provide (registered: " + list + ")");
+    }
+  CountingExecutor exec(executor);
+  Reproduction r;
+  r.plan = plan;
+  const fs::path out(options.out_dir);
+  fs::create_directories(out / "static");
+  fs::create_directories(out / "dynamic");
+
+  // 1. Static stage.
+  say(options, "static stage: fitting " + std::to_string(plan.static_stage.free.size()) + " parameters on " +
+                   std::to_string(plan.static_stage.datasets.size()) + " data sets");
+  const nlohmann::json sdoc = static_job_document(plan);
+  write_file_atomically((out / "static" / "job_input.json").string(), sdoc.dump(2) + "\n");
+  r.static_job = job_from_json(sdoc, (out / "static" / "job_input.json").string());
+  r.static_fit = fit_stage(r.static_job, exec, (out / "static").string(), options, "static stage");
+
+  // 2. Dynamic baseline, static values held, no effect.
+  say(options, "dynamic baseline: fitting " + std::to_string(plan.dynamic_stage.free.size()) +
+                   " parameters on the soil bin, static values held, no damping");
+  const nlohmann::json ddoc = dynamic_job_document(plan, r.static_fit.values());
+  write_file_atomically((out / "dynamic" / "job_input.json").string(), ddoc.dump(2) + "\n");
+  r.dynamic_job = job_from_json(ddoc, (out / "dynamic" / "job_input.json").string());
+  r.baseline = fit_stage(r.dynamic_job, exec, (out / "dynamic").string(), options, "dynamic baseline");
+
+  // 3. Diagnosis.
+  say(options, "diagnosis: testing the registered effects against the baseline's residuals");
+  DiagnosisOptions dopt;
+  dopt.effects = plan.diagnosis_effects;
+  r.diagnosis = diagnose(r.dynamic_job, r.baseline, exec, dopt);
+  write_diagnosis((out / "dynamic").string(), r.diagnosis);
+
+  // 4. Add the effect and refit.
+  if (plan.add_effect == "top") {
+    for (const auto& c : r.diagnosis.candidates)
+      if (c.rank == 1 && c.significant) r.effect = c.effect;
+  } else {
+    r.effect = plan.add_effect;
+  }
+  if (!r.effect.empty()) {
+    say(options, "adding '" + r.effect + "' and refitting");
+    r.added = add_effect(r.dynamic_job, r.baseline, r.effect, exec, dopt);
+    write_add_effect((out / "dynamic").string(), r.added, r.baseline);
+    r.effect_added = true;
+  } else {
+    say(options, "no registered effect is significant: nothing added");
+  }
+
+  r.simulations = exec.simulations_run();
+  r.cache_hits = exec.cache_hits();
+  r.simulation_wall_s = exec.wall();
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.report = reproduction_json(r);
+  if (options.write_report) {
+    write_file_atomically((out / "report.json").string(), r.report.dump(2) + "\n");
+    write_reproduction_report(out.string(), r);
+  }
+  return r;
+}
+
+}  // namespace tilth::calibration

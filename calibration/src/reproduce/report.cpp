@@ -1,0 +1,336 @@
+// The reproduction report: the paper's values beside the fitted ones, the draft error per speed
+// before and after the added effect, the diagnosis and the time spent.
+#include "tilth/calibration/reproduce/report.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "../report/document.hpp"
+#include "../report/gnuplot.hpp"
+#include "../report/sections.hpp"
+#include "tilth/calibration/data/dataset.hpp"
+#include "tilth/calibration/fit/fit_result.hpp"
+#include "tilth/calibration/reproduce/pipeline.hpp"
+#include "tilth/solver/contact_model.hpp"
+
+namespace tilth::calibration {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+std::string fmt(double v, const char* f = "%.4g") {
+  if (!std::isfinite(v)) return "—";
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+std::string fmt_j(const nlohmann::json& v, const char* f = "%.4g") { return v.is_number() ? fmt(v.get<double>(), f) : "—"; }
+std::string pct(const nlohmann::json& v) { return v.is_number() ? fmt(100.0 * v.get<double>(), "%+.1f%%") : "—"; }
+
+const FittedParameter* find_param(const FitResult& f, const std::string& name) {
+  for (const auto& p : f.parameters)
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+// Planted (synthetic truth) value of a parameter: from the provenance of the stage's data sets.
+nlohmann::json planted(const Job& job, const std::string& name) {
+  for (const auto& d : job.datasets) {
+    const auto& prov = d.data.provenance.raw;
+    if (d.data.provenance.type == "synthetic" && prov.contains("parameters") && prov.at("parameters").contains(name))
+      return prov.at("parameters").at(name);
+  }
+  return nullptr;
+}
+
+nlohmann::json paper_value(const nlohmann::json& paper, const ReproducePlan& plan, const std::string& name, std::string& source) {
+  for (const auto& c : plan.compare)
+    if (c.parameter == name) {
+      source = c.paper;
+      return json_at_path(paper, c.paper);
+    }
+  return nullptr;
+}
+
+nlohmann::json parameter_row(const FittedParameter& p, const std::string& stage, const Job& job, const nlohmann::json& paper,
+                             const ReproducePlan& plan) {
+  std::string source;
+  const nlohmann::json pv = paper_value(paper, plan, p.name, source);
+  const nlohmann::json tv = planted(job, p.name);
+  nlohmann::json row = {{"name", p.name},
+                        {"unit", p.unit},
+                        {"stage", stage},
+                        {"value", num(p.value)},
+                        {"se", num(p.se)},
+                        {"interval", {num(p.interval_lo), num(p.interval_hi)}},
+                        {"identified", p.identified},
+                        {"at_bound", p.at_bound},
+                        {"paper", pv},
+                        {"paper_source", source},
+                        {"planted", tv}};
+  row["relative_to_paper"] = pv.is_number() && pv.get<double>() != 0 ? num(p.value / pv.get<double>() - 1) : nlohmann::json(nullptr);
+  row["relative_to_planted"] = tv.is_number() && tv.get<double>() != 0 ? num(p.value / tv.get<double>() - 1) : nlohmann::json(nullptr);
+  if (tv.is_number() && std::isfinite(p.interval_lo) && std::isfinite(p.interval_hi) && stage != "tied" && stage != "held")
+    row["planted_in_interval"] = tv.get<double>() >= p.interval_lo && tv.get<double>() <= p.interval_hi;
+  else
+    row["planted_in_interval"] = nullptr;
+  return row;
+}
+
+struct Fits {
+  const FitResult* fit;
+  const Job* job;
+  std::string stage;
+};
+
+}  // namespace
+
+nlohmann::json reproduction_json(const Reproduction& r) {
+  const ReproducePlan& plan = r.plan;
+  nlohmann::json paper = nlohmann::json::object();
+  try {
+    paper = read_json_file(plan.paper_file);
+  } catch (const std::exception&) {
+    paper = nlohmann::json::object();  // verify_plan_files checked it exists; an unreadable file only empties the column
+  }
+  nlohmann::json j = {{"format", "tilth.reproduction/1"},
+                      {"plan", plan.path},
+                      {"plan_name", plan.name},
+                      {"fidelity", plan.fidelity},
+                      {"effect_added", r.effect_added ? nlohmann::json(r.effect) : nlohmann::json(nullptr)}};
+  nlohmann::json data = nlohmann::json::array();
+  for (const auto& d : plan.datasets) {
+    nlohmann::json e = {{"id", d.id}, {"file", d.file_as_written}, {"simulator", d.simulator}, {"sha256", d.sha256}};
+    for (const Job* job : {&r.static_job, &r.dynamic_job})
+      for (const auto& jd : job->datasets)
+        if (jd.id == d.id) {
+          e["provenance_type"] = jd.data.provenance.type;
+          e["planted"] = jd.data.provenance.raw.value("parameters", nlohmann::json::object());
+        }
+    data.push_back(e);
+  }
+  j["data"] = data;
+
+  // One row per (parameter, stage where it was free); then tied and compared-but-held ones.
+  std::vector<Fits> fits = {{&r.static_fit, &r.static_job, "static"}, {&r.baseline, &r.dynamic_job, "dynamic baseline"}};
+  if (r.effect_added) fits.push_back({&r.added.fit, &r.added.job, "refit (+" + r.effect + ")"});
+  nlohmann::json rows = nlohmann::json::array();
+  std::set<std::string> shown;
+  for (const auto& f : fits)
+    for (const auto& name : f.fit->free_parameters)
+      if (const auto* p = find_param(*f.fit, name)) {
+        rows.push_back(parameter_row(*p, f.stage, *f.job, paper, plan));
+        shown.insert(name);
+      }
+  const Fits& last = fits.back();
+  for (const auto& f : fits)
+    for (const auto& p : f.fit->parameters)
+      if (!shown.count(p.name) && !p.tie.empty()) {
+        rows.push_back(parameter_row(p, "tied", *f.job, paper, plan));
+        rows.back()["tie"] = p.tie;
+        shown.insert(p.name);
+      }
+  for (const auto& c : plan.compare)
+    if (!shown.count(c.parameter))
+      if (const auto* p = find_param(*last.fit, c.parameter)) {
+        rows.push_back(parameter_row(*p, "held", *last.job, paper, plan));
+        shown.insert(c.parameter);
+      }
+  j["parameters"] = rows;
+
+  // Kn, Ks from the final E_c with the solver's own deformability conversion (R = 0.02 m, the
+  // radius at which the paper's pairs follow from E_c; PHYSICS §1 and §7).
+  if (const auto* e = find_param(*last.fit, "E_c")) {
+    solver::ContactModel m;
+    m.stiffness = solver::StiffnessMode::Deformability;
+    m.E = e->value;
+    const auto* k = find_param(*last.fit, "kappa");
+    m.kappa = k ? k->value : 2.0;
+    const std::string note = "kn = pi R E_c/2 at R = 0.02 m, ks = kn/kappa (solver::ContactModel)";
+    j["derived"] = {{{"name", "Kn_N_m"}, {"value", m.normal_stiffness(0.02, 0.02)},
+                     {"paper", json_at_path(paper, "parameter_sets.final_fitted.values.Kn_N_m")}, {"note", note}},
+                    {{"name", "Ks_N_m"}, {"value", m.shear_stiffness(0.02, 0.02)},
+                     {"paper", json_at_path(paper, "parameter_sets.final_fitted.values.Ks_N_m")}, {"note", note}}};
+  }
+
+  // Draft per speed, before and after.
+  nlohmann::json draft = nlohmann::json::array();
+  if (!plan.draft_dataset.empty()) {
+    std::vector<const PointResult*> after;
+    if (r.effect_added)
+      for (const auto& p : r.added.fit.points)
+        if (p.dataset == plan.draft_dataset && p.observable == plan.draft_observable) after.push_back(&p);
+    std::size_t k = 0;
+    for (const auto& p : r.baseline.points) {
+      if (p.dataset != plan.draft_dataset || p.observable != plan.draft_observable) continue;
+      const auto x = p.covariates.find(plan.draft_covariate);
+      nlohmann::json e = {{"covariate", plan.draft_covariate},
+                          {"x", x == p.covariates.end() ? nlohmann::json(nullptr) : nlohmann::json(x->second)},
+                          {"measured", p.measured},
+                          {"sigma", p.sigma},
+                          {"baseline", num(p.prediction)},
+                          {"error_before", num(p.prediction / p.measured - 1)}};
+      if (k < after.size()) {
+        e["refit"] = num(after[k]->prediction);
+        e["error_after"] = num(after[k]->prediction / after[k]->measured - 1);
+      } else {
+        e["refit"] = nullptr;
+        e["error_after"] = nullptr;
+      }
+      ++k;
+      draft.push_back(e);
+    }
+  }
+  j["draft"] = draft;
+
+  nlohmann::json ranking = nlohmann::json::array();
+  for (const auto& c : r.diagnosis.candidates)
+    ranking.push_back({{"effect", c.effect}, {"status", c.status}, {"rank", c.rank}, {"p_value", num(c.test.p_value)},
+                       {"p_bonferroni", num(c.p_bonferroni)}, {"significant", c.significant}});
+  std::string top;
+  for (const auto& c : r.diagnosis.candidates)
+    if (c.rank == 1) top = c.effect;
+  j["diagnosis"] = {{"top", top}, {"ranking", ranking}, {"findings", r.diagnosis.findings}};
+  if (r.effect_added)
+    j["before_after"] = {{"effect", r.effect},          {"rms_before", r.added.before.rms},
+                         {"rms_after", r.added.after.rms}, {"predicted_drop", r.added.predicted_drop},
+                         {"actual_drop", r.added.actual_drop}, {"drop_ratio", r.added.drop_ratio}};
+
+  nlohmann::json stages = nlohmann::json::array();
+  for (const auto& f : fits)
+    stages.push_back({{"name", f.stage}, {"chi2", num(f.fit->chi2)}, {"dof", f.fit->dof}, {"p_value", num(f.fit->p_value)},
+                      {"n_points", f.fit->n_points}, {"simulations", f.fit->simulations}, {"wall_s", f.fit->wall_s}});
+  j["stages"] = stages;
+  const double mean = r.simulations ? r.simulation_wall_s / static_cast<double>(r.simulations) : 0.0;
+  j["timing"] = {{"wall_s", r.wall_s},
+                 {"simulations", r.simulations},
+                 {"cache_hits", r.cache_hits},
+                 {"simulation_wall_s", r.simulation_wall_s},
+                 {"mean_simulation_wall_s", mean},
+                 {"paper_hours_per_run", {plan.paper_hours_lo, plan.paper_hours_hi}}};
+
+  nlohmann::json findings = nlohmann::json::array();
+  if (!top.empty()) findings.push_back("The diagnosis of the undamped baseline ranks '" + top + "' first.");
+  else findings.push_back("The diagnosis of the baseline ranks no registered effect.");
+  if (r.effect_added) {
+    double worst_b = 0, worst_a = 0;
+    for (const auto& d : draft) {
+      if (d["error_before"].is_number()) worst_b = std::max(worst_b, std::fabs(d["error_before"].get<double>()));
+      if (d["error_after"].is_number()) worst_a = std::max(worst_a, std::fabs(d["error_after"].get<double>()));
+    }
+    findings.push_back("Adding '" + r.effect + "' brings the largest draft error per speed from " + fmt(100 * worst_b, "%.1f") +
+                       "% to " + fmt(100 * worst_a, "%.1f") + "% (RMS whitened residual " + fmt(r.added.before.rms, "%.2f") +
+                       " → " + fmt(r.added.after.rms, "%.2f") + ").");
+  }
+  j["findings"] = findings;
+  return j;
+}
+
+void write_reproduction_report(const std::string& dir, const Reproduction& r) {
+  const nlohmann::json& j = r.report;
+  const fs::path root(dir), plots_dir = root / "plots";
+  fs::create_directories(plots_dir);
+  report::Document doc;
+  const report::Gnuplot gnuplot("gnuplot", plots_dir.string());
+  const std::string title = "Reproducing the paper: " + r.plan.name;
+  doc.heading(1, title);
+  std::string simulators;
+  for (const auto& d : r.plan.datasets) simulators += (simulators.empty() ? "" : ", ") + d.id + " → " + d.simulator;
+  doc.paragraph("Fidelity **" + r.plan.fidelity + "**; models: " + simulators +
+                ". The data sets are SYNTHETIC stand-ins for the paper's measurements (which exist only in its "
+                "figures), generated by `tilth synthesize` at stated parameters; see each file's provenance.");
+  if (!gnuplot.available()) doc.paragraph("Plots are missing: " + gnuplot.unavailable_reason() + ".");
+  for (const auto& f : j["findings"]) doc.paragraph(f.get<std::string>());
+
+  doc.heading(2, "Fitted values beside the paper's");
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& p : j["parameters"]) {
+    const auto& iv = p["interval"];
+    const std::string interval = iv[0].is_number() ? "[" + fmt_j(iv[0]) + ", " + fmt_j(iv[1]) + "]" : "—";
+    std::string inside = "—";
+    if (p["planted_in_interval"].is_boolean()) inside = p["planted_in_interval"].get<bool>() ? "yes" : "NO";
+    rows.push_back({p["name"].get<std::string>(), p["stage"].get<std::string>(), fmt_j(p["value"]), interval, fmt_j(p["paper"]),
+                    pct(p["relative_to_paper"]), fmt_j(p["planted"]), inside});
+  }
+  doc.table({"parameter", "stage", "fitted", "95% interval", "paper", "fitted vs paper", "planted (synthetic truth)",
+             "planted inside interval"},
+            rows);
+  if (j.contains("derived")) {
+    rows.clear();
+    for (const auto& d : j["derived"])
+      rows.push_back({d["name"].get<std::string>(), fmt_j(d["value"]), fmt_j(d["paper"]), d["note"].get<std::string>()});
+    doc.table({"derived", "from fitted E_c", "paper", "how"}, rows);
+  }
+
+  doc.heading(2, "Draft per speed, before and after");
+  rows.clear();
+  std::vector<std::vector<std::string>> m, b, a;
+  for (const auto& d : j["draft"]) {
+    rows.push_back({fmt_j(d["x"]), fmt_j(d["measured"], "%.1f"), fmt_j(d["sigma"], "%.1f"), fmt_j(d["baseline"], "%.1f"),
+                    pct(d["error_before"]), fmt_j(d["refit"], "%.1f"), pct(d["error_after"])});
+    if (!d["x"].is_number()) continue;
+    const std::string x = report::gp_num(d["x"].get<double>());
+    m.push_back({x, report::gp_num(d["measured"].get<double>()), report::gp_num(d["sigma"].get<double>())});
+    if (d["baseline"].is_number())
+      b.push_back({x, report::gp_num(d["baseline"].get<double>()), report::gp_num(100 * d["error_before"].get<double>())});
+    if (d["refit"].is_number())
+      a.push_back({x, report::gp_num(d["refit"].get<double>()), report::gp_num(100 * d["error_after"].get<double>())});
+  }
+  doc.table({r.plan.draft_covariate, "data [N]", "σ [N]", "baseline [N]", "error before", "refit [N]", "error after"}, rows);
+  if (!m.empty()) {
+    const std::string label_after = r.effect_added ? "refit (+" + r.effect + ")" : "refit";
+    std::string body = report::gp_datablock("m", m) + report::gp_datablock("b", b) + report::gp_datablock("a", a);
+    body += "set xlabel " + report::gp_quote(r.plan.draft_covariate) + "\nset ylabel 'draft [N]'\nset key top left\nset grid\n";
+    body += "plot $m using 1:2:3 with yerrorbars pt 7 lc rgb '#000000' title 'synthetic data (±σ)', "
+            "$b using 1:2 with linespoints lw 2 lc rgb '#d62728' title 'baseline (no effect)'";
+    if (!a.empty()) body += ", $a using 1:2 with linespoints lw 2 lc rgb '#1f77b4' title " + report::gp_quote(label_after);
+    std::string body_e = report::gp_datablock("b", b) + report::gp_datablock("a", a);
+    body_e += "set xlabel " + report::gp_quote(r.plan.draft_covariate) +
+              "\nset ylabel 'model / data - 1 [%]'\nset grid\nset key top right\nset object 1 rect from graph 0, first -4 to graph 1, first 4 fc rgb '#e8f4e8' fs solid 0.6 noborder behind\n"
+              "plot $b using 1:3 with linespoints lw 2 lc rgb '#d62728' title 'before'";
+    if (!a.empty()) body_e += ", $a using 1:3 with linespoints lw 2 lc rgb '#1f77b4' title 'after'";
+    body_e += ", 0 with lines lc rgb '#888888' notitle";
+    doc.plots({gnuplot.draw("draft_vs_speed", "Draft: data, baseline and refit", body, 640, 420),
+               gnuplot.draw("draft_error_vs_speed", "Draft error per speed (band: the paper's ±4%)", body_e, 640, 420)});
+  }
+
+  report::Context c{doc, gnuplot, ""};
+  report::diagnosis_section(c, diagnosis_to_json(r.diagnosis));
+  if (r.effect_added) {
+    report::Context cb{doc, gnuplot, "ba_"};
+    report::before_after_section(cb, before_after_json(r.added, r.baseline));
+  }
+
+  doc.heading(2, "Stages");
+  rows.clear();
+  for (const auto& s : j["stages"])
+    rows.push_back({s["name"].get<std::string>(), fmt_j(s["chi2"]), s["dof"].dump(), fmt_j(s["p_value"], "%.3g"),
+                    s["n_points"].dump(), s["simulations"].dump(), fmt_j(s["wall_s"], "%.2f")});
+  doc.table({"stage", "χ²", "dof", "p-value", "points", "simulations", "wall [s]"}, rows);
+  report::Context cs{doc, gnuplot, "static_"};
+  doc.heading(3, "Static stage: data and model");
+  report::data_section(cs, fit_result_to_json(r.static_fit));
+
+  doc.heading(2, "Time");
+  const auto& t = j["timing"];
+  const double mean = t["mean_simulation_wall_s"].get<double>();
+  rows = {{"whole reproduction (wall)", fmt(t["wall_s"].get<double>(), "%.1f s")},
+          {"simulations run (cache hits)", t["simulations"].dump() + " (" + t["cache_hits"].dump() + ")"},
+          {"mean wall time per simulation", fmt(mean, "%.3g s")},
+          {"the paper's PFC3D, per run", fmt(r.plan.paper_hours_lo, "%.0f") + "–" + fmt(r.plan.paper_hours_hi, "%.0f") + " h"}};
+  if (mean > 0)
+    rows.push_back({"per run, paper / tilth", fmt(r.plan.paper_hours_lo * 3600 / mean, "%.3g") + "–" +
+                                                  fmt(r.plan.paper_hours_hi * 3600 / mean, "%.3g") + " ×"});
+  doc.table({"", ""}, rows);
+
+  write_file_atomically((root / "report.md").string(), doc.markdown());
+  write_file_atomically((root / "report.html").string(), doc.html(title));
+}
+
+}  // namespace tilth::calibration

@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# Regenerates the synthetic reference data sets of experiments_data/reference/ by running the
+# committed `tilth synthesize` commands below (specs in experiments_data/reference/specs/).
+#
+#   scripts/regenerate_reference.sh [--tilth BIN] [--into DIR] [SET...]
+#     SET: standin | reduced | paper   (default: standin reduced)
+#     --tilth BIN  the tilth binary (default build/apps/tilth)
+#     --into DIR   write into DIR/experiments_data/reference/ (specs copied there) instead of the
+#                  source tree; the commands, run from DIR, are byte-for-byte the committed ones,
+#                  so the files must come out identical (tests/apps/test_reproduce_reference.cpp)
+# In the source tree the plans' checksums (reproduce_*.json) are refreshed afterwards.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+tilth="$root/build/apps/tilth"
+into=""
+sets=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --tilth) tilth="$(cd "$(dirname "$2")" && pwd)/$(basename "$2")"; shift 2 ;;
+    --into) into="$2"; shift 2 ;;
+    standin|reduced|paper) sets+=("$1"); shift ;;
+    *) echo "regenerate_reference.sh: unknown argument '$1' (expected --tilth BIN, --into DIR, standin, reduced, paper)" >&2; exit 2 ;;
+  esac
+done
+[ ${#sets[@]} -gt 0 ] || sets=(standin reduced)
+[ -x "$tilth" ] || { echo "regenerate_reference.sh: tilth binary '$tilth' not found (build first, or --tilth BIN)" >&2; exit 2; }
+
+if [ -n "$into" ]; then
+  mkdir -p "$into/experiments_data/reference/specs"
+  cp "$root"/experiments_data/reference/specs/*.json "$into/experiments_data/reference/specs/"
+  cd "$into"
+else
+  cd "$root"
+fi
+
+synth() {  # the committed command of one data set
+  "$tilth" synthesize "experiments_data/reference/specs/$1.json" --out "experiments_data/reference/$1.json" --quiet
+}
+
+for set in "${sets[@]}"; do
+  case "$set" in
+    standin)
+      synth standin_shear_box
+      synth standin_triaxial
+      synth standin_soil_bin
+      ;;
+    reduced)
+      synth shear_box_reduced
+      synth triaxial_reduced
+      synth soil_bin_reduced
+      ;;
+    paper)
+      synth shear_box_paper
+      synth triaxial_paper
+      synth soil_bin_paper
+      ;;
+  esac
+  if [ -z "$into" ]; then
+    plan="experiments_data/reference/reproduce_$set.json"
+    [ -f "$plan" ] && "$tilth" reproduce --plan "$plan" --refresh-checksums
+  fi
+done
