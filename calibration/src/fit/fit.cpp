@@ -260,7 +260,7 @@ FitResult run_fit(const Job& job, Executor& executor, const FitOptions& options)
     fp.upper = spec.upper;
     fp.scale = spec.scale;
     if (spec.tie)
-      fp.tie = (spec.tie->factor == 1.0 ? std::string() : nlohmann::json(spec.tie->factor).dump() + "*") + spec.tie->target;
+      fp.tie = tie_text(*spec.tie);
     // A tied parameter inherits its target's uncertainty, scaled by the factor.
     const std::string& src = spec.tie ? spec.tie->target : spec.name;
     const double factor = spec.tie ? std::abs(spec.tie->factor) : 1.0;

@@ -2,6 +2,7 @@
 #include "tilth/calibration/params/parameters.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <regex>
 #include <set>
 #include <stdexcept>
@@ -101,6 +102,13 @@ std::vector<double> ParameterSpace::to_unit(const ParameterMap& values) const {
   for (const auto& s : specs_)
     if (s.free()) u.push_back(s.to_unit(values.at(s.name)));
   return u;
+}
+
+std::string tie_text(const Tie& t) {
+  if (t.factor == 1.0) return t.target;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.15g", t.factor);
+  return std::string(buf) + "*" + t.target;
 }
 
 std::optional<Tie> parse_tie(const std::string& text) {
@@ -243,7 +251,7 @@ nlohmann::json parameters_to_json(const ParameterSpace& space) {
     nlohmann::json p;
     p["unit"] = s.unit;
     if (s.tie) {
-      p["tie"] = (s.tie->factor == 1.0 ? std::string() : nlohmann::json(s.tie->factor).dump() + "*") + s.tie->target;
+      p["tie"] = tie_text(*s.tie);
       j[s.name] = p;
       continue;
     }

@@ -78,5 +78,6 @@ nlohmann::json parameters_to_json(const ParameterSpace& space);
 
 // "2*pb_tau", "pb_tau", "0.5 * pb_tau" → Tie; nullopt if the text is not of that form.
 std::optional<Tie> parse_tie(const std::string& text);
+std::string tie_text(const Tie& t);  // "2*pb_tau" (inverse of parse_tie)
 
 }  // namespace tilth::calibration
