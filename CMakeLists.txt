@@ -11,6 +11,13 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# ccache, when present, makes a rebuild of unchanged sources nearly free (scripts/build.sh sets
+# CCACHE_BASEDIR so that clones in different folders share the cache).
+find_program(TILTH_CCACHE ccache)
+if(TILTH_CCACHE)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${TILTH_CCACHE})
+endif()
+
 option(TILTH_WERROR "Treat warnings as errors (on in CI)" OFF)
 option(TILTH_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(TILTH_NATIVE "Tune for the build machine (-march=native)" ON)
