@@ -55,7 +55,7 @@ for s in $SEEDS; do
   sed -e "s/32452843/$(pdd_seed "$s")/; s/32452867/$(ins_seed "$s")/; s/^thermo[[:space:]]\+1000[[:space:]]*$/thermo 100/" \
     "$shared/in.soilbin" > "$work/in.soilbin.$s"
   (cd "$work" && mpirun --allow-run-as-root -np 2 liggghts -var settle "$SETTLE" -var cut "$CUT" -var c "$C" \
-     -var v "$V" -in "in.soilbin.$s" -log "log_$s.lammps" -echo none -screen none) || {
+     -var v "$V" -in "in.soilbin.$s" -log "log_$s.lammps" > "screen_$s.txt" 2>&1) || {
     echo "compare_liggghts: liggghts failed (see $work/log_$s.lammps)" >&2; exit 1; }
 done
 
