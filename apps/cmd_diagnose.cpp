@@ -1,0 +1,87 @@
+// `tilth diagnose DIR [--add EFFECT]`: where the fitted model fails and which registered effect is
+// missing (DIR/diagnosis.json, DIR/diagnosis.md, the directory's report), or refit with an
+// effect switched on and compare (DIR/add_<effect>/, DIR/before_after.json).
+#include <filesystem>
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "command.hpp"
+#include "tilth/calibration/builtin_simulators.hpp"
+#include "tilth/calibration/diagnosis/add_effect.hpp"
+#include "tilth/calibration/diagnosis/diagnosis.hpp"
+#include "tilth/calibration/effects/analytic_surrogate.hpp"
+#include "tilth/calibration/effects/effect.hpp"
+#include "tilth/calibration/executors.hpp"
+#include "tilth/calibration/fit/fit_result.hpp"
+#include "tilth/calibration/report_writer.hpp"
+
+namespace {
+using namespace tilth::calibration;
+
+struct DiagnoseArgs {
+  std::string dir, add;
+  std::vector<std::string> effects;
+  int threads = 0;
+  bool no_store = false, no_report = false, quiet = false;
+};
+
+void write_report(const std::string& dir, bool quiet) {
+  try {
+    const ReportFiles f = write_reports_from_directory(dir);
+    if (!quiet) std::cout << "report: " << f.html << (f.plots_missing.empty() ? "" : " (" + f.plots_missing + ")") << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "tilth: warning: report not written: " << e.what() << "\n";
+  }
+}
+
+int run(const DiagnoseArgs& a) {
+  register_builtin_simulators();
+  register_effect_simulators();
+  register_builtin_effects();
+  if (mpi_active() && mpi_rank() != 0) {
+    run_mpi_worker();
+    return 0;
+  }
+  if (!a.add.empty()) find_effect(a.add);  // unknown effect: fail before reading anything else
+  for (const auto& e : a.effects) find_effect(e);
+  const FitDirectory fd = read_fit_directory(a.dir);  // no finished fit → clear error
+  ExecutorOptions eo;
+  eo.threads = a.threads;
+  eo.quiet = a.quiet;
+  if (!a.no_store) {
+    eo.store_path = (std::filesystem::path(a.dir) / "store").string();
+    eo.resume = true;  // the fit's own runs answer repeated requests
+  }
+  auto exec = make_executor(eo);
+  DiagnosisOptions opt;
+  opt.effects = a.effects;
+  if (a.add.empty()) {
+    const Diagnosis d = diagnose(fd.job, fd.fit, *exec, opt);
+    write_diagnosis(a.dir, d);
+    std::cout << diagnosis_summary_text(d);
+    std::cout << "wrote " << (std::filesystem::path(a.dir) / "diagnosis.json").string() << "\n";
+  } else {
+    const AddEffectResult r = add_effect(fd.job, fd.fit, a.add, *exec, opt);
+    const std::string sub = write_add_effect(a.dir, r, fd.fit);
+    std::cout << before_after_markdown(r);
+    std::cout << "wrote " << sub << " and " << (std::filesystem::path(a.dir) / "before_after.json").string() << "\n";
+  }
+  if (!a.no_report) write_report(a.dir, a.quiet);
+  return 0;
+}
+
+tilth::app::Registration reg{
+    {"diagnose", "rank the registered effects the fitted model may be missing; --add EFFECT refits with it",
+     [](CLI::App& sub) {
+       auto a = std::make_shared<DiagnoseArgs>();
+       sub.add_option("DIR", a->dir, "output directory of `tilth fit` (holds fit.json and job.json)")->required();
+       sub.add_option("--add", a->add, "refit with this effect's parameters freed and compare before/after");
+       sub.add_option("--effects", a->effects, "test only these registered effects (default: all)");
+       sub.add_option("--threads", a->threads, "threads of the local pool (0 = all cores)");
+       sub.add_flag("--no-store", a->no_store, "do not use or extend DIR/store (no cache)");
+       sub.add_flag("--no-report", a->no_report, "do not rewrite DIR/report.md and report.html");
+       sub.add_flag("--quiet", a->quiet, "no executor messages");
+       return [a]() { return run(*a); };
+     }}};
+}  // namespace
