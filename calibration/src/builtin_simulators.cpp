@@ -4,12 +4,14 @@
 
 #include "tilth/calibration/models/analytic.hpp"
 #include "tilth/calibration/models/dem_static.hpp"
+#include "tilth/calibration/models/dem_soil_bin.hpp"
 
 namespace tilth::calibration {
 
 void register_builtin_simulators() {
   register_analytic_simulators();
   register_dem_static_simulators();
+  register_dem_soil_bin_simulators();
 }
 
 }  // namespace tilth::calibration

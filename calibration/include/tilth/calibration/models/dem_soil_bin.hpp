@@ -1,0 +1,31 @@
+#pragma once
+// dem.soil_bin — the DEM soil bin (tilth::solver::run_soil_bin) as a calibration simulator.
+//
+// scenario (request.scenario; other keys are ignored): "fidelity" ("reduced" default | "paper"),
+//   "speed_m_s", "depth_m" (covariates), and optionally the soil-bin file sections "bin", "tool",
+//   "numerics", "soil": {"sizes"}, "contact": {"tension_cutoff"}, "bonds": {"enabled"}, and
+//   "cache_dir" (settled specimens; default $TILTH_SPECIMEN_CACHE or <tmp>/tilth-soil-bin-specimens).
+// parameters (NAMES.md; absent = the fidelity default / effect off): E_c, kappa, mu, porosity,
+//   density, pb_kn, pb_ks, pb_sigma, pb_tau, pb_lambda (any pb_* turns bonds on unless the scenario
+//   says "bonds": {"enabled": false}), damping_c0, damping_c1, rolling_mu_r, capillary_water,
+//   capillary_surface_tension, tool_mu_ratio.
+// seed: fixes the packing (common random numbers).
+// observables (value ± standard error): draft_N, vertical_N (steady-state window, 10 batch means;
+//   vertical positive downward), porosity, coordination_number, sliding_fraction (4 measurement
+//   spheres when the tool passes them; mean ± sd/2), bonds_broken_fraction (bonds on; exact);
+//   series: t_s, tip_x_m, draft_N, vertical_N.
+// A run whose draft never becomes steady returns ok = false with the reason (and still carries
+//   the sphere observables).
+// Specimen cache: the settled packing depends only on seed, fidelity sizes (bin, radii), porosity,
+//   density, E_c, kappa, mu, tension_cutoff and the thread count. Everything else — bonds (installed
+//   after settling), damping_c0/c1, speed, depth, tool and tool_mu_ratio, rolling_mu_r,
+//   capillary_water (effects act only during the cut) — reuses the cached specimen.
+#include "tilth/calibration/simulation.hpp"
+
+namespace tilth::calibration {
+
+SimulationResult run_dem_soil_bin(const SimulationRequest& req, int threads);
+// Registers "dem.soil_bin".
+void register_dem_soil_bin_simulators();
+
+}  // namespace tilth::calibration

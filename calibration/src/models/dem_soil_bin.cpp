@@ -1,0 +1,95 @@
+// dem.soil_bin: parameters + scenario → tilth::solver::run_soil_bin → observables (see the header).
+#include "tilth/calibration/models/dem_soil_bin.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <stdexcept>
+
+#include "tilth/solver/scenarios/soil_bin.hpp"
+#include "tilth/solver/version.hpp"
+
+namespace tilth::calibration {
+
+namespace {
+
+using nlohmann::json;
+
+json soil_bin_json(const SimulationRequest& req, int threads) {
+  const json& sc = req.scenario;
+  json j = json::object();
+  for (const char* k : {"fidelity", "speed_m_s", "depth_m", "bin", "tool", "numerics", "cache_dir"})
+    if (sc.contains(k)) j[k] = sc.at(k);
+  if (!j.contains("cache_dir")) {
+    const char* env = std::getenv("TILTH_SPECIMEN_CACHE");
+    j["cache_dir"] = env && *env ? std::string(env) : (std::filesystem::temp_directory_path() / "tilth-soil-bin-specimens").string();
+  }
+  j["seed"] = req.seed;
+  j["threads"] = threads < 1 ? 1 : threads;
+  const auto& P = req.parameters;
+  auto put = [&](const char* section, const char* field, const char* name) {
+    auto it = P.find(name);
+    if (it != P.end()) j[section][field] = it->second;
+  };
+  if (sc.contains("soil") && sc.at("soil").contains("sizes")) j["soil"]["sizes"] = sc.at("soil").at("sizes");
+  if (sc.contains("contact") && sc.at("contact").contains("tension_cutoff")) j["contact"]["tension_cutoff"] = sc.at("contact").at("tension_cutoff");
+  put("contact", "E_c", "E_c");
+  put("contact", "kappa", "kappa");
+  put("contact", "mu", "mu");
+  put("soil", "porosity", "porosity");
+  put("soil", "density", "density");
+  bool any_pb = false;
+  for (const char* pb : {"pb_kn", "pb_ks", "pb_sigma", "pb_tau", "pb_lambda"})
+    if (P.count(pb)) {
+      any_pb = true;
+      j["bonds"][pb] = P.at(pb);
+    }
+  bool bonds = any_pb;
+  if (sc.contains("bonds") && sc.at("bonds").contains("enabled")) bonds = sc.at("bonds").at("enabled").get<bool>();
+  if (bonds || any_pb) j["bonds"]["enabled"] = bonds;
+  if (P.count("damping_c0") || P.count("damping_c1"))
+    j["damping"] = {{"c0", P.count("damping_c0") ? P.at("damping_c0") : 0.0}, {"c1", P.count("damping_c1") ? P.at("damping_c1") : 0.0}};
+  put("effects", "rolling_mu_r", "rolling_mu_r");
+  put("effects", "capillary_water", "capillary_water");
+  put("effects", "capillary_surface_tension", "capillary_surface_tension");
+  put("effects", "tool_mu_ratio", "tool_mu_ratio");
+  return j;
+}
+
+}  // namespace
+
+SimulationResult run_dem_soil_bin(const SimulationRequest& req, int threads) {
+  SimulationResult out;
+  out.solver_version = solver::version();
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    const solver::SoilBinSpec spec = solver::soil_bin_spec_from_json(soil_bin_json(req, threads), "dem.soil_bin scenario");
+    const solver::SoilBinResult r = solver::run_soil_bin(spec);
+    out.observables["porosity"] = {r.porosity, r.porosity_se};
+    out.observables["coordination_number"] = {r.coordination, r.coordination_se};
+    out.observables["sliding_fraction"] = {r.sliding, r.sliding_se};
+    if (!std::isnan(r.bonds_broken_fraction)) out.observables["bonds_broken_fraction"] = {r.bonds_broken_fraction, 0.0};
+    out.series["t_s"] = r.t;
+    out.series["tip_x_m"] = r.tip_x;
+    out.series["draft_N"] = r.draft;
+    out.series["vertical_N"] = r.vertical;
+    if (r.steady) {
+      out.observables["draft_N"] = {r.draft_N, r.draft_se};
+      out.observables["vertical_N"] = {r.vertical_N, r.vertical_se};
+      out.ok = true;
+    } else {
+      out.ok = false;
+      out.error = "dem.soil_bin: " + r.steady_note;
+    }
+  } catch (const std::exception& e) {
+    out.ok = false;
+    out.error = e.what();
+  }
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+void register_dem_soil_bin_simulators() { register_simulator("dem.soil_bin", run_dem_soil_bin); }
+
+}  // namespace tilth::calibration
