@@ -24,6 +24,8 @@ void linear_pairs(const Balls& B, PairList& P, const ContactModel& c, double dt,
   std::uint8_t* pfl = P.flags.data();
   constexpr std::uint8_t kLive = pair_flag::kTouching | pair_flag::kSliding;
   {
+    Vec3* sf = sink.forces(tid);
+    Vec3* st = sink.torques(tid);
     // Fixed contiguous chunk per thread: the sum order depends only on the thread count.
     const std::size_t p0 = n * static_cast<std::size_t>(tid) / static_cast<std::size_t>(nt);
     const std::size_t p1 = n * static_cast<std::size_t>(tid + 1) / static_cast<std::size_t>(nt);
@@ -32,7 +34,8 @@ void linear_pairs(const Balls& B, PairList& P, const ContactModel& c, double dt,
     for (std::size_t p = p0; p < p1; ++p) {
       const std::uint32_t a = pa[p], b = pb[p];
       if (a != cur) {
-        sink.add(tid, cur, fa, ta);
+        sf[cur] += fa;
+        st[cur] += ta;
         fa.setZero();
         ta.setZero();
         cur = a;
@@ -108,9 +111,13 @@ void linear_pairs(const Balls& B, PairList& P, const ContactModel& c, double dt,
       const Vec3 nxF = nrm.cross(F);
       fa -= F;
       ta -= ra * nxF;
-      sink.add(tid, b, F, -rb * nxF);
+      sf[b] += F;
+      st[b] -= rb * nxF;
     }
-    if (p0 < p1) sink.add(tid, cur, fa, ta);
+    if (p0 < p1) {
+      sf[cur] += fa;
+      st[cur] += ta;
+    }
   }
 }
 

@@ -82,6 +82,7 @@ void System::validate() const {
   if (!(options.skin >= 0.0)) throw std::invalid_argument("options.skin: must be >= 0 (0 = automatic)");
   if (!(options.local_damping >= 0.0 && options.local_damping < 1.0))
     throw std::invalid_argument("options.local_damping: must be in [0, 1)");
+  if (options.threads > 64) throw std::invalid_argument("options.threads: at most 64");
   if (!(options.wall_stiffness_cap >= 0.0)) throw std::invalid_argument("options.wall_stiffness_cap: must be >= 0");
 }
 
@@ -224,10 +225,26 @@ void System::integrate_second_half() {
   const double limit = options.max_step_travel;
   const double dt2 = dt_ * dt_;
   int bad = 0;
+  const int nt = sink_.threads();
+  Vec3* bf[64];
+  Vec3* bt[64];
+  for (int k = 0; k < nt && k < 64; ++k) {
+    bf[k] = sink_.forces(k);
+    bt[k] = sink_.torques(k);
+  }
+  if (nt > 64) throw std::invalid_argument("options.threads: at most 64");
 #pragma omp parallel for schedule(static) num_threads(threads()) reduction(| : bad)
   for (std::int64_t i = 0; i < n; ++i) {
-    Vec3 F, T;
-    sink_.take(static_cast<std::size_t>(i), F, T);
+    // sum of the thread buffers in thread order, zeroed for the next evaluation
+    Vec3 F = bf[0][i], T = bt[0][i];
+    bf[0][i].setZero();
+    bt[0][i].setZero();
+    for (int k = 1; k < nt; ++k) {
+      F += bf[k][i];
+      T += bt[k][i];
+      bf[k][i].setZero();
+      bt[k][i].setZero();
+    }
     F += balls.m[i] * g;
     Vec3& v = balls.v[i];
     Vec3& w = balls.w[i];

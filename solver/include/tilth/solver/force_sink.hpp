@@ -19,6 +19,9 @@ class ForceSink {
     f_[tid][i] += f;
     t_[tid][i] += t;
   }
+  // Raw buffers of one thread (hoist out of hot loops).
+  Vec3* forces(int tid) { return f_[static_cast<std::size_t>(tid)].data(); }
+  Vec3* torques(int tid) { return t_[static_cast<std::size_t>(tid)].data(); }
   // Sum over threads (in order) for ball i, then zero the buffers for the next evaluation.
   void take(std::size_t i, Vec3& f, Vec3& t) {
     f = f_[0][i];
