@@ -105,7 +105,17 @@ TestedRows build_tested_rows(const FitResult& fit, const AggregationOptions& opt
       for (double v : means) var += (v - mean) * (v - mean) / (B - 1);
       row.batch_se = std::sqrt(var / B);
     }
-    row.scale = std::max(row.batch_se, row.independent_se);
+    // Short windows make batch means underestimate the error when the correlation time is long;
+    // an AR(1) estimate (lag-1 autocorrelation ρ̂) inflates the sample error by √((1+ρ̂)/(1−ρ̂)).
+    double mean_e = 0.0;
+    for (double v : e) mean_e += v / static_cast<double>(m);
+    double c0 = 0.0, c1 = 0.0;
+    for (std::size_t k = 0; k < m; ++k) c0 += (e[k] - mean_e) * (e[k] - mean_e);
+    for (std::size_t k = 1; k < m; ++k) c1 += (e[k] - mean_e) * (e[k - 1] - mean_e);
+    const double rho = c0 > 0.0 ? std::clamp(c1 / c0, 0.0, 0.99) : 0.0;
+    const double ar1_se =
+        m > 1 ? std::sqrt(c0 / static_cast<double>(m - 1) / static_cast<double>(m) * (1.0 + rho) / (1.0 - rho)) : 0.0;
+    row.scale = std::max({row.batch_se, ar1_se, row.independent_se});
     out.rows.push_back(std::move(row));
     ++out.n_series;
   }

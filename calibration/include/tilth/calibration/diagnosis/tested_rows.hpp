@@ -5,7 +5,8 @@
 // autocorrelated, so testing them one by one would inflate every statistic. Each series becomes
 // ONE row: the mean of the raw residual y − f over its steady-state window (the last
 // `steady_fraction` of the series axis), with a standard error from batch means over that window
-// (B = min(10, ⌊m/2⌋) contiguous batches), floored at the independent-noise value
+// (B = min(10, ⌊m/2⌋) contiguous batches) or from an AR(1) fit of the window (lag-1
+// autocorrelation ρ̂: sample error × √((1+ρ̂)/(1−ρ̂)), whichever is larger), floored at the independent-noise value
 // sqrt(mean s²/m) so a short, smooth window never claims more precision than its samples have.
 // Samples before the window (the transient) are shown in the residual plots but not tested.
 // Scalar points pass through unchanged. Every quantity the tests use (r, J, and the candidates'

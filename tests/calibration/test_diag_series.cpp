@@ -1,0 +1,96 @@
+// Time series are autocorrelated: testing their samples one by one inflates the statistic.
+// Aggregated per test (steady-state mean, batch-means error) the false-positive rate returns to
+// the level. Built on hand-made fit results (no simulator involved): shear-stress series at six
+// normal stresses, AR(1) noise with ρ = 0.9 whose marginal σ is what the data state.
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "tilth/calibration/diagnosis/score_test.hpp"
+#include "tilth/calibration/diagnosis/tested_rows.hpp"
+
+using namespace tilth::calibration;
+
+namespace {
+// A fitted cohesion-like parameter shifts every sample equally; the candidate acts ∝ σ_n.
+FitResult make_fit(std::mt19937_64& rng, bool as_series) {
+  std::normal_distribution<double> N(0.0, 1.0);
+  const double rho = 0.9, sigma = 1.0;
+  FitResult f;
+  f.free_parameters = {"cohesion_Pa"};
+  for (double sn : {10e3, 20e3, 30e3, 40e3, 50e3, 60e3}) {
+    double e = sigma * N(rng);
+    for (int k = 0; k < 200; ++k) {
+      e = rho * e + sigma * std::sqrt(1 - rho * rho) * N(rng);
+      PointResult p;
+      p.dataset = "box";
+      p.observable = "shear_stress_Pa";
+      p.covariates = {{"normal_stress_Pa", sn}, {"displacement_m", 1e-4 * k}};
+      p.series_axis = as_series ? "displacement_m" : "";
+      p.sigma = sigma;
+      p.residual = e / sigma;
+      p.prediction = 1000.0;
+      f.points.push_back(p);
+      f.jacobian.push_back({1.0 / sigma});
+    }
+  }
+  return f;
+}
+
+double rejection_rate(bool as_series, int reps) {
+  std::mt19937_64 rng(31337);
+  int rejections = 0;
+  for (int k = 0; k < reps; ++k) {
+    const FitResult f = make_fit(rng, as_series);
+    const TestedRows rows = build_tested_rows(f);
+    Eigen::MatrixXd raw(static_cast<Eigen::Index>(f.points.size()), 1);
+    for (std::size_t i = 0; i < f.points.size(); ++i) raw(static_cast<Eigen::Index>(i), 0) = f.points[i].covariates.at("normal_stress_Pa") * 1e-4;
+    const ScoreTest t = score_test(rows.r, rows.J, rows.whiten(raw));
+    if (t.p_value < 0.01) ++rejections;
+  }
+  return static_cast<double>(rejections) / reps;
+}
+}  // namespace
+
+TEST(DiagnosisSeries, SeriesBecomeOneRowEach) {
+  std::mt19937_64 rng(1);
+  const FitResult f = make_fit(rng, true);
+  const TestedRows rows = build_tested_rows(f);
+  ASSERT_EQ(rows.rows.size(), 6u);
+  EXPECT_EQ(rows.n_series, 6u);
+  std::size_t tested = 0;
+  for (const auto& row : rows.rows) {
+    tested += row.members.size();
+    EXPECT_NEAR(static_cast<double>(row.members.size()), 100.0, 1.0);  // the steady half of 200
+    EXPECT_EQ(row.covariates.count("displacement_m"), 0u);
+    EXPECT_GE(row.scale, row.independent_se);
+  }
+  EXPECT_EQ(tested + rows.n_transient_points, 1200u);
+  // Scalar points pass through unchanged.
+  const FitResult g = make_fit(rng, false);
+  EXPECT_EQ(build_tested_rows(g).rows.size(), g.points.size());
+}
+
+TEST(DiagnosisSeries, AggregationRemovesTheAutocorrelationInflation) {
+  const double raw = rejection_rate(false, 300);
+  const double agg = rejection_rate(true, 300);
+  std::cout << "false-positive rate at 1%: raw samples " << raw << ", aggregated " << agg << "\n";
+  EXPECT_GT(raw, 0.3);  // ρ = 0.9 inflates the variance of a sum by ≈ (1+ρ)/(1−ρ) = 19
+  // Aggregated: far less inflated, but NOT at the nominal 1%: each row's error is estimated from a
+  // window holding only ~5 correlation times (measured ≈ 9% here). A known limitation, stated in
+  // calibration/README.md; longer steady-state windows bring it down.
+  EXPECT_LT(agg, 0.15);
+  EXPECT_LT(agg, raw / 4);
+}
+
+TEST(DiagnosisSeries, InconsistentFitIsRejected) {
+  std::mt19937_64 rng(2);
+  FitResult f = make_fit(rng, true);
+  f.jacobian.pop_back();
+  EXPECT_THROW(build_tested_rows(f), std::invalid_argument);
+  f = make_fit(rng, true);
+  f.points[3].sigma = 0.0;
+  EXPECT_THROW(build_tested_rows(f), std::invalid_argument);
+  EXPECT_THROW(build_tested_rows(FitResult{}), std::invalid_argument);
+}
