@@ -1,0 +1,93 @@
+// The whole reproduction pipeline on the closed-form stand-ins: data planted at the paper's final
+// values (c(v) = 31.5 − 13.6 v on the soil bin only), then static stage, undamped baseline,
+// diagnosis, added effect and refit. The static values must be recovered inside their intervals,
+// the baseline must under-predict the low-speed draft, and the diagnosis must rank the planted
+// effect (damping_line) first. One pipeline run is shared by all assertions.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "test_reproduce_support.hpp"
+#include "tilth/calibration/reproduce/pipeline.hpp"
+
+using namespace tilth::calibration;
+
+namespace {
+
+struct Shared {
+  std::filesystem::path dir;
+  Reproduction r;
+};
+Shared& shared() {
+  static Shared s = [] {
+    Shared x;
+    x.dir = reprotest::temp_dir("standin");
+    const auto plan = load_plan(reprotest::scratch_standin(x.dir));
+    auto exec = reprotest::executor((x.dir / "out" / "store").string());
+    ReproduceOptions o;
+    o.out_dir = (x.dir / "out").string();
+    o.progress.quiet = true;
+    x.r = run_reproduction(plan, *exec, o);
+    return x;
+  }();
+  return s;
+}
+
+const nlohmann::json& row(const std::string& name, const std::string& stage_prefix) {
+  for (const auto& p : shared().r.report["parameters"])
+    if (p["name"] == name && p["stage"].get<std::string>().rfind(stage_prefix, 0) == 0) return p;
+  throw std::runtime_error("no report row " + name + " / " + stage_prefix);
+}
+
+TEST(ReproduceStandin, StaticStageRecoversPlantedValuesInsideIntervals) {
+  for (const char* name : {"E_c", "pb_tau", "mu"}) {
+    const auto& p = row(name, "static");
+    ASSERT_TRUE(p["planted"].is_number()) << name;
+    EXPECT_TRUE(p["planted_in_interval"].get<bool>()) << name << " " << p.dump();
+    EXPECT_NEAR(p["value"].get<double>(), p["planted"].get<double>(), 0.05 * p["planted"].get<double>()) << name;
+  }
+  // σ̄ follows τ̄ by its tie.
+  const auto& s = row("pb_sigma", "tied");
+  EXPECT_DOUBLE_EQ(s["value"].get<double>(), 2.0 * row("pb_tau", "static")["value"].get<double>());
+}
+
+TEST(ReproduceStandin, BaselineUnderPredictsLowSpeedDraft) {
+  const auto& draft = shared().r.report["draft"];
+  ASSERT_EQ(draft.size(), 6u);
+  EXPECT_EQ(draft[0]["x"].get<double>(), 0.8);
+  // Undamped: too little draft at the lowest speed, by more than the data's σ.
+  EXPECT_LT(draft[0]["baseline"].get<double>(), draft[0]["measured"].get<double>() - 2 * draft[0]["sigma"].get<double>());
+  EXPECT_LT(shared().r.baseline.p_value, 1e-3);
+}
+
+TEST(ReproduceStandin, DiagnosisRanksThePlantedEffectFirstAndItIsAdded) {
+  const auto& r = shared().r;
+  ASSERT_FALSE(r.diagnosis.candidates.empty());
+  EXPECT_EQ(r.diagnosis.candidates.front().effect, "damping_line");
+  EXPECT_EQ(r.diagnosis.candidates.front().rank, 1);
+  EXPECT_TRUE(r.diagnosis.candidates.front().significant);
+  EXPECT_TRUE(r.effect_added);
+  EXPECT_EQ(r.effect, "damping_line");
+}
+
+TEST(ReproduceStandin, ReportSetsThePapersValuesBesideTheFittedOnes) {
+  // The paper's column carries section 3.9's values for the refit's parameters.
+  EXPECT_DOUBLE_EQ(row("damping_c0", "refit")["paper"].get<double>(), 31.5);
+  EXPECT_DOUBLE_EQ(row("damping_c1", "refit")["paper"].get<double>(), -13.6);
+  EXPECT_DOUBLE_EQ(row("E_c", "refit")["paper"].get<double>(), 0.55e6);
+  EXPECT_DOUBLE_EQ(row("damping_c0", "refit")["planted"].get<double>(), 31.5);
+  const auto& draft = shared().r.report["draft"];
+  for (const auto& d : draft) EXPECT_TRUE(d["error_after"].is_number()) << d.dump();
+}
+
+TEST(ReproduceStandin, ReportFilesAreWritten) {
+  const auto out = shared().dir / "out";
+  for (const char* f : {"report.json", "report.md", "report.html", "static/fit.json", "dynamic/fit.json",
+                        "dynamic/diagnosis.json", "dynamic/add_damping_line/fit.json"})
+    EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
+  const auto j = read_json_file((out / "report.json").string());
+  EXPECT_EQ(j["format"], "tilth.reproduction/1");
+  EXPECT_EQ(j["derived"][0]["name"], "Kn_N_m");
+}
+
+}  // namespace

@@ -1,0 +1,62 @@
+#pragma once
+// Shared by the reproduction tests: a scratch copy of experiments_data (paper/ and a reference/
+// directory whose stand-in data are synthesized in-process from the committed specs), with the
+// committed stand-in plan pointing at them (checksums refreshed).
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "tilth/calibration/data/dataset.hpp"
+#include "tilth/calibration/executors.hpp"
+#include "tilth/calibration/reproduce/plan.hpp"
+#include "tilth/calibration/reproduce/sha256.hpp"
+#include "tilth/calibration/reproduce/standin.hpp"
+#include "tilth/calibration/reproduce/synthesize.hpp"
+
+namespace reprotest {
+
+namespace fs = std::filesystem;
+
+inline fs::path source(const std::string& rel) { return fs::path(TILTH_SOURCE_DIR) / rel; }
+
+inline fs::path temp_dir(const std::string& name) {
+  auto p = fs::temp_directory_path() /
+           ("tilth_repro_" + name + "_" + std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
+  fs::create_directories(p);
+  return p;
+}
+
+inline std::unique_ptr<tilth::calibration::Executor> executor(const std::string& store = "", bool resume = false) {
+  tilth::calibration::ExecutorOptions o;
+  o.threads = 2;
+  o.quiet = true;
+  o.store_path = store;
+  o.resume = resume;
+  return tilth::calibration::make_executor(o);
+}
+
+// <dir>/paper/parameters.json, <dir>/reference/standin_*.json (synthesized) and
+// <dir>/reference/reproduce_standin.json; returns the plan path.
+inline std::string scratch_standin(const fs::path& dir) {
+  using namespace tilth::calibration;
+  register_reproduce_simulators();
+  fs::create_directories(dir / "paper");
+  fs::create_directories(dir / "reference");
+  fs::copy_file(source("experiments_data/paper/parameters.json"), dir / "paper" / "parameters.json");
+  auto exec = executor();
+  for (const char* name : {"standin_shear_box", "standin_triaxial", "standin_soil_bin"}) {
+    const std::string spec = "experiments_data/reference/specs/" + std::string(name) + ".json";
+    const auto r = synthesize(read_json_file(source(spec).string()), spec, "test", *exec);
+    std::ofstream(dir / "reference" / (std::string(name) + ".json")) << dataset_file_text(r.dataset);
+  }
+  const std::string plan = (dir / "reference" / "reproduce_standin.json").string();
+  fs::copy_file(source("experiments_data/reference/reproduce_standin.json"), plan);
+  refresh_plan_checksums(plan);
+  return plan;
+}
+
+}  // namespace reprotest
