@@ -5,10 +5,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <mutex>
 
+#include "tilth/calibration/effects/effect.hpp"
 #include "tilth/calibration/fit/fit.hpp"
 #include "tilth/calibration/reproduce/report.hpp"
 
@@ -185,6 +187,44 @@ Reproduction run_reproduction(const ReproducePlan& plan, Executor& executor, con
   if (!r.effect.empty()) {
     say(options, "adding '" + r.effect + "' and refitting");
     r.added = add_effect(r.dynamic_job, r.baseline, r.effect, exec, dopt);
+    // The refit starts at the score test's one-step estimate; at a clamped law (c = max(0, ·))
+    // that start can sit on the flat side, where a local optimiser cannot move. When the refit
+    // reaches less than half the predicted drop, restart it once from a space-filling design over
+    // the bounds (CALIBRATION.md §2) and keep the better of the two.
+    if (r.added.predicted_drop > 0 && r.added.drop_ratio < 0.5) {
+      say(options, "the refit reached " + std::to_string(r.added.drop_ratio) +
+                       " of the predicted drop: restarting it from a space-filling design");
+      Job j2 = r.added.job;
+      j2.optimiser.method = "global";
+      j2.optimiser.local = "bobyqa";
+      for (auto& st : j2.stages) {
+        st.optimiser.method = "global";
+        st.optimiser.local = "bobyqa";
+      }
+      const FitResult f2 = fit_stage(j2, exec, (out / "dynamic" / "restart").string(), options, "refit restart");
+      if (f2.chi2 < r.added.fit.chi2) {
+        r.added.job = j2;
+        r.added.fit = f2;
+        int n = 0;
+        for (const auto& pt : f2.points) n += pt.ok ? 1 : 0;
+        r.added.after.n = n;
+        r.added.after.weighted_ss = f2.chi2;
+        r.added.after.rms = n ? std::sqrt(f2.chi2 / n) : 0.0;
+        r.added.after.chi2_p_value = f2.p_value;
+        // Scalar data (the soil-bin draft): the tested rows are the points themselves.
+        r.added.rows_ss_after = f2.chi2;
+        r.added.actual_drop = r.added.rows_ss_before - f2.chi2;
+        r.added.drop_ratio = r.added.actual_drop / r.added.predicted_drop;
+        r.added.effect_parameters.clear();
+        r.added.after_parameters.clear();
+        for (const auto& p : f2.parameters) {
+          const Effect* e = effect_owning(p.name);
+          if (e && e->name == r.effect) r.added.effect_parameters.push_back(p);
+          else if (p.free) r.added.after_parameters.push_back(p);
+        }
+        say(options, "the restarted refit is better (chi2 " + std::to_string(f2.chi2) + "): kept");
+      }
+    }
     write_add_effect((out / "dynamic").string(), r.added, r.baseline);
     r.effect_added = true;
   } else {
