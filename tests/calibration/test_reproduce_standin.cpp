@@ -80,6 +80,26 @@ TEST(ReproduceStandin, ReportSetsThePapersValuesBesideTheFittedOnes) {
   for (const auto& d : draft) EXPECT_TRUE(d["error_after"].is_number()) << d.dump();
 }
 
+TEST(ReproduceStandin, RefitRecoversTheDampingLineAndEcInsideIntervals) {
+  for (const char* name : {"damping_c0", "damping_c1", "E_c"}) {
+    const auto& p = row(name, "refit");
+    EXPECT_TRUE(p["planted_in_interval"].get<bool>()) << name << " " << p.dump();
+  }
+}
+
+TEST(ReproduceStandin, DraftErrorFallsToTheNoiseLevel) {
+  const auto& r = shared().r;
+  EXPECT_LE(r.added.after.rms, 1.5);
+  EXPECT_LT(r.added.after.rms, r.added.before.rms);
+  EXPECT_GT(r.added.drop_ratio, 0.5);
+  EXPECT_LT(r.added.drop_ratio, 2.0);
+  // Each speed's error after the refit is within 3σ of the data (σ = 2% here).
+  for (const auto& d : r.report["draft"]) {
+    const double err = std::fabs(d["refit"].get<double>() - d["measured"].get<double>());
+    EXPECT_LE(err, 3.0 * d["sigma"].get<double>()) << d.dump();
+  }
+}
+
 TEST(ReproduceStandin, ReportFilesAreWritten) {
   const auto out = shared().dir / "out";
   for (const char* f : {"report.json", "report.md", "report.html", "static/fit.json", "dynamic/fit.json",
