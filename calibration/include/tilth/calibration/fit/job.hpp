@@ -66,7 +66,8 @@ enum class StageType { fit, per_point_then_line };
 // or the value fitted by an earlier stage). per_point_then_line (the paper's way for c(v)): for
 // each distinct value of `covariate`, a 1-D fit of the line's level c (intercept = c, slope = 0)
 // on that value's points, then a weighted least-squares line c = intercept + slope·x through the
-// per-value c's (values stuck at the clamp bound 0 are left out of the line).
+// per-value c's (values within 2 se of the clamp
+// bound max(0, lower) are left out: the clamped line is flat there).
 struct Stage {
   std::string name;
   StageType type = StageType::fit;
