@@ -77,7 +77,7 @@ def soil_bin():
 
 
 def shear_box():
-    truth = {"cohesion_Pa": 3000.0, "phi_deg": 30.0}
+    truth = {"cohesion_Pa": 4000.0, "phi_deg": 28.0}  # the soil-bin example's soil
     seed, noise = 20261214, 0.02
     rng = random.Random(seed)
     pts = []
