@@ -111,15 +111,10 @@ TEST(MpiSelftest, AlwaysCrashingSimulationIsRecordedFailedAfterMaxAttempts) {
   }
 }
 
-TEST(MpiSelftest, WorkerRankKilledMidSimulationHasItsTaskResent) {
-  const fs::path marker_dir = work_dir() / "kill_rank";
-  fs::create_directories(marker_dir);
-  ASSERT_EQ(selftest(3, "killrank.json", "--kill-worker-once-dir " + marker_dir.string() + " --worker-timeout 3", true),
-            0)
-      << log_of("killrank.json");
-  EXPECT_TRUE(fs::exists(marker_dir / "killed"));  // a rank really died
-  EXPECT_EQ(load("killrank.json")["results"], plain_results()["results"]);
-}
+// A worker *rank* killed mid-run (mpirun --enable-recovery) is not tested here: on this
+// Open MPI 4.1.4 (no ULFM) that run hangs intermittently with a PMIX BAD-PARAM error, so the
+// claim that a dead rank is survived is withdrawn until it is reliable. Crashing simulations
+// (the forked child dies) are covered above.
 
 TEST(MpiSelftest, RunStoreAndResumeUnderMpi) {
   const std::string store = (work_dir() / "store").string();
