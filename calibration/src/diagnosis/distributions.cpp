@@ -1,5 +1,7 @@
 #include "tilth/calibration/diagnosis/distributions.hpp"
 
+#include "tilth/calibration/uncertainty/chi2.hpp"  // the one incomplete-gamma implementation
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -11,35 +13,6 @@ constexpr double kEps = 1e-16;
 constexpr double kTiny = 1e-300;
 constexpr int kMaxIter = 10000;
 
-// Series for P(a, x), converges fast for x < a + 1.
-double gamma_p_series(double a, double x) {
-  double sum = 1.0 / a, term = sum, ap = a;
-  for (int n = 0; n < kMaxIter; ++n) {
-    ap += 1.0;
-    term *= x / ap;
-    sum += term;
-    if (std::fabs(term) < std::fabs(sum) * kEps) break;
-  }
-  return sum * std::exp(-x + a * std::log(x) - std::lgamma(a));
-}
-
-// Lentz continued fraction for Q(a, x), converges fast for x > a + 1.
-double gamma_q_fraction(double a, double x) {
-  double b = x + 1.0 - a, c = 1.0 / kTiny, d = 1.0 / b, h = d;
-  for (int i = 1; i < kMaxIter; ++i) {
-    const double an = -i * (i - a);
-    b += 2.0;
-    d = an * d + b;
-    if (std::fabs(d) < kTiny) d = kTiny;
-    c = b + an / c;
-    if (std::fabs(c) < kTiny) c = kTiny;
-    d = 1.0 / d;
-    const double del = d * c;
-    h *= del;
-    if (std::fabs(del - 1.0) < kEps) break;
-  }
-  return std::exp(-x + a * std::log(x) - std::lgamma(a)) * h;
-}
 
 // Continued fraction of the incomplete beta function (modified Lentz).
 double beta_fraction(double x, double a, double b) {
@@ -75,8 +48,7 @@ double incomplete_gamma_q(double a, double x) {
   if (!(a > 0.0)) throw std::invalid_argument("incomplete_gamma_q: shape a must be > 0");
   if (std::isnan(x)) throw std::invalid_argument("incomplete_gamma_q: x is NaN");
   if (x <= 0.0) return 1.0;
-  if (x < a + 1.0) return 1.0 - gamma_p_series(a, x);
-  return gamma_q_fraction(a, x);
+  return regularized_gamma_q(a, x);
 }
 
 double incomplete_beta(double x, double a, double b) {
