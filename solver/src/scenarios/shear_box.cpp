@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "../specimen/servo.hpp"
+#include "../specimen/servo_limit.hpp"
 #include "../specimen/static_test_stats.hpp"
 #include "tilth/solver/specimen.hpp"
 
@@ -17,9 +18,6 @@ namespace {
 
 constexpr double kL = 0.2;   // box side [m]
 constexpr double kH = 0.08;  // two halves of 40 mm
-// Overlap per contact a stress σ asks for, δ/r ≈ 8σ/(π E_c) for a square-ish packing; above 25% the
-// linear contact is no longer a small-strain spring and the servo would crush the specimen.
-constexpr double kMaxOverlapRatio = 0.25;
 
 [[noreturn]] void bad(const std::string& field, const std::string& what) {
   throw std::invalid_argument("shear_box." + field + ": " + what);
@@ -55,13 +53,7 @@ void ShearBoxSpec::validate() const {
   if (!(porosity > 0.0 && porosity < 1.0)) bad("porosity", "must lie in (0, 1)");
   if (!(density >= 0.0)) bad("density", "must be > 0 kg/m^3 (0 = from the bulk density)");
   if (!(normal_stress > 0.0)) bad("normal_stress", "must be > 0 Pa");
-  const double limit = kMaxOverlapRatio * kPi * E_c / 8.0;
-  if (normal_stress > limit) {
-    std::ostringstream m;
-    m << "the servo cannot hold " << normal_stress << " Pa with E_c = " << E_c << " Pa: contacts would overlap by more than "
-      << 100.0 * kMaxOverlapRatio << "% of the radius (limit " << limit << " Pa)";
-    bad("normal_stress", m.str());
-  }
+  detail::check_servo_can_hold("shear_box.normal_stress", normal_stress, E_c);
   if (!(shear_velocity > 0.0)) bad("shear_velocity", "must be > 0 m/s");
   if (!(max_displacement > 0.0 && max_displacement < 0.25 * kL)) bad("max_displacement", "must be in (0, 0.05) m");
   if (consolidation_steps <= 0) bad("consolidation_steps", "must be > 0");

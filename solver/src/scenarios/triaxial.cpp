@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "../specimen/servo.hpp"
+#include "../specimen/servo_limit.hpp"
 #include "../specimen/static_test_stats.hpp"
 #include "tilth/solver/specimen.hpp"
 
@@ -16,7 +17,6 @@ namespace tilth::solver {
 
 namespace {
 
-constexpr double kMaxOverlapRatio = 0.25;  // as in the shear box: δ/r ≈ 8σ/(π E_c)
 
 [[noreturn]] void bad(const std::string& field, const std::string& what) {
   throw std::invalid_argument("triaxial." + field + ": " + what);
@@ -42,13 +42,7 @@ void TriaxialSpec::validate() const {
   if (!(porosity > 0.0 && porosity < 1.0)) bad("porosity", "must lie in (0, 1)");
   if (!(density >= 0.0)) bad("density", "must be > 0 kg/m^3 (0 = from the bulk density)");
   if (!(confining > 0.0)) bad("confining", "must be > 0 Pa");
-  const double limit = kMaxOverlapRatio * kPi * E_c / 8.0;
-  if (confining > limit) {
-    std::ostringstream m;
-    m << "the servo cannot hold " << confining << " Pa with E_c = " << E_c << " Pa: contacts would overlap by more than "
-      << 100.0 * kMaxOverlapRatio << "% of the radius (limit " << limit << " Pa)";
-    bad("confining", m.str());
-  }
+  detail::check_servo_can_hold("triaxial.confining", confining, E_c);
   if (!(strain_rate > 0.0)) bad("strain_rate", "must be > 0 1/s");
   if (!(max_axial_strain > 0.0 && max_axial_strain < 0.3)) bad("max_axial_strain", "must be in (0, 0.3)");
   if (consolidation_steps <= 0) bad("consolidation_steps", "must be > 0");
