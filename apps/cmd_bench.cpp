@@ -1,10 +1,21 @@
-// tilth bench soilbin: the work of ../shared/bench/liggghts/in.soilbin (shipped as
-// solver/scenarios/soilbin_liggghts.json), timed per phase, printed as JSON.
+// tilth bench WORK: solver benchmarks.
+//  - soilbin: the work of ../shared/bench/liggghts/in.soilbin (shipped as
+//    solver/scenarios/soilbin_liggghts.json), timed per phase, printed as JSON
+//    (tests/bench/compare_liggghts.sh runs it next to LIGGGHTS).
+//  - soilbin-bonded: the paper's bonded soil bin (issue 4), one cut per speed at a fidelity
+//    (default paper, 0.8 ... 4.1 m/s), wall time and particle-steps/s per speed; then, unless
+//    --no-reduced, one speed at reduced fidelity timed from a fresh settle (settle + cut).
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "command.hpp"
 #include "tilth/solver/scenario.hpp"
+#include "tilth/solver/scenarios/soil_bin.hpp"
 #include "tilth/solver/stl.hpp"
 
 namespace {
@@ -17,7 +28,52 @@ json& stage_named(json& j, const std::string& name) {
   throw std::invalid_argument("scenario has no stage named \"" + name + "\"");
 }
 
-tilth::app::Registration reg{{"bench", "Benchmarks of the solver (soilbin: the LIGGGHTS in.soilbin work)", [](CLI::App& sub) {
+struct BondedOpts {
+  std::string fidelity = "paper", damping = "paper", cache;
+  std::vector<double> speeds{0.8, 1.1, 1.5, 2.1, 2.8, 4.1};
+  double depth = 0.25, reduced_speed = 2.1;
+  bool bonds = true, no_reduced = false;
+};
+
+// A fresh settled-specimen cache (so settling is timed) unless the user gave one.
+std::string bench_cache(const std::string& given, const std::string& tag, long long seed) {
+  if (!given.empty()) return given;
+  const auto dir = std::filesystem::temp_directory_path() / ("tilth-bench-" + tag + "-" + std::to_string(seed));
+  std::filesystem::remove_all(dir);
+  return dir.string();
+}
+
+// One cut per speed; returns the wall time of settling (once, if not cached) plus all cuts.
+double bonded_series(const BondedOpts& o, const std::string& fidelity, const std::vector<double>& speeds, int threads,
+                     long long seed, const std::string& cache) {
+  using namespace tilth::solver;
+  double total = 0.0;
+  std::printf("%-9s %-8s %8s %7s %9s %10s %12s %10s %8s %8s %s\n", "fidelity", "v[m/s]", "balls", "steps", "cut_s",
+              "settle_s", "pstep/s", "draft_N", "se_N", "broken", "steady");
+  for (double v : speeds) {
+    nlohmann::json j = {{"fidelity", fidelity}, {"speed_m_s", v}, {"depth_m", o.depth}, {"seed", seed},
+                        {"threads", threads}, {"cache_dir", cache}, {"damping", o.damping},
+                        {"bonds", {{"enabled", o.bonds}}}};
+    const SoilBinSpec s = soil_bin_spec_from_json(j, "bench soilbin-bonded");
+    const SoilBinResult r = run_soil_bin(s);
+    const double ps = static_cast<double>(r.balls) * static_cast<double>(r.cut_steps) / r.cut_wall_s;
+    const double settle = r.specimen_from_cache ? 0.0 : r.settle_wall_s;
+    total += r.cut_wall_s + settle;
+    const double broken = std::isnan(r.bonds_broken_fraction) ? 0.0 : r.bonds_broken_fraction;
+    if (r.steady)
+      std::printf("%-9s %-8.2f %8zu %7lld %9.2f %10.2f %12.3e %10.1f %8.1f %8.3f yes\n", fidelity.c_str(), v, r.balls,
+                  static_cast<long long>(r.cut_steps), r.cut_wall_s, settle, ps, r.draft_N, r.draft_se, broken);
+    else
+      std::printf("%-9s %-8.2f %8zu %7lld %9.2f %10.2f %12.3e %10s %8s %8.3f no: %s\n", fidelity.c_str(), v, r.balls,
+                  static_cast<long long>(r.cut_steps), r.cut_wall_s, settle, ps, "-", "-", broken, r.steady_note.c_str());
+    std::fflush(stdout);
+  }
+  std::printf("%s total wall time (settling once + %zu cut%s): %.1f s, threads %d\n", fidelity.c_str(), speeds.size(),
+              speeds.size() == 1 ? "" : "s", total, threads);
+  return total;
+}
+
+tilth::app::Registration reg{{"bench", "Benchmarks of the solver (soilbin: the LIGGGHTS in.soilbin work; soilbin-bonded: the paper's bonded soil bin per speed)", [](CLI::App& sub) {
   struct Opts {
     std::string work = "soilbin";
     std::string scenario = std::string(TILTH_SOURCE_DIR) + "/solver/scenarios/soilbin_liggghts.json";
@@ -26,9 +82,11 @@ tilth::app::Registration reg{{"bench", "Benchmarks of the solver (soilbin: the L
     double v = 1.0, c = 5.0;
     bool series = false;
     std::string out, tool_stl;
+    BondedOpts bonded;
   };
   auto o = std::make_shared<Opts>();
-  sub.add_option("work", o->work, "benchmark to run")->check(CLI::IsMember({"soilbin"}))->capture_default_str();
+  sub.add_option("work", o->work, "benchmark to run: soilbin (LIGGGHTS in.soilbin work) or soilbin-bonded (the paper's bonded bin)")
+      ->check(CLI::IsMember({"soilbin", "soilbin-bonded"}))->capture_default_str();
   sub.add_option("--scenario", o->scenario, "scenario file to time")->capture_default_str();
   sub.add_option("--threads", o->threads, "OpenMP threads")->check(CLI::PositiveNumber)->capture_default_str();
   sub.add_option("--seed", o->seed, "insertion seed")->check(CLI::NonNegativeNumber)->capture_default_str();
@@ -39,8 +97,28 @@ tilth::app::Registration reg{{"bench", "Benchmarks of the solver (soilbin: the L
   sub.add_flag("--series", o->series, "include the tool force time series");
   sub.add_option("--write-tool-stl", o->tool_stl, "only write the scenario's tool mesh as an ASCII STL and exit");
   sub.add_option("--out", o->out, "directory for VTK snapshots of the final state (optional)");
+  auto& b = o->bonded;
+  const std::string only = "soilbin-bonded only: ";
+  sub.add_option("--fidelity", b.fidelity, only + "paper or reduced")->check(CLI::IsMember({"paper", "reduced"}))->capture_default_str();
+  sub.add_option("--speeds", b.speeds, only + "tool speeds [m/s]")->check(CLI::PositiveNumber)->capture_default_str();
+  sub.add_option("--depth", b.depth, only + "working depth [m]")->capture_default_str();
+  sub.add_option("--damping", b.damping, only + "damping law: paper (c = max(0, 31.5 - 13.6 v)) or off")
+      ->check(CLI::IsMember({"paper", "off"}))->capture_default_str();
+  sub.add_option("--bonds", b.bonds, only + "parallel bonds on (the paper's final values)")->capture_default_str();
+  sub.add_option("--cache-dir", b.cache, only + "settled-specimen cache (default: a fresh temporary directory, so settling is timed)");
+  sub.add_option("--reduced-speed", b.reduced_speed, only + "speed of the one-speed reduced-fidelity timing [m/s]")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  sub.add_flag("--no-reduced", b.no_reduced, only + "skip the one-speed reduced-fidelity timing");
   return [o]() {
     using namespace tilth::solver;
+    if (o->work == "soilbin-bonded") {
+      const BondedOpts& bo = o->bonded;
+      bonded_series(bo, bo.fidelity, bo.speeds, o->threads, o->seed, bench_cache(bo.cache, "soilbin-" + bo.fidelity, o->seed));
+      // The reduced one-speed timing always settles afresh (its own cache), so it is settle + cut.
+      if (!bo.no_reduced && bo.fidelity != "reduced")
+        bonded_series(bo, "reduced", {bo.reduced_speed}, o->threads, o->seed, bench_cache("", "soilbin-reduced", o->seed));
+      return 0;
+    }
     json j = read_json_file(o->scenario);
     j["threads"] = o->threads;
     j["seed"] = o->seed;

@@ -5,7 +5,9 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <set>
 #include <stdexcept>
+#include <utility>
 
 #include "soil_bin_internal.hpp"
 #include "tilth/solver/effects/capillary.hpp"
@@ -75,11 +77,25 @@ SoilBinResult run_soil_bin(const SoilBinSpec& spec) {
     bm.validate(spec.source + ": bonds");
     bonds = &install_bonds(sys, bm);
   }
+  // Which bonds lie in the tool's path (the slab the tool body sweeps: its y extent, above its
+  // lowest point), by stable ball ids so the count survives re-sorts and rebuilds.
+  const double zt = sp.surface_z - spec.depth;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> bonded_ids;
+  std::vector<bool> bonded_in_path;
+  if (bonds) {
+    const PairList& pl = sys.pairs();
+    for (std::size_t p = 0; p < pl.size(); ++p) {
+      if (!bonds->is_bonded(sys, p)) continue;
+      const Vec3 mid = 0.5 * (sys.balls.x[pl.a[p]] + sys.balls.x[pl.b[p]]);
+      const std::uint32_t ia = sys.balls.id[pl.a[p]], ib = sys.balls.id[pl.b[p]];
+      bonded_ids.emplace_back(std::min(ia, ib), std::max(ia, ib));
+      bonded_in_path.push_back(mid.y() >= ty + body.lo.y() && mid.y() <= ty + body.hi.y() && mid.z() >= zt);
+    }
+  }
   // Cutting set-up: no local damping; front wall away; tool in front of the soil.
   sys.options.threads = spec.threads;
   sys.options.local_damping = 0.0;
   sys.walls[0].position.x() = -100.0;
-  const double zt = sp.surface_z - spec.depth;
   const double x_front0 = -0.5 * rmax;  // the tool's front clears the soil face at the start
   Wall tool = Wall::from_mesh("tool", mesh, tool_contact_material(spec.tool_kn, spec.tool_ks, spec.mu, spec.tool_mu_ratio),
                               Vec3(x_front0 - body.hi.x(), ty, zt - body.lo.z()));
@@ -124,6 +140,7 @@ SoilBinResult run_soil_bin(const SoilBinSpec& spec) {
       res.tip_x.push_back(tip);
       res.draft.push_back(-sys.walls[tw].force.x());
       res.vertical.push_back(-sys.walls[tw].force.z());
+      if (bonds) res.bonds_broken.push_back(static_cast<double>(bonds->broken()) / static_cast<double>(std::max<std::size_t>(1, bonds->installed())));
     }
     while (next_sphere < 4 && tip >= res.spheres[next_sphere].centre.x()) {
       res.spheres_passing[next_sphere] = measure(sys, res.spheres[next_sphere]);
@@ -148,8 +165,31 @@ SoilBinResult run_soil_bin(const SoilBinSpec& spec) {
     res.window_from_m = res.tip_x[in0 + w.first];
     res.window_to_m = res.tip_x.back();
   }
-  if (bonds && bonds->installed() > 0)
+  if (bonds && bonds->installed() > 0) {
     res.bonds_broken_fraction = static_cast<double>(bonds->broken()) / static_cast<double>(bonds->installed());
+    std::set<std::pair<std::uint32_t, std::uint32_t>> intact;
+    const PairList& pl = sys.pairs();
+    for (std::size_t p = 0; p < pl.size(); ++p)
+      if (bonds->is_bonded(sys, p)) {
+        const std::uint32_t ia = sys.balls.id[pl.a[p]], ib = sys.balls.id[pl.b[p]];
+        intact.emplace(std::min(ia, ib), std::max(ia, ib));
+      }
+    std::size_t in = 0, in_broken = 0, out = 0, out_broken = 0;
+    for (std::size_t k = 0; k < bonded_ids.size(); ++k) {
+      const bool broke = !intact.count(bonded_ids[k]);
+      if (bonded_in_path[k]) {
+        ++in;
+        in_broken += broke;
+      } else {
+        ++out;
+        out_broken += broke;
+      }
+    }
+    res.bonds_in_path = in;
+    res.bonds_outside_path = out;
+    if (in > 0) res.bonds_broken_in_path = static_cast<double>(in_broken) / static_cast<double>(in);
+    if (out > 0) res.bonds_broken_outside_path = static_cast<double>(out_broken) / static_cast<double>(out);
+  }
   std::vector<double> por, coo, sli;
   for (const auto& m : res.spheres_passing) {
     por.push_back(m.porosity);
@@ -200,7 +240,13 @@ nlohmann::json SoilBinResult::to_json(bool with_series) const {
   j["porosity"] = {{"value", porosity}, {"std_error", porosity_se}};
   j["coordination_number"] = {{"value", coordination}, {"std_error", coordination_se}};
   j["sliding_fraction"] = {{"value", sliding}, {"std_error", sliding_se}};
-  if (!std::isnan(bonds_broken_fraction)) j["bonds_broken_fraction"] = bonds_broken_fraction;
+  if (!std::isnan(bonds_broken_fraction)) {
+    j["bonds_broken_fraction"] = bonds_broken_fraction;
+    j["bonds_in_path"] = bonds_in_path;
+    j["bonds_outside_path"] = bonds_outside_path;
+    if (!std::isnan(bonds_broken_in_path)) j["bonds_broken_in_path_fraction"] = bonds_broken_in_path;
+    if (!std::isnan(bonds_broken_outside_path)) j["bonds_broken_outside_path_fraction"] = bonds_broken_outside_path;
+  }
   nlohmann::json sph = nlohmann::json::array();
   for (std::size_t k = 0; k < spheres.size(); ++k)
     sph.push_back({{"centre", {spheres[k].centre.x(), spheres[k].centre.y(), spheres[k].centre.z()}},
@@ -209,7 +255,10 @@ nlohmann::json SoilBinResult::to_json(bool with_series) const {
                    {"passing", {{"porosity", spheres_passing[k].porosity}, {"coordination_number", spheres_passing[k].coordination_number}, {"sliding_fraction", spheres_passing[k].sliding_fraction}}}});
   j["spheres"] = sph;
   j["profile"] = {{"x_m", profile_x}, {"y_m", profile_y}, {"dz_m", profile_dz}};
-  if (with_series) j["series"] = {{"t_s", t}, {"tip_x_m", tip_x}, {"draft_N", draft}, {"vertical_N", vertical}};
+  if (with_series) {
+    j["series"] = {{"t_s", t}, {"tip_x_m", tip_x}, {"draft_N", draft}, {"vertical_N", vertical}};
+    if (!bonds_broken.empty()) j["series"]["bonds_broken_fraction"] = bonds_broken;
+  }
   return j;
 }
 

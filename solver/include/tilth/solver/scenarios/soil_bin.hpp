@@ -102,6 +102,12 @@ struct SoilBinResult {
   std::vector<double> profile_y, profile_dz;
   double profile_x = 0.0;
   double bonds_broken_fraction = std::numeric_limits<double>::quiet_NaN();  // NaN: no bonds
+  // The same split by where the bond was at installation: inside the tool's path (the slab the tool
+  // sweeps: its y extent, above its lowest point) or outside it; NaN when a region has no bonds.
+  std::size_t bonds_in_path = 0, bonds_outside_path = 0;
+  double bonds_broken_in_path = std::numeric_limits<double>::quiet_NaN();
+  double bonds_broken_outside_path = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> bonds_broken;  // series: broken fraction at each sample (bonded runs)
   nlohmann::json to_json(bool with_series) const;
 };
 
