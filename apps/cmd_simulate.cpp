@@ -1,4 +1,5 @@
-// tilth simulate SCENARIO.json: runs a solver scenario file (schema: solver/README.md).
+// tilth simulate SCENARIO.json: runs a solver scenario file (schema: solver/README.md): a generic
+// scenario (balls, walls, stages), or a static test ("kind": "shear_box" / "triaxial").
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -6,6 +7,7 @@
 
 #include "command.hpp"
 #include "tilth/solver/scenario.hpp"
+#include "tilth/solver/scenarios/static_scenario.hpp"
 
 namespace {
 
@@ -26,7 +28,21 @@ tilth::app::Registration reg{{"simulate", "Run a DEM scenario file (JSON) and wr
   sub.add_flag("--series", o->series, "include recorded force series in the printed JSON");
   return [o]() {
     using namespace tilth::solver;
-    const Scenario sc = load_scenario(o->scenario);
+    const nlohmann::json j = read_json_file(o->scenario);
+    if (is_static_scenario(j)) {
+      // Shear box / triaxial: curves as CSV and result.json in --out; progress and the σ–τ line on stderr.
+      if (!o->checkpoint.empty() || o->vtk_every > 0)
+        throw std::invalid_argument(o->scenario + ": --checkpoint and --vtk-every do not apply to a " +
+                                    j.at("kind").get<std::string>() + " scenario");
+      const StaticScenario sc = parse_static_scenario(j, o->scenario);
+      StaticRunSettings st;
+      st.out_dir = o->out;
+      st.threads = o->threads;
+      st.with_series = o->series;
+      std::cout << run_static_scenario(sc, st, &std::cerr).dump(2) << std::endl;
+      return 0;
+    }
+    const Scenario sc = parse_scenario(j, o->scenario);
     RunSettings rs;
     rs.out_dir = o->out;
     rs.threads = o->threads;

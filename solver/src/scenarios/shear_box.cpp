@@ -9,6 +9,7 @@
 
 #include "../specimen/servo.hpp"
 #include "../specimen/servo_limit.hpp"
+#include "../specimen/static_test_setup.hpp"
 #include "../specimen/static_test_stats.hpp"
 #include "tilth/solver/specimen.hpp"
 
@@ -35,6 +36,13 @@ void radii(const std::string& fidelity, double& rmin, double& rmax) {
 
 }  // namespace
 
+ShearBoxSpec::ShearBoxSpec() {
+  E_c = 2.2e6;
+  porosity = 0.40;
+  bond = default_bond();
+  sample_every = 20;
+}
+
 BondModel ShearBoxSpec::default_bond() {
   BondModel b;
   b.kn = 2e6;
@@ -46,56 +54,27 @@ BondModel ShearBoxSpec::default_bond() {
 }
 
 void ShearBoxSpec::validate() const {
-  if (fidelity != "reduced" && fidelity != "paper") bad("fidelity", "expected \"reduced\" or \"paper\" (got \"" + fidelity + "\")");
-  if (!(E_c > 0.0)) bad("E_c", "must be > 0 Pa");
-  if (!(kappa > 0.0)) bad("kappa", "must be > 0");
-  if (!(mu >= 0.0)) bad("mu", "must be >= 0");
-  if (!(porosity > 0.0 && porosity < 1.0)) bad("porosity", "must lie in (0, 1)");
-  if (!(density >= 0.0)) bad("density", "must be > 0 kg/m^3 (0 = from the bulk density)");
+  validate_common("shear_box");
   if (!(normal_stress > 0.0)) bad("normal_stress", "must be > 0 Pa");
   detail::check_servo_can_hold("shear_box.normal_stress", normal_stress, E_c);
   if (!(shear_velocity > 0.0)) bad("shear_velocity", "must be > 0 m/s");
   if (!(max_displacement > 0.0 && max_displacement < 0.25 * kL)) bad("max_displacement", "must be in (0, 0.05) m");
-  if (consolidation_steps <= 0) bad("consolidation_steps", "must be > 0");
-  if (sample_every <= 0) bad("sample_every", "must be > 0");
-  if (!(damping_c0 >= -1e300)) bad("damping_c0", "must be a number");
-  if (bonded) bond.validate("shear_box.bond");
 }
 
 ShearBoxResult run_shear_box(const ShearBoxSpec& sp) {
   sp.validate();
   const auto t0 = std::chrono::steady_clock::now();
-  SpecimenSpec ss;
-  ss.lo = Vec3::Zero();
-  ss.hi = Vec3(kL, kL, kH);
-  radii(sp.fidelity, ss.r_min, ss.r_max);
-  ss.porosity = sp.porosity;
-  ss.density = sp.density > 0.0 ? sp.density : 1850.0 / (1.0 - sp.porosity);
-  ss.E_gen = 2.2e6;  // Table 1's E_c, fixed: the packing does not change with the fitted E_c
-  ss.seed = sp.seed;
-  ss.threads = 1;  // one packing per seed whatever the thread count of the test (common random numbers)
-  ss.cache_dir = sp.cache_dir;
+  double r_min = 0.0, r_max = 0.0;
+  radii(sp.fidelity, r_min, r_max);
+  const SpecimenSpec ss = detail::static_specimen_spec(sp, Vec3(kL, kL, kH), r_min, r_max, 2.2e6);
   Specimen spc = make_specimen(ss);
   System& s = spc.system;
   s.options.threads = sp.threads;
   ShearBoxResult res;
   res.specimen_from_cache = spc.from_cache;
   res.balls = s.balls.size();
-
-  // The test's contact law.
-  s.contact = ContactModel{};
-  s.contact.stiffness = StiffnessMode::Deformability;
-  s.contact.E = sp.E_c;
-  s.contact.kappa = sp.kappa;
-  s.contact.mu = sp.mu;
-  const double c = std::max(0.0, sp.damping_c0 + sp.damping_c1 * sp.shear_velocity);
-  if (c > 0.0) {
-    s.contact.damping = DampingMode::Absolute;
-    s.contact.cn = s.contact.cs = c;
-  }
-  ContactModel wall = s.contact;
-  wall.mu = 0.0;  // smooth steel walls
-  wall.damping = DampingMode::None;
+  const double c = detail::test_damping(sp, sp.shear_velocity);
+  const ContactModel wall = detail::set_test_contact_law(s, sp, c);
 
   // Walls: the lower half (bottom plane + four quads) moves; the upper half and the plate do not
   // (the plate only along z, by its servo).
@@ -117,12 +96,9 @@ ShearBoxResult run_shear_box(const ShearBoxSpec& sp) {
   upper.push_back(s.add_wall(Wall::from_mesh("upper.x1", quad_x(kL, h, 2.0 * kH), wall)));
   upper.push_back(s.add_wall(Wall::from_mesh("upper.y0", quad_y(0.0, h, 2.0 * kH), wall)));
   upper.push_back(s.add_wall(Wall::from_mesh("upper.y1", quad_y(kL, h, 2.0 * kH), wall)));
-  double ztop = 0.0, rsum = 0.0;
-  for (std::size_t i = 0; i < s.balls.size(); ++i) {
-    ztop = std::max(ztop, s.balls.x[i].z() + s.balls.r[i]);
-    rsum += s.balls.r[i];
-  }
-  const double rmean = rsum / static_cast<double>(s.balls.size());
+  double ztop = 0.0;
+  for (std::size_t i = 0; i < s.balls.size(); ++i) ztop = std::max(ztop, s.balls.x[i].z() + s.balls.r[i]);
+  const double rmean = detail::mean_radius(s);
   const std::size_t plate = s.add_wall(Wall::plane("plate", Vec3(0.0, 0.0, std::min(ztop, kH)), -Vec3::UnitZ(), wall));
   upper.push_back(plate);
   const double area = kL * kL;
@@ -150,19 +126,7 @@ ShearBoxResult run_shear_box(const ShearBoxSpec& sp) {
   }
   res.steps = k;
 
-  BondPart* bonds = nullptr;
-  if (sp.bonded) {
-    BondModel bm = sp.bond;
-    if (c > 0.0) {  // the damping line acts in bonds as in contacts
-      bm.damping = DampingMode::Absolute;
-      bm.cn = bm.cs = c;
-    }
-    bonds = &install_bonds(s, bm);
-    res.bonds = bonds->installed();
-  } else {
-    s.options.local_damping = 0.0;
-    s.prepare();
-  }
+  const BondPart* bonds = detail::start_loading(s, sp, c, res.bonds);
 
   // Shear.
   for (std::size_t w : lower) s.walls[w].velocity = Vec3(sp.shear_velocity, 0.0, 0.0);
@@ -189,7 +153,8 @@ ShearBoxResult run_shear_box(const ShearBoxSpec& sp) {
   res.residual_shear_se = st.residual_se;
   res.shear_stiffness = st.secant_half_peak;
   res.inertial_number = sp.shear_velocity / 10.0 * std::sqrt(ss.density / sp.normal_stress);
-  res.bonds_broken_fraction = bonds && bonds->installed() ? static_cast<double>(bonds->broken()) / bonds->installed() : 0.0;
+  res.quasi_static = res.inertial_number < kQuasiStaticInertialLimit;
+  res.bonds_broken_fraction = detail::broken_fraction(bonds);
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!sp.keep_series) {
     res.displacement.clear();

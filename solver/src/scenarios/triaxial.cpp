@@ -10,6 +10,7 @@
 
 #include "../specimen/servo.hpp"
 #include "../specimen/servo_limit.hpp"
+#include "../specimen/static_test_setup.hpp"
 #include "../specimen/static_test_stats.hpp"
 #include "tilth/solver/specimen.hpp"
 
@@ -17,12 +18,18 @@ namespace tilth::solver {
 
 namespace {
 
-
 [[noreturn]] void bad(const std::string& field, const std::string& what) {
   throw std::invalid_argument("triaxial." + field + ": " + what);
 }
 
 }  // namespace
+
+TriaxialSpec::TriaxialSpec() {
+  E_c = 1e6;
+  porosity = 0.3736;
+  bond = default_bond();
+  sample_every = 10;
+}
 
 BondModel TriaxialSpec::default_bond() {
   BondModel b;
@@ -35,36 +42,18 @@ BondModel TriaxialSpec::default_bond() {
 }
 
 void TriaxialSpec::validate() const {
-  if (fidelity != "reduced" && fidelity != "paper") bad("fidelity", "expected \"reduced\" or \"paper\" (got \"" + fidelity + "\")");
-  if (!(E_c > 0.0)) bad("E_c", "must be > 0 Pa");
-  if (!(kappa > 0.0)) bad("kappa", "must be > 0");
-  if (!(mu >= 0.0)) bad("mu", "must be >= 0");
-  if (!(porosity > 0.0 && porosity < 1.0)) bad("porosity", "must lie in (0, 1)");
-  if (!(density >= 0.0)) bad("density", "must be > 0 kg/m^3 (0 = from the bulk density)");
+  validate_common("triaxial");
   if (!(confining > 0.0)) bad("confining", "must be > 0 Pa");
   detail::check_servo_can_hold("triaxial.confining", confining, E_c);
   if (!(strain_rate > 0.0)) bad("strain_rate", "must be > 0 1/s");
   if (!(max_axial_strain > 0.0 && max_axial_strain < 0.3)) bad("max_axial_strain", "must be in (0, 0.3)");
-  if (consolidation_steps <= 0) bad("consolidation_steps", "must be > 0");
-  if (sample_every <= 0) bad("sample_every", "must be > 0");
-  if (bonded) bond.validate("triaxial.bond");
 }
 
 TriaxialResult run_triaxial(const TriaxialSpec& sp) {
   sp.validate();
   const auto t0 = std::chrono::steady_clock::now();
   const double W = sp.fidelity == "paper" ? 0.4 : 0.25, H = 2.0 * W;
-  SpecimenSpec ss;
-  ss.lo = Vec3::Zero();
-  ss.hi = Vec3(W, W, H);
-  ss.r_min = 0.020;
-  ss.r_max = 0.026;
-  ss.porosity = sp.porosity;
-  ss.density = sp.density > 0.0 ? sp.density : 1850.0 / (1.0 - sp.porosity);
-  ss.E_gen = 1e6;  // Table 2's E_c, fixed: the packing does not change with the fitted E_c
-  ss.seed = sp.seed;
-  ss.threads = 1;  // one packing per seed whatever the thread count of the test (common random numbers)
-  ss.cache_dir = sp.cache_dir;
+  const SpecimenSpec ss = detail::static_specimen_spec(sp, Vec3(W, W, H), 0.020, 0.026, 1e6);
   Specimen spc = make_specimen(ss);
   System& s = spc.system;
   s.options.threads = sp.threads;
@@ -75,29 +64,16 @@ TriaxialResult run_triaxial(const TriaxialSpec& sp) {
   // No gravity in the test (as PFC triaxial tests): the self-weight (about 9 kPa over 0.5 m) would
   // otherwise make the bottom platen carry more than the top and the stress state non-uniform.
   s.options.gravity = Vec3::Zero();
-  s.contact = ContactModel{};
-  s.contact.stiffness = StiffnessMode::Deformability;
-  s.contact.E = sp.E_c;
-  s.contact.kappa = sp.kappa;
-  s.contact.mu = sp.mu;
   const double strain_v = sp.strain_rate * 0.5 * H;  // speed of each axial wall
-  const double c = std::max(0.0, sp.damping_c0 + sp.damping_c1 * strain_v);
-  if (c > 0.0) {
-    s.contact.damping = DampingMode::Absolute;
-    s.contact.cn = s.contact.cs = c;
-  }
-  ContactModel wall = s.contact;
-  wall.mu = 0.0;  // frictionless platens and membranes
-  wall.damping = DampingMode::None;
+  const double c = detail::test_damping(sp, strain_v);
+  const ContactModel wall = detail::set_test_contact_law(s, sp, c);
 
   // Walls: x0, x1, y0, y1 (lateral), z0, z1 (axial). The container's planes are replaced.
   s.walls.clear();
   const std::array<Vec3, 6> inward{Vec3::UnitX(), -Vec3::UnitX(), Vec3::UnitY(), -Vec3::UnitY(), Vec3::UnitZ(), -Vec3::UnitZ()};
   const std::array<const char*, 6> names{"x0", "x1", "y0", "y1", "z0", "z1"};
   for (int k = 0; k < 6; ++k) s.add_wall(Wall::plane(names[k], (k % 2 == 0) ? Vec3::Zero() : Vec3(W, W, H), inward[k], wall));
-  double rsum = 0.0;
-  for (double r : s.balls.r) rsum += r;
-  const double rmean = rsum / static_cast<double>(s.balls.size());
+  const double rmean = detail::mean_radius(s);
   auto extent = [&](int axis) {
     return (s.walls[2 * axis + 1].position - s.walls[2 * axis].position)[axis];
   };
@@ -135,19 +111,7 @@ TriaxialResult run_triaxial(const TriaxialSpec& sp) {
   }
   res.steps = n;
 
-  BondPart* bonds = nullptr;
-  if (sp.bonded) {
-    BondModel bm = sp.bond;
-    if (c > 0.0) {
-      bm.damping = DampingMode::Absolute;
-      bm.cn = bm.cs = c;
-    }
-    bonds = &install_bonds(s, bm);
-    res.bonds = bonds->installed();
-  } else {
-    s.options.local_damping = 0.0;
-    s.prepare();
-  }
+  const BondPart* bonds = detail::start_loading(s, sp, c, res.bonds);
 
   // Axial loading.
   axial_servo = false;
@@ -180,7 +144,8 @@ TriaxialResult run_triaxial(const TriaxialSpec& sp) {
     }
   }
   res.inertial_number = sp.strain_rate * 2.0 * rmean * std::sqrt(ss.density / sp.confining);
-  res.bonds_broken_fraction = bonds && bonds->installed() ? static_cast<double>(bonds->broken()) / bonds->installed() : 0.0;
+  res.quasi_static = res.inertial_number < kQuasiStaticInertialLimit;
+  res.bonds_broken_fraction = detail::broken_fraction(bonds);
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!sp.keep_series) {
     res.axial_strain.clear();

@@ -52,6 +52,8 @@ void SpecimenSpec::validate() const {
   if (!(equilibrium_ratio > 0.0)) bad("equilibrium_ratio", "must be > 0");
   if (growth_steps < kGrowthIncrements) bad("growth_steps", "must be >= 40");
   if (max_steps <= 0) bad("max_steps", "must be > 0");
+  if (method != "grow" && method != "pour") bad("method", "expected \"grow\" or \"pour\" (got \"" + method + "\")");
+  if (method == "pour" && !(gravity.z() < 0.0)) bad("gravity", "pouring needs gravity along -z");
 }
 
 std::string specimen_hash(const SpecimenSpec& s) {
@@ -61,6 +63,7 @@ std::string specimen_hash(const SpecimenSpec& s) {
     << s.r_max << '|' << s.porosity << '|' << s.density << '|' << s.E_gen << '|' << s.local_damping << '|'
     << s.equilibrium_ratio << '|' << s.growth_steps << '|' << s.max_steps << '|' << s.max_mean_overlap << '|'
     << s.porosity_tolerance << '|' << s.gravity.transpose() << '|' << s.seed << '|' << s.threads;
+  if (s.method != "grow") o << "|method=" << s.method;  // grown specimens keep their earlier hashes
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv1a(o.str())));
   return buf;
@@ -118,6 +121,34 @@ double mean_overlap_fraction(const System& s) {
 
 namespace {
 
+// Runs until the mean unbalanced force ratio is below spec.equilibrium_ratio (checked every
+// kCheckEvery steps); `steps` counts every generation step and is held to spec.max_steps (error).
+double cycle_to_equilibrium(System& s, const SpecimenSpec& spec, std::int64_t& steps) {
+  for (;;) {
+    const double ratio = unbalanced_force_ratio(s);
+    if (ratio < spec.equilibrium_ratio) return ratio;
+    if (steps >= spec.max_steps) {
+      std::ostringstream m;
+      m << "specimen: no equilibrium within the step limit max_steps = " << spec.max_steps
+        << " (mean unbalanced force ratio " << ratio << ", required < " << spec.equilibrium_ratio << ", method "
+        << spec.method << ")";
+      throw std::runtime_error(m.str());
+    }
+    s.run(kCheckEvery);
+    steps += kCheckEvery;
+  }
+}
+
+// N = round((1 − n) V / mean ball volume) for the uniform radius distribution.
+std::size_t ball_count(const SpecimenSpec& spec) {
+  const double volume = (spec.hi - spec.lo).prod();
+  const double a = spec.r_min, b = spec.r_max;
+  const double mean_r3 = a == b ? a * a * a : (std::pow(b, 4) - std::pow(a, 4)) / (4.0 * (b - a));
+  const auto count = static_cast<std::size_t>(std::llround((1.0 - spec.porosity) * volume / (4.0 / 3.0 * kPi * mean_r3)));
+  if (count < 1) bad("porosity", "the container holds no ball at this porosity");
+  return count;
+}
+
 System generate(const SpecimenSpec& spec, Specimen& out) {
   System s;
   s.options.gravity = spec.gravity;
@@ -130,13 +161,9 @@ System generate(const SpecimenSpec& spec, Specimen& out) {
   ContactModel wall = s.contact;
   s.add_box(spec.lo, spec.hi, wall, /*open_top=*/false, "container");
 
-  const Vec3 ext = spec.hi - spec.lo;
-  const double volume = ext.prod();
   const double a = spec.r_min, b = spec.r_max;
-  const double mean_r3 = a == b ? a * a * a : (std::pow(b, 4) - std::pow(a, 4)) / (4.0 * (b - a));
-  const double solid = (1.0 - spec.porosity) * volume;
-  const auto count = static_cast<std::size_t>(std::llround(solid / (4.0 / 3.0 * kPi * mean_r3)));
-  if (count < 1) bad("porosity", "the container holds no ball at this porosity");
+  const double solid = (1.0 - spec.porosity) * (spec.hi - spec.lo).prod();
+  const std::size_t count = ball_count(spec);
   // Insert at a radius scale giving a 25% solid fraction, which random insertion reaches easily.
   const double s0 = std::min(1.0, std::cbrt(0.25 / (1.0 - spec.porosity)));
   InsertionRegion reg;
@@ -167,21 +194,71 @@ System generate(const SpecimenSpec& spec, Specimen& out) {
     s.run(per);
     steps += per;
   }
-  double ratio = 1.0;
-  for (;;) {
-    ratio = unbalanced_force_ratio(s);
-    if (ratio < spec.equilibrium_ratio) break;
-    if (steps >= spec.max_steps) {
-      std::ostringstream m;
-      m << "specimen: no equilibrium within the step limit max_steps = " << spec.max_steps
-        << " (mean unbalanced force ratio " << ratio << ", required < " << spec.equilibrium_ratio << ")";
-      throw std::runtime_error(m.str());
-    }
-    s.run(kCheckEvery);
-    steps += kCheckEvery;
-  }
+  out.unbalanced_ratio = cycle_to_equilibrium(s, spec, steps);
   out.steps = steps;
-  out.unbalanced_ratio = ratio;
+  return s;
+}
+
+// Pour and settle: the balls, at their final radii, are dropped from a column above the container
+// (the container's side walls extended upward) and settle under gravity with local damping; at
+// equilibrium the lid comes down to the container's top in growth_steps steps (compacting the
+// packing if it stands higher) and the specimen is cycled to equilibrium again. The nominal
+// porosity is exact (ball count and one common radius factor, as for growth); the porosity the
+// pour actually gives is checked against the target by check_reachable.
+System pour(const SpecimenSpec& spec, Specimen& out) {
+  System s;
+  s.options.gravity = spec.gravity;
+  s.options.threads = spec.threads;
+  s.options.local_damping = spec.local_damping;
+  s.contact.stiffness = StiffnessMode::Deformability;
+  s.contact.E = spec.E_gen;
+  s.contact.kappa = 2.0;
+  s.contact.mu = 0.0;
+  const Vec3 ext = spec.hi - spec.lo;
+  const double solid = (1.0 - spec.porosity) * ext.prod();
+  const std::size_t count = ball_count(spec);
+  // Column tall enough to hold the balls at a 25% solid fraction.
+  const double column = std::max(ext.z(), solid / (0.25 * ext.x() * ext.y()));
+  const Vec3 top(spec.hi.x(), spec.hi.y(), spec.lo.z() + column);
+  const std::size_t first = s.add_box(spec.lo, top, s.contact, /*open_top=*/false, "container");
+  const std::size_t lid = first + 5;
+  InsertionRegion reg;
+  reg.lo = spec.lo;
+  reg.hi = top;
+  reg.count = count;
+  reg.sizes = SizeDistribution::uniform(spec.r_min, spec.r_max);
+  reg.density = spec.density;
+  reg.seed = spec.seed;
+  try {
+    insert_random(s.balls, reg);
+  } catch (const std::exception& e) {
+    bad("porosity", "target " + std::to_string(spec.porosity) + " unreachable: cannot place " + std::to_string(count) +
+                        " balls in the pouring column (" + e.what() + ")");
+  }
+  double vins = 0.0;
+  for (double r : s.balls.r) vins += 4.0 / 3.0 * kPi * r * r * r;
+  const double f = std::cbrt(solid / vins);  // exact nominal porosity (|f − 1| ~ 1/sqrt(N))
+  for (std::size_t i = 0; i < s.balls.size(); ++i) s.balls.set_radius(i, f * s.balls.r[i]);
+  s.prepare();
+  std::int64_t steps = 0;
+  cycle_to_equilibrium(s, spec, steps);
+  // Close the lid: from just above the packing down to the container's top.
+  double ztop = spec.lo.z();
+  for (std::size_t i = 0; i < s.balls.size(); ++i) ztop = std::max(ztop, s.balls.x[i].z() + s.balls.r[i]);
+  Wall& w = s.walls[lid];
+  w.position.z() = std::max(ztop, spec.hi.z());
+  const double travel = w.position.z() - spec.hi.z();
+  if (travel > 0.0) {
+    w.velocity = Vec3(0.0, 0.0, -travel / (static_cast<double>(spec.growth_steps) * s.dt()));
+    s.prepare();
+    s.run(spec.growth_steps);
+    steps += spec.growth_steps;
+  }
+  s.walls[lid].velocity = Vec3::Zero();
+  s.walls[lid].position.z() = spec.hi.z();
+  s.prepare();
+  out.unbalanced_ratio = cycle_to_equilibrium(s, spec, steps);
+  out.steps = steps;
   return s;
 }
 
@@ -234,7 +311,7 @@ Specimen make_specimen(const SpecimenSpec& spec) {
       return sp;
     }
   }
-  sp.system = generate(spec, sp);
+  sp.system = spec.method == "pour" ? pour(spec, sp) : generate(spec, sp);
   check_reachable(spec, sp);
   if (!sp.cache_file.empty()) {
     std::filesystem::create_directories(spec.cache_dir);

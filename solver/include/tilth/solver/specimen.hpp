@@ -1,7 +1,8 @@
 #pragma once
-// Specimen generation (the paper's method, PFC style): balls placed at reduced radius in a closed
-// container, grown to a target porosity under gravity with local damping α (0.8), cycled to
-// equilibrium, then cached; bonds are installed by install_bonds() afterwards (so one settled
+// Specimen generation (the paper's two methods, PFC style): balls placed at reduced radius in a
+// closed container and grown to a target porosity ("grow"), or poured at full radius from a column
+// above the container, settled and closed by the lid ("pour"); both under gravity with local
+// damping α (0.8), cycled to equilibrium, then cached; bonds are installed by install_bonds() afterwards (so one settled
 // packing serves every bond parameter set).
 //
 // Equilibrium criterion: the mean unbalanced force ratio — mean over balls of |Σ contact forces +
@@ -38,6 +39,10 @@ struct SpecimenSpec {
   double porosity = 0.4;                       // target nominal porosity, in (0, 1)
   double density = 2650.0;                     // kg/m^3
   double E_gen = 1e6;                          // generation contact modulus (deformability, κ = 2)
+  // "grow": placed at reduced radius, grown to the target in 40 increments over growth_steps;
+  // "pour": dropped at full radius from a column above the container, settled, lid closed over
+  // growth_steps (pour() in specimen.cpp). Both: gravity, local damping, equilibrium criterion.
+  std::string method = "grow";
   double local_damping = 0.8;
   double equilibrium_ratio = 5e-3;
   std::int64_t growth_steps = 4000;            // radius growth, in 40 increments

@@ -11,7 +11,10 @@
 // Observables: peak τ (max of a 9-sample moving average) and residual τ (mean over the last 25% of
 // the displacement). Standard errors: the peak's from the sample-to-sample fluctuation (std of raw
 // − smoothed τ over the run, / 3 for the 9-sample average); the residual's from 4 batch means of
-// its window. Quasi-static check: inertial number I = γ̇ d̄ sqrt(ρ/σ_n) with γ̇ = v / (10 d̄) (a shear
+// its window. Both reflect the noise WITHIN one run only (one packing): they leave out the
+// seed-to-seed (packing) noise, which is far larger (reduced box at 60 kPa: within-run peak SE
+// 0.13 kPa, seeds 1 and 2 differ by 8.9 kPa). So do not use peak_shear_se as the error of a peak. For an honest error bar run several seeds: the static scenario
+// files (static_scenario.hpp, "seeds": [...]) report the mean over seeds with the seed-to-seed SE. Quasi-static check: inertial number I = γ̇ d̄ sqrt(ρ/σ_n) with γ̇ = v / (10 d̄) (a shear
 // band ten diameters thick), reported.
 //
 // Fidelity: `paper` = 2016 balls (the paper's count; at 40% porosity they need r ≈ 6.1 mm, so
@@ -22,29 +25,18 @@
 #include <string>
 #include <vector>
 
-#include "tilth/solver/bond.hpp"
+#include "tilth/solver/scenarios/static_test.hpp"
 
 namespace tilth::solver {
 
-struct ShearBoxSpec {
-  std::string fidelity = "reduced";   // "reduced" or "paper"
+struct ShearBoxSpec : StaticTestSpec {
   double normal_stress = 50e3;        // σ_n [Pa]
-  // Physical parameters (NAMES.md); defaults are the paper's Table 1.
-  double E_c = 2.2e6, kappa = 2.0, mu = 0.6, porosity = 0.40;
-  double density = 0.0;               // ball density; 0 = 1850 / (1 − porosity) (Table 1's bulk 1850)
-  bool bonded = true;
-  BondModel bond = default_bond();
-  double damping_c0 = 0.0, damping_c1 = 0.0;  // damping_line effect at the shear speed (contacts + bonds)
-  // Test control.
   double shear_velocity = 0.1;        // m/s, lower half (inertial number ≈ 2.5e-3 at 50 kPa)
   double max_displacement = 0.03;     // m (the peak comes at 15–20 mm)
-  std::int64_t consolidation_steps = 40000;
-  std::int64_t sample_every = 20;
-  std::uint64_t seed = 1;
-  int threads = 1;
-  std::string cache_dir;              // specimen cache (empty: none)
-  bool keep_series = true;
 
+  // Table 1's defaults: E_c 2.2e6 Pa, κ 2, μ 0.6, porosity 0.40, bond default_bond(), a sample
+  // every 20 steps.
+  ShearBoxSpec();
   static BondModel default_bond();    // λ̄ 0.5, k̄n 2e6, k̄s 1e6 Pa/m, σ̄ 2e4, τ̄ 1e4 Pa
   void validate() const;              // std::invalid_argument "shear_box.<field>: ..."
 };
@@ -55,6 +47,7 @@ struct ShearBoxResult {
   double residual_shear = 0.0, residual_shear_se = 0.0;
   double shear_stiffness = 0.0;       // secant τ/δ at half the peak [Pa/m]
   double inertial_number = 0.0;
+  bool quasi_static = false;          // inertial_number < kQuasiStaticInertialLimit
   double bonds_broken_fraction = 0.0;
   std::size_t balls = 0, bonds = 0;
   std::int64_t steps = 0;

@@ -7,7 +7,7 @@
 //
 // Records deviator q = σ_axial − mean lateral stress, axial strain ε_a = 1 − H/H0 and volumetric
 // strain ε_v = 1 − V/V0 (compression positive). Observables: peak q (9-sample moving average,
-// standard error as for the shear box), Young modulus E50 = q/ε_a where q first reaches half the
+// standard error as for the shear box: within one run only, see shear_box.hpp), Young modulus E50 = q/ε_a where q first reaches half the
 // peak, Poisson ratio ν = (ε_a − ε_v) / (2 ε_a) at that point (lateral over axial strain).
 //
 // Fidelity: `paper` = 0.4 x 0.4 x 0.8 m, r 20–26 mm (≈1550 balls at 37.36%: the paper's 1632
@@ -18,28 +18,18 @@
 #include <string>
 #include <vector>
 
-#include "tilth/solver/bond.hpp"
+#include "tilth/solver/scenarios/static_test.hpp"
 
 namespace tilth::solver {
 
-struct TriaxialSpec {
-  std::string fidelity = "reduced";
+struct TriaxialSpec : StaticTestSpec {
   double confining = 48698.0;          // σ3 [Pa]
-  // Table 2's static values.
-  double E_c = 1e6, kappa = 2.0, mu = 0.6, porosity = 0.3736;
-  double density = 0.0;                // 0 = 1850 / (1 − porosity)
-  bool bonded = true;
-  BondModel bond = default_bond();
-  double damping_c0 = 0.0, damping_c1 = 0.0;
   double strain_rate = 0.2;            // 1/s
   double max_axial_strain = 0.2;
-  std::int64_t consolidation_steps = 40000;
-  std::int64_t sample_every = 10;
-  std::uint64_t seed = 1;
-  int threads = 1;
-  std::string cache_dir;
-  bool keep_series = true;
 
+  // Table 2's static defaults: E_c 1e6 Pa, κ 2, μ 0.6, porosity 0.3736, bond default_bond(), a
+  // sample every 10 steps.
+  TriaxialSpec();
   static BondModel default_bond();     // λ̄ 1, k̄n 5e6, k̄s 2.5e6 Pa/m, σ̄ 2e4, τ̄ 1e4 Pa
   void validate() const;               // std::invalid_argument "triaxial.<field>: ..."
 };
@@ -49,6 +39,7 @@ struct TriaxialResult {
   double peak_deviator = 0.0, peak_deviator_se = 0.0, peak_strain = 0.0;
   double young_modulus = 0.0, poisson_ratio = 0.0;
   double inertial_number = 0.0, bonds_broken_fraction = 0.0;
+  bool quasi_static = false;           // inertial_number < kQuasiStaticInertialLimit
   std::size_t balls = 0, bonds = 0;
   std::int64_t steps = 0;
   double dt = 0.0, wall_s = 0.0;
