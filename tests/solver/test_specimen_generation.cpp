@@ -2,6 +2,7 @@
 // checkpoints of bonded specimens, and the errors of bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "tilth/solver/checkpoint.hpp"
@@ -70,6 +71,46 @@ TEST(SpecimenGeneration, ReachesTargetPorosityInEquilibriumAndIsReusedFromCache)
   SpecimenSpec other = spec;
   other.seed = 4;
   EXPECT_NE(specimen_hash(other), a.hash);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SpecimenGeneration, PouredSpecimenSettlesInsideTheContainerInEquilibriumAndIsCached) {
+  const std::string dir = fresh_dir("pour");
+  SpecimenSpec spec = small_spec(dir);
+  spec.method = "pour";
+  Specimen a = make_specimen(spec);
+  EXPECT_FALSE(a.from_cache);
+  EXPECT_LT(a.unbalanced_ratio, spec.equilibrium_ratio) << "stated criterion: mean unbalanced force ratio";
+  double solid = 0.0, top = 0.0;
+  for (std::size_t i = 0; i < a.system.balls.size(); ++i) {
+    const double r = a.system.balls.r[i];
+    solid += 4.0 / 3.0 * kPi * r * r * r;
+    top = std::max(top, a.system.balls.x[i].z() + r);
+    EXPECT_GT(r, 0.98 * spec.r_min);
+    EXPECT_LT(r, 1.02 * spec.r_max);
+  }
+  EXPECT_NEAR(1.0 - solid / 1e-3, spec.porosity, 1e-12) << "nominal porosity exact";
+  // The lid closed the container: every ball lies inside it (overlap with the lid allowed).
+  EXPECT_LT(top, spec.hi.z() + 0.5 * spec.r_min);
+  EXPECT_GT(top, 0.8 * spec.hi.z()) << "the pour fills the container";
+  EXPECT_NEAR(a.measured_porosity, spec.porosity, 0.08);
+  // Same balls and seed, other method: another packing and another cache file; grown hashes are
+  // unchanged by the method field.
+  SpecimenSpec grown = spec;
+  grown.method = "grow";
+  EXPECT_NE(specimen_hash(grown), a.hash);
+  Specimen b = make_specimen(spec);
+  EXPECT_TRUE(b.from_cache);
+  ASSERT_EQ(a.system.balls.size(), b.system.balls.size());
+  for (std::size_t i = 0; i < a.system.balls.size(); ++i) EXPECT_EQ(a.system.balls.x[i], b.system.balls.x[i]);
+  // A pour that cannot settle within the step limit is an error, not a silent result.
+  SpecimenSpec hurried = small_spec();
+  hurried.method = "pour";
+  hurried.max_steps = 300;
+  EXPECT_NE(error_of([&] { make_specimen(hurried); }).find("no equilibrium within the step limit max_steps = 300"),
+            std::string::npos);
+  hurried.method = "drop";
+  EXPECT_NE(error_of([&] { make_specimen(hurried); }).find("specimen.method"), std::string::npos);
   std::filesystem::remove_all(dir);
 }
 

@@ -13,9 +13,11 @@
 // − smoothed τ over the run, / 3 for the 9-sample average); the residual's from 4 batch means of
 // its window. Both reflect the noise WITHIN one run only (one packing): they leave out the
 // seed-to-seed (packing) noise, which is far larger (reduced box at 60 kPa: within-run peak SE
-// 0.13 kPa, seeds 1 and 2 differ by 8.9 kPa). So do not use peak_shear_se as the error of a peak. For an honest error bar run several seeds: the static scenario
-// files (static_scenario.hpp, "seeds": [...]) report the mean over seeds with the seed-to-seed SE. Quasi-static check: inertial number I = γ̇ d̄ sqrt(ρ/σ_n) with γ̇ = v / (10 d̄) (a shear
-// band ten diameters thick), reported.
+// 0.13 kPa, seeds 1 and 2 differ by 8.9 kPa). So do not use peak_shear_se as the error of a peak.
+// For an honest error bar run several seeds: the static scenario files (static_scenario.hpp,
+// "seeds": [...]) report the mean over seeds with the seed-to-seed SE.
+// Quasi-static check: inertial number I = γ̇ d̄ sqrt(ρ/σ_n) with γ̇ = v / (10 d̄) (a shear band ten
+// diameters thick), reported with quasi_static = I < kQuasiStaticInertialLimit (static_test.hpp).
 //
 // Fidelity: `paper` = 2016 balls (the paper's count; at 40% porosity they need r ≈ 6.1 mm, so
 // r 5.25–7.09 mm with the paper's r_max/r_min = 1.35 — the paper's r 2.55–3.45 mm would need about
