@@ -44,13 +44,7 @@ ShearBoxSpec::ShearBoxSpec() {
 }
 
 BondModel ShearBoxSpec::default_bond() {
-  BondModel b;
-  b.kn = 2e6;
-  b.ks = 1e6;
-  b.sigma_c = 2e4;
-  b.tau_c = 1e4;
-  b.lambda = 0.5;
-  return b;
+  return per_area_bond(2e6, 1e6, 2e4, 1e4, 0.5);
 }
 
 void ShearBoxSpec::validate() const {

@@ -279,11 +279,30 @@ json run_static_scenario(const StaticScenario& sc, const StaticRunSettings& sett
     for (std::uint64_t seed : sc.seeds) {
       json run = {{"stress_Pa", stress}, {"seed", seed}};
       const std::string csv = sc.kind + "_" + stress_tag(stress) + "Pa_seed" + std::to_string(seed) + ".csv";
+      // What both tests' results share, and the curve as CSV and (optionally) in the JSON.
+      auto record = [&](const auto& res, const std::vector<std::string>& names,
+                        const std::vector<const std::vector<double>*>& cols) {
+        run.update({{"inertial_number", res.inertial_number}, {"quasi_static", res.quasi_static},
+                    {"bonds_broken_fraction", res.bonds_broken_fraction}, {"balls", res.balls}, {"bonds", res.bonds},
+                    {"steps", res.steps}, {"dt_s", res.dt}, {"wall_s", res.wall_s},
+                    {"specimen_from_cache", res.specimen_from_cache}});
+        all_quasi_static = all_quasi_static && res.quasi_static;
+        wall += res.wall_s;
+        if (!settings.out_dir.empty()) {
+          write_csv((std::filesystem::path(settings.out_dir) / csv).string(), names, cols);
+          run["curve_csv"] = csv;
+        }
+        if (settings.with_series)
+          for (std::size_t k = 0; k < names.size(); ++k) run["series"][names[k]] = *cols[k];
+      };
+      auto configure = [&](auto spec) {
+        spec.seed = seed;
+        if (settings.threads > 0) spec.threads = settings.threads;
+        return spec;
+      };
       if (shear) {
-        ShearBoxSpec s = sc.shear_box;
+        ShearBoxSpec s = configure(sc.shear_box);
         s.normal_stress = stress;
-        s.seed = seed;
-        if (settings.threads > 0) s.threads = settings.threads;
         const ShearBoxResult res = run_shear_box(s);
         pk.push_back(res.peak_shear);
         pk_se.push_back(res.peak_shear_se);
@@ -291,31 +310,16 @@ json run_static_scenario(const StaticScenario& sc, const StaticRunSettings& sett
         rs_se.push_back(res.residual_shear_se);
         run.update({{"peak_shear_Pa", res.peak_shear}, {"peak_shear_se_within_run_Pa", res.peak_shear_se},
                     {"peak_displacement_m", res.peak_displacement}, {"residual_shear_Pa", res.residual_shear},
-                    {"residual_shear_se_within_run_Pa", res.residual_shear_se}, {"shear_stiffness_Pa_m", res.shear_stiffness},
-                    {"inertial_number", res.inertial_number}, {"quasi_static", res.quasi_static},
-                    {"bonds_broken_fraction", res.bonds_broken_fraction}, {"balls", res.balls}, {"bonds", res.bonds},
-                    {"steps", res.steps}, {"dt_s", res.dt}, {"wall_s", res.wall_s},
-                    {"specimen_from_cache", res.specimen_from_cache}});
-        all_quasi_static = all_quasi_static && res.quasi_static;
-        wall += res.wall_s;
-        if (!settings.out_dir.empty()) {
-          write_csv((std::filesystem::path(settings.out_dir) / csv).string(),
-                    {"displacement_m", "shear_stress_Pa", "normal_stress_Pa", "dilation_m"},
-                    {&res.displacement, &res.shear_stress, &res.normal_stress, &res.dilation});
-          run["curve_csv"] = csv;
-        }
-        if (settings.with_series)
-          run["series"] = {{"displacement_m", res.displacement}, {"shear_stress_Pa", res.shear_stress},
-                           {"normal_stress_Pa", res.normal_stress}, {"dilation_m", res.dilation}};
+                    {"residual_shear_se_within_run_Pa", res.residual_shear_se}, {"shear_stiffness_Pa_m", res.shear_stiffness}});
+        record(res, {"displacement_m", "shear_stress_Pa", "normal_stress_Pa", "dilation_m"},
+               {&res.displacement, &res.shear_stress, &res.normal_stress, &res.dilation});
         if (log)
           *log << sc.name << ": sigma_n " << stress << " Pa, seed " << seed << ": peak tau " << res.peak_shear
                << " Pa at " << res.peak_displacement * 1e3 << " mm, residual " << res.residual_shear << " Pa, I = "
                << res.inertial_number << ", " << res.balls << " balls, " << res.wall_s << " s" << std::endl;
       } else {
-        TriaxialSpec s = sc.triaxial;
+        TriaxialSpec s = configure(sc.triaxial);
         s.confining = stress;
-        s.seed = seed;
-        if (settings.threads > 0) s.threads = settings.threads;
         const TriaxialResult res = run_triaxial(s);
         pk.push_back(res.peak_deviator);
         pk_se.push_back(res.peak_deviator_se);
@@ -323,21 +327,9 @@ json run_static_scenario(const StaticScenario& sc, const StaticRunSettings& sett
         nu.push_back(res.poisson_ratio);
         run.update({{"peak_deviator_Pa", res.peak_deviator}, {"peak_deviator_se_within_run_Pa", res.peak_deviator_se},
                     {"peak_axial_strain", res.peak_strain}, {"young_modulus_Pa", res.young_modulus},
-                    {"poisson_ratio", res.poisson_ratio}, {"inertial_number", res.inertial_number},
-                    {"quasi_static", res.quasi_static}, {"bonds_broken_fraction", res.bonds_broken_fraction},
-                    {"balls", res.balls}, {"bonds", res.bonds}, {"steps", res.steps}, {"dt_s", res.dt},
-                    {"wall_s", res.wall_s}, {"specimen_from_cache", res.specimen_from_cache}});
-        all_quasi_static = all_quasi_static && res.quasi_static;
-        wall += res.wall_s;
-        if (!settings.out_dir.empty()) {
-          write_csv((std::filesystem::path(settings.out_dir) / csv).string(),
-                    {"axial_strain", "deviator_Pa", "volumetric_strain", "lateral_stress_Pa"},
-                    {&res.axial_strain, &res.deviator, &res.volumetric_strain, &res.lateral_stress});
-          run["curve_csv"] = csv;
-        }
-        if (settings.with_series)
-          run["series"] = {{"axial_strain", res.axial_strain}, {"deviator_Pa", res.deviator},
-                           {"volumetric_strain", res.volumetric_strain}, {"lateral_stress_Pa", res.lateral_stress}};
+                    {"poisson_ratio", res.poisson_ratio}});
+        record(res, {"axial_strain", "deviator_Pa", "volumetric_strain", "lateral_stress_Pa"},
+               {&res.axial_strain, &res.deviator, &res.volumetric_strain, &res.lateral_stress});
         if (log)
           *log << sc.name << ": sigma_3 " << stress << " Pa, seed " << seed << ": peak q " << res.peak_deviator
                << " Pa at eps_a " << res.peak_strain << ", E50 " << res.young_modulus << " Pa, nu " << res.poisson_ratio

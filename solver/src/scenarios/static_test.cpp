@@ -9,6 +9,16 @@
 
 namespace tilth::solver {
 
+BondModel StaticTestSpec::per_area_bond(double kn, double ks, double sigma_c, double tau_c, double lambda) {
+  BondModel b;
+  b.kn = kn;
+  b.ks = ks;
+  b.sigma_c = sigma_c;
+  b.tau_c = tau_c;
+  b.lambda = lambda;
+  return b;
+}
+
 void StaticTestSpec::validate_common(const std::string& prefix) const {
   auto bad = [&](const std::string& field, const std::string& what) {
     throw std::invalid_argument(prefix + "." + field + ": " + what);

@@ -32,13 +32,7 @@ TriaxialSpec::TriaxialSpec() {
 }
 
 BondModel TriaxialSpec::default_bond() {
-  BondModel b;
-  b.kn = 5e6;
-  b.ks = 2.5e6;
-  b.sigma_c = 2e4;
-  b.tau_c = 1e4;
-  b.lambda = 1.0;
-  return b;
+  return per_area_bond(5e6, 2.5e6, 2e4, 1e4, 1.0);
 }
 
 void TriaxialSpec::validate() const {

@@ -32,6 +32,8 @@ struct StaticTestSpec {
   std::string cache_dir;              // specimen cache (empty: none)
   bool keep_series = true;
 
+  // A bond with stiffness per area k̄n, k̄s [Pa/m], strengths σ̄, τ̄ [Pa] and radius multiplier λ̄.
+  static BondModel per_area_bond(double kn, double ks, double sigma_c, double tau_c, double lambda);
   // The checks common to both tests; throws std::invalid_argument "<prefix>.<field>: ...".
   void validate_common(const std::string& prefix) const;
   // Ball density used by the test (the given one, or from the bulk density and porosity).
