@@ -1,7 +1,7 @@
 // Time series are autocorrelated: testing their samples one by one inflates the statistic.
-// Aggregated per test (steady-state mean, batch-means error) the false-positive rate returns to
-// the level. Built on hand-made fit results (no simulator involved): shear-stress series at six
-// normal stresses, AR(1) noise with ρ = 0.9 whose marginal σ is what the data state.
+// Aggregated per test (steady-state mean, correlation-aware error) the false-positive rate returns
+// to the level. Built on hand-made fit results (no simulator involved): shear-stress series at six
+// normal stresses, AR(1) noise with correlation ρ whose marginal σ is what the data state.
 #include <cmath>
 #include <random>
 
@@ -14,9 +14,9 @@ using namespace tilth::calibration;
 
 namespace {
 // A fitted cohesion-like parameter shifts every sample equally; the candidate acts ∝ σ_n.
-FitResult make_fit(std::mt19937_64& rng, bool as_series) {
+FitResult make_fit(std::mt19937_64& rng, bool as_series, double rho = 0.9) {
   std::normal_distribution<double> N(0.0, 1.0);
-  const double rho = 0.9, sigma = 1.0;
+  const double sigma = 1.0;
   FitResult f;
   f.free_parameters = {"cohesion_Pa"};
   for (double sn : {10e3, 20e3, 30e3, 40e3, 50e3, 60e3}) {
@@ -38,19 +38,25 @@ FitResult make_fit(std::mt19937_64& rng, bool as_series) {
   return f;
 }
 
-double rejection_rate(bool as_series, int reps) {
+// Share of replicates whose score test rejects at each level of `alphas` (the null holds: no
+// effect in the data).
+std::vector<double> rejection_rates(bool as_series, int reps, double rho, const std::vector<double>& alphas) {
   std::mt19937_64 rng(31337);
-  int rejections = 0;
+  std::vector<int> rejections(alphas.size(), 0);
   for (int k = 0; k < reps; ++k) {
-    const FitResult f = make_fit(rng, as_series);
+    const FitResult f = make_fit(rng, as_series, rho);
     const TestedRows rows = build_tested_rows(f);
     Eigen::MatrixXd raw(static_cast<Eigen::Index>(f.points.size()), 1);
     for (std::size_t i = 0; i < f.points.size(); ++i) raw(static_cast<Eigen::Index>(i), 0) = f.points[i].covariates.at("normal_stress_Pa") * 1e-4;
     const ScoreTest t = score_test(rows.r, rows.J, rows.whiten(raw));
-    if (t.p_value < 0.01) ++rejections;
+    for (std::size_t a = 0; a < alphas.size(); ++a)
+      if (t.p_value < alphas[a]) ++rejections[a];
   }
-  return static_cast<double>(rejections) / reps;
+  std::vector<double> out;
+  for (int r : rejections) out.push_back(static_cast<double>(r) / reps);
+  return out;
 }
+double rejection_rate(bool as_series, int reps) { return rejection_rates(as_series, reps, 0.9, {0.01}).front(); }
 }  // namespace
 
 TEST(DiagnosisSeries, SeriesBecomeOneRowEach) {
@@ -77,11 +83,34 @@ TEST(DiagnosisSeries, AggregationRemovesTheAutocorrelationInflation) {
   const double agg = rejection_rate(true, 300);
   std::cout << "false-positive rate at 1%: raw samples " << raw << ", aggregated " << agg << "\n";
   EXPECT_GT(raw, 0.3);  // ρ = 0.9 inflates the variance of a sum by ≈ (1+ρ)/(1−ρ) = 19
-  // Aggregated: far less inflated, but NOT at the nominal 1%: each row's error is estimated from a
-  // window holding only ~5 correlation times (measured ≈ 9% here). A known limitation, stated in
-  // calibration/README.md; longer steady-state windows bring it down.
-  EXPECT_LT(agg, 0.15);
-  EXPECT_LT(agg, raw / 4);
+  EXPECT_LT(agg, raw / 10);
+}
+
+// The null case over many AR(1) replicates: the aggregated test must hold its level. Upper bounds:
+// the nominal rate + 3 binomial sd, per ρ (never anti-conservative). The row error is the larger of
+// two estimates, so the test is conservative by design; lower bound, pooled over ρ: half the
+// nominal rate − 3 sd (a test that never rejects would be useless). Windows of 100 samples hold
+// only ~5 correlation times at ρ = 0.9 and ~2 at ρ = 0.97: the error estimate is itself uncertain
+// there, which is what the Student-t normal scores account for.
+TEST(DiagnosisSeries, NullFalsePositiveRateIsNearNominalOverManyReplicates) {
+  const int reps = 1000;
+  const std::vector<double> alphas = {0.01, 0.05};
+  const std::vector<double> rhos = {0.0, 0.9, 0.97};
+  std::vector<double> pooled(alphas.size(), 0.0);
+  for (double rho : rhos) {
+    const std::vector<double> rates = rejection_rates(true, reps, rho, alphas);
+    for (std::size_t a = 0; a < alphas.size(); ++a) {
+      const double alpha = alphas[a], sd = std::sqrt(alpha * (1 - alpha) / reps);
+      std::cout << "rho " << rho << ": false-positive rate at " << alpha << " = " << rates[a] << " (upper bound "
+                << alpha + 3 * sd << ")\n";
+      EXPECT_LE(rates[a], alpha + 3 * sd) << "rho " << rho << " alpha " << alpha;
+      pooled[a] += rates[a] / static_cast<double>(rhos.size());
+    }
+  }
+  for (std::size_t a = 0; a < alphas.size(); ++a) {
+    const double half = alphas[a] / 2, n = reps * static_cast<double>(rhos.size());
+    EXPECT_GE(pooled[a], half - 3 * std::sqrt(half * (1 - half) / n)) << "alpha " << alphas[a];
+  }
 }
 
 TEST(DiagnosisSeries, InconsistentFitIsRejected) {

@@ -68,12 +68,13 @@ std::vector<GenericTest> generic_covariate_tests(const TestedRows& rows, const R
       const std::set<double> distinct(x.begin(), x.end());
       if (distinct.size() < 3) continue;
       const bool positive = *distinct.begin() > 0.0;
-      auto centred = [&](const std::function<double(double)>& f) {
+      // Raw (uncentred) shapes: δ = γ b(x) exactly as the shape says, so a planted v² term matches
+      // the quadratic basis, not a mix of "quadratic about the mean" and an offset. Whatever part of
+      // b the fitted parameters can absorb is removed by M (the projection orthogonal to J's
+      // columns), so each shape is tested on what re-tuning cannot mimic.
+      auto basis = [&](const std::function<double(double)>& f) {
         std::vector<double> b;
-        double mean = 0.0;
         for (double xi : x) b.push_back(f(xi));
-        for (double v : b) mean += v / static_cast<double>(b.size());
-        for (double& v : b) v -= mean;
         return b;
       };
       for (const auto& s : shapes) {
@@ -82,7 +83,7 @@ std::vector<GenericTest> generic_covariate_tests(const TestedRows& rows, const R
         t.observable = obs;
         t.covariate = cov;
         t.shape = s.name;
-        run(t, idx, centred(s.f));
+        run(t, idx, basis(s.f));
       }
       std::vector<double> sorted(distinct.begin(), distinct.end());
       const double median = sorted[(sorted.size() - 1) / 2];
@@ -91,7 +92,7 @@ std::vector<GenericTest> generic_covariate_tests(const TestedRows& rows, const R
       t.covariate = cov;
       t.shape = "step";
       t.step_at = median;
-      run(t, idx, centred([median](double xi) { return xi > median ? 1.0 : 0.0; }));
+      run(t, idx, basis([median](double xi) { return xi > median ? 1.0 : 0.0; }));
     }
   }
 

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "tilth/calibration/diagnosis/distributions.hpp"
+#include "tilth/calibration/uncertainty/chi2.hpp"
+
 namespace tilth::calibration {
 
 namespace {
@@ -16,6 +19,83 @@ std::string series_key(const PointResult& p) {
 }
 
 double point_scale(const PointResult& p) { return std::sqrt(p.sigma * p.sigma + p.prediction_se * p.prediction_se); }
+
+// Variance of the mean of m samples of an AR(1) process with marginal variance s2 and lag-1
+// correlation rho, exact for finite m (the asymptotic (1+ρ)/(1−ρ) overstates short windows).
+double ar1_variance_of_mean(double s2, double rho, std::size_t m) {
+  const double n = static_cast<double>(m);
+  if (rho == 0.0) return s2 / n;
+  const double f = (1.0 + rho) / (1.0 - rho) - 2.0 * rho * (1.0 - std::pow(rho, n)) / (n * (1.0 - rho) * (1.0 - rho));
+  return s2 / n * std::max(f, 1e-3);
+}
+
+// Normal score of a Student-t statistic: the z with the same two-sided tail probability. Dividing
+// the mean by se·t/z instead of se makes the row an N(0, 1) variate under the null even though se
+// was estimated from a few effective samples (the χ² reference of the score test needs that).
+double t_to_z_ratio(double t, double dof) {
+  const double a = std::max(std::fabs(t), 1e-6);  // the ratio is smooth at 0; avoid 0/0
+  const double p = f_upper_tail(a * a, 1.0, dof);  // P(|T_dof| > a)
+  if (!(p > 0.0)) return 1.0;                      // beyond double range: no correction possible
+  const double z = -normal_quantile(0.5 * p);
+  return z > 0.0 ? a / z : 1.0;
+}
+
+struct SeriesError {
+  double scale = 0, rho = 0, ar1_se = 0, ar1_dof = 0, batch_se = 0;
+  int batches = 0;
+};
+
+// Error of a steady-state mean from its window e (raw residuals in order along the series axis).
+// Two estimates; the larger one is used (each already t-corrected, see t_to_z_ratio):
+//  - AR(1): marginal variance max(stated, sample) — a short correlated window's sample variance is
+//    biased low; ρ̂ bias-corrected (Kendall: (mρ̂ + 1)/(m − 3), ρ̂ is biased low by ≈ (1+3ρ)/m);
+//    finite-m variance of the mean; Student t with m_eff − 1 = m(1−ρ)/(1+ρ) − 1 degrees of freedom.
+//  - batch means over batches at least two correlation lengths 2(1+ρ)/(1−ρ) long (≥ 2 batches,
+//    ≤ max_batches), Student t with B − 1 degrees of freedom: model-free when the batches are
+//    long enough; short batches are correlated and would understate the error.
+// Why (measured, ρ = 0.9, windows of 100, 6 series): ten fixed batches of 10 samples gave a 9–10%
+// false-positive rate at nominal 1% (adjacent batch means correlate); the uncorrected AR(1)
+// plug-in alone ≈ 3%; this rule ≈ 0.5%, ≤ nominal from ρ = 0 to 0.97 (tests/calibration/test_diag_series).
+SeriesError series_error(const std::vector<double>& e, double stated_var, int max_batches) {
+  SeriesError out;
+  const std::size_t m = e.size();
+  double mean = 0.0;
+  for (double v : e) mean += v / static_cast<double>(m);
+  if (m < 4) {  // too short to estimate a correlation: independent samples, stated noise
+    out.ar1_se = out.scale = std::sqrt(stated_var / static_cast<double>(m));
+    return out;
+  }
+  double c0 = 0.0, c1 = 0.0;
+  for (std::size_t k = 0; k < m; ++k) c0 += (e[k] - mean) * (e[k] - mean);
+  for (std::size_t k = 1; k < m; ++k) c1 += (e[k] - mean) * (e[k - 1] - mean);
+  const double n = static_cast<double>(m);
+  const double rho_hat = c0 > 0.0 ? c1 / c0 : 0.0;
+  out.rho = std::clamp((n * rho_hat + 1.0) / (n - 3.0), -0.5, 0.99);
+  const double s2 = std::max(stated_var, c0 / (n - 1.0));
+  out.ar1_se = std::sqrt(ar1_variance_of_mean(s2, out.rho, m));
+  out.ar1_dof = std::max(1.0, n * (1.0 - out.rho) / (1.0 + out.rho) - 1.0);
+  double scale = out.ar1_se * t_to_z_ratio(mean / out.ar1_se, out.ar1_dof);
+
+  const double rho_pos = std::max(out.rho, 0.0);
+  const double length = 2.0 * (1.0 + rho_pos) / (1.0 - rho_pos);
+  const int B = std::clamp(static_cast<int>(n / length), 2, std::max(2, max_batches));
+  std::vector<double> means(static_cast<std::size_t>(B), 0.0);
+  for (int b = 0; b < B; ++b) {
+    const std::size_t lo = m * static_cast<std::size_t>(b) / static_cast<std::size_t>(B);
+    const std::size_t hi = m * static_cast<std::size_t>(b + 1) / static_cast<std::size_t>(B);
+    for (std::size_t k = lo; k < hi; ++k) means[static_cast<std::size_t>(b)] += e[k];
+    means[static_cast<std::size_t>(b)] /= static_cast<double>(hi - lo);
+  }
+  double bm = 0.0, var = 0.0;
+  for (double v : means) bm += v / B;
+  for (double v : means) var += (v - bm) * (v - bm) / (B - 1);
+  out.batches = B;
+  out.batch_se = std::sqrt(var / B);
+  if (out.batch_se > 0.0)
+    scale = std::max(scale, out.batch_se * t_to_z_ratio(mean / out.batch_se, static_cast<double>(B - 1)));
+  out.scale = scale;
+  return out;
+}
 }  // namespace
 
 TestedRows build_tested_rows(const FitResult& fit, const AggregationOptions& options) {
@@ -90,32 +170,15 @@ TestedRows build_tested_rows(const FitResult& fit, const AggregationOptions& opt
     row.covariates = first.covariates;
     row.covariates.erase(axis);
     row.members = window;
-    row.independent_se = std::sqrt(s2 / static_cast<double>(m)) / std::sqrt(static_cast<double>(m));
-    const int B = std::min<int>(options.max_batches, static_cast<int>(m / 2));
-    if (B >= 2) {
-      std::vector<double> means(B, 0.0);
-      for (int b = 0; b < B; ++b) {
-        const std::size_t lo = m * b / B, hi = m * (b + 1) / B;
-        for (std::size_t k = lo; k < hi; ++k) means[b] += e[k];
-        means[b] /= static_cast<double>(hi - lo);
-      }
-      double mean = 0.0;
-      for (double v : means) mean += v / B;
-      double var = 0.0;
-      for (double v : means) var += (v - mean) * (v - mean) / (B - 1);
-      row.batch_se = std::sqrt(var / B);
-    }
-    // Short windows make batch means underestimate the error when the correlation time is long;
-    // an AR(1) estimate (lag-1 autocorrelation ρ̂) inflates the sample error by √((1+ρ̂)/(1−ρ̂)).
-    double mean_e = 0.0;
-    for (double v : e) mean_e += v / static_cast<double>(m);
-    double c0 = 0.0, c1 = 0.0;
-    for (std::size_t k = 0; k < m; ++k) c0 += (e[k] - mean_e) * (e[k] - mean_e);
-    for (std::size_t k = 1; k < m; ++k) c1 += (e[k] - mean_e) * (e[k - 1] - mean_e);
-    const double rho = c0 > 0.0 ? std::clamp(c1 / c0, 0.0, 0.99) : 0.0;
-    const double ar1_se =
-        m > 1 ? std::sqrt(c0 / static_cast<double>(m - 1) / static_cast<double>(m) * (1.0 + rho) / (1.0 - rho)) : 0.0;
-    row.scale = std::max({row.batch_se, ar1_se, row.independent_se});
+    const double stated_var = s2 / static_cast<double>(m);  // mean stated variance of one sample
+    row.independent_se = std::sqrt(stated_var / static_cast<double>(m));
+    const SeriesError err = series_error(e, stated_var, options.max_batches);
+    row.rho = err.rho;
+    row.ar1_se = err.ar1_se;
+    row.ar1_dof = err.ar1_dof;
+    row.batch_se = err.batch_se;
+    row.batches = err.batches;
+    row.scale = err.scale;
     out.rows.push_back(std::move(row));
     ++out.n_series;
   }

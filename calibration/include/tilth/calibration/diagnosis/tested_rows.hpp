@@ -4,10 +4,13 @@
 // Samples of one series (same data set, observable and covariates apart from the series axis) are
 // autocorrelated, so testing them one by one would inflate every statistic. Each series becomes
 // ONE row: the mean of the raw residual y − f over its steady-state window (the last
-// `steady_fraction` of the series axis), with a standard error from batch means over that window
-// (B = min(10, ⌊m/2⌋) contiguous batches) or from an AR(1) fit of the window (lag-1
-// autocorrelation ρ̂: sample error × √((1+ρ̂)/(1−ρ̂)), whichever is larger), floored at the independent-noise value
-// sqrt(mean s²/m) so a short, smooth window never claims more precision than its samples have.
+// `steady_fraction` of the series axis), with a standard error that accounts for the correlation:
+// the larger of an AR(1) error (bias-corrected lag-1 autocorrelation, marginal variance at least
+// the stated one, exact finite-window variance of the mean) and a batch-means error over batches
+// at least two correlation lengths long; each is converted from its Student-t law (few effective
+// samples) to a normal score, so a row is N(0, 1) under the null and the χ² references hold.
+// (Fixed batches of 10 samples in a window of ~5 correlation times gave 9–10% false positives
+// at nominal 1%: adjacent batch means are correlated and the se itself is uncertain.)
 // Samples before the window (the transient) are shown in the residual plots but not tested.
 // Scalar points pass through unchanged. Every quantity the tests use (r, J, and the candidates'
 // Z) is built through the same linear map, so r, J and Z stay consistent.
@@ -31,7 +34,12 @@ struct TestedRow {
   std::string series_axis;                   // "" for a scalar point
   std::vector<std::size_t> members;          // fit point indices averaged (1 for a scalar point)
   double scale = 1.0;                        // whitening: s (scalar) or the batch-means se
-  double batch_se = 0.0, independent_se = 0.0;  // series only: the two candidate errors
+  // Series only: the error estimates behind `scale` (see series_error in tested_rows.cpp).
+  double independent_se = 0.0;          // stated noise as if the samples were independent
+  double rho = 0.0;                     // bias-corrected lag-1 autocorrelation of the window
+  double ar1_se = 0.0, ar1_dof = 0.0;   // AR(1) error of the mean and its Student-t dof
+  double batch_se = 0.0;                // batch-means error over `batches` batches
+  int batches = 0;
 };
 
 struct TestedRows {
