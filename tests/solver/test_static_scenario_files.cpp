@@ -171,5 +171,17 @@ TEST(StaticScenarioFiles, SmallSeriesWritesCurvesAndSeedToSeedErrors) {
   EXPECT_EQ(mc.at("dof"), 0);
   EXPECT_NEAR(mc.at("phi_ci95_deg").get<double>(), 1.959964 * mc.at("phi_se_deg").get<double>(), 1e-9);
   EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(st.out_dir) / "result.json"));
+  // A servo given too few steps to bring the plate to σ_n stops at that limit with an error (the
+  // specimen comes from the cache, so this costs only the 50 steps).
+  ShearBoxSpec hurried = sc.shear_box;
+  hurried.normal_stress = 60000;
+  hurried.consolidation_steps = 50;
+  try {
+    run_shear_box(hurried);
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("servo cannot hold 60000 Pa"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("consolidation_steps = 50"), std::string::npos) << e.what();
+  }
   std::filesystem::remove_all(dir);
 }
