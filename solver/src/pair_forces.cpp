@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "contact_shear.hpp"
 #include "tilth/solver/system.hpp"
 
 namespace tilth::solver {
@@ -77,27 +78,10 @@ void linear_pairs(const Balls& B, PairList& P, const ContactModel& c, double dt,
         cs = 2.0 * c.beta_s * std::sqrt(mstar * ks);
       }
       if constexpr (Cutoff) fn = fn > 0.0 ? fn : 0.0;
-      // Incremental shear: rotate last step's spring force into the new tangent plane
-      // (keeping its magnitude), then add -ks vt dt.
-      Vec3 fs = pfs[p];
-      if (pfl[p] & pair_flag::kTouching) {
-        const double fsn = fs.dot(nrm);
-        if (fsn != 0.0) {
-          const double m0 = fs.squaredNorm();
-          fs -= fsn * nrm;
-          const double m1 = fs.squaredNorm();
-          if (m1 > 0.0) fs *= std::sqrt(m0 / m1);
-        }
-      } else {
-        fs.setZero();
-      }
-      fs -= (ks * dt) * vt;
-      const double fmax = c.mu * (fn > 0.0 ? fn : 0.0);
-      const double fs2 = fs.squaredNorm();
+      Vec3 fs = detail::advance_shear_spring(pfs[p], (pfl[p] & pair_flag::kTouching) != 0, nrm, vt, ks, dt);
       std::uint8_t fl = pair_flag::kTouching;
       Vec3 ft;
-      if (fs2 > fmax * fmax) {
-        fs *= fmax / std::sqrt(fs2);  // sliding: Coulomb limit, shear dashpot inactive
+      if (detail::coulomb_limit(fs, c.mu, fn)) {  // sliding: shear dashpot inactive
         ft = fs;
         fl |= pair_flag::kSliding;
       } else {

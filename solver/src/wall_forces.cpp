@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "contact_shear.hpp"
 #include "tilth/solver/system.hpp"
 
 namespace tilth::solver {
@@ -181,28 +182,8 @@ void System::wall_forces_chunk(int tid, int nt) {
           cs = 2.0 * cm.beta_s * std::sqrt(mstar * ks);
         }
         if (cm.tension_cutoff && fn < 0.0) fn = 0.0;
-        Vec3 fs = wc.fs[k];
-        if (wc.touching[k]) {
-          const double fsn = fs.dot(nrm);
-          if (fsn != 0.0) {
-            const double m0 = fs.squaredNorm();
-            fs -= fsn * nrm;
-            const double m1 = fs.squaredNorm();
-            if (m1 > 0.0) fs *= std::sqrt(m0 / m1);
-          }
-        } else {
-          fs.setZero();
-        }
-        fs -= (ks * dt) * vt;
-        const double fmax = cm.mu * (fn > 0.0 ? fn : 0.0);
-        const double fs2 = fs.squaredNorm();
-        Vec3 ft;
-        if (fs2 > fmax * fmax) {
-          fs *= fmax / std::sqrt(fs2);
-          ft = fs;
-        } else {
-          ft = fs - cs * vt;
-        }
+        Vec3 fs = detail::advance_shear_spring(wc.fs[k], wc.touching[k] != 0, nrm, vt, ks, dt);
+        const Vec3 ft = detail::coulomb_limit(fs, cm.mu, fn) ? fs : Vec3(fs - cs * vt);
         wc.fs[k] = fs;
         wc.touching[k] = 1;
         const Vec3 F = fn * nrm + ft;

@@ -1,10 +1,10 @@
 // Soil-bin scenario files: fidelity defaults, strict JSON reading (every field named in errors,
-// unknown fields rejected), validation, and the tool mesh.
+// unknown fields rejected, through the solver's one ObjectReader), validation, and the tool mesh.
 #include <cmath>
 #include <filesystem>
-#include <set>
 #include <stdexcept>
 
+#include "../json_reader.hpp"
 #include "soil_bin_internal.hpp"
 #include "tilth/solver/tool.hpp"
 
@@ -19,74 +19,15 @@ using nlohmann::json;
 constexpr double kPaperRmin = 0.016322, kPaperRmax = 0.021219;
 constexpr double kReducedScale = 1.5;
 
-class Reader {
- public:
-  Reader(const json& j, std::string source, std::string path) : j_(j), src_(std::move(source)), path_(std::move(path)) {
-    if (!j_.is_object()) fail(path_.empty() ? "scenario" : path_, "expected a JSON object");
-  }
-  [[noreturn]] void fail(const std::string& field, const std::string& what) const {
-    throw std::invalid_argument(src_ + ": " + field + ": " + what);
-  }
-  std::string at(const std::string& k) const { return path_.empty() ? k : path_ + "." + k; }
-  bool has(const std::string& k) const { return j_.contains(k); }
-  const json& raw(const std::string& k) {
-    used_.insert(k);
-    return j_.at(k);
-  }
-  void num(const std::string& k, double& out) {
-    if (!has(k)) return;
-    const json& v = raw(k);
-    if (!v.is_number()) fail(at(k), "expected a number");
-    out = v.get<double>();
-    if (!std::isfinite(out)) fail(at(k), "must be finite");
-  }
-  void integer(const std::string& k, std::int64_t& out, std::int64_t min) {
-    if (!has(k)) return;
-    const json& v = raw(k);
-    if (!v.is_number_integer()) fail(at(k), "expected an integer");
-    out = v.get<std::int64_t>();
-    if (out < min) fail(at(k), "must be >= " + std::to_string(min));
-  }
-  void boolean(const std::string& k, bool& out) {
-    if (!has(k)) return;
-    const json& v = raw(k);
-    if (!v.is_boolean()) fail(at(k), "expected true or false");
-    out = v.get<bool>();
-  }
-  void str(const std::string& k, std::string& out) {
-    if (!has(k)) return;
-    const json& v = raw(k);
-    if (!v.is_string()) fail(at(k), "expected a string");
-    out = v.get<std::string>();
-  }
-  void vec3(const std::string& k, Vec3& out) {
-    if (!has(k)) return;
-    const json& v = raw(k);
-    if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
-      fail(at(k), "expected an array of three numbers");
-    out = Vec3(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
-  }
-  std::vector<double> numbers(const std::string& k) {
-    const json& v = raw(k);
-    if (!v.is_array() || v.empty()) fail(at(k), "expected a non-empty array of numbers");
-    std::vector<double> out;
-    for (const auto& e : v) {
-      if (!e.is_number()) fail(at(k), "expected an array of numbers");
-      out.push_back(e.get<double>());
-    }
-    return out;
-  }
-  void finish() const {
-    for (auto it = j_.begin(); it != j_.end(); ++it)
-      if (!used_.count(it.key())) fail(at(it.key()), "unknown field");
-  }
-  const std::string& source() const { return src_; }
+using detail::ObjectReader;
 
- private:
-  const json& j_;
-  std::string src_, path_;
-  std::set<std::string> used_;
-};
+// A number that must also be finite (a JSON overflow such as 1e999 reads as infinity).
+double finite(ObjectReader& r, const std::string& k, double def) {
+  if (!r.has(k)) return def;
+  const double v = r.number(k);
+  if (!std::isfinite(v)) r.fail(r.field(k), "must be finite");
+  return v;
+}
 
 void apply_fidelity(SoilBinSpec& s, const std::string& f, const std::string& source) {
   if (f == "paper") {
@@ -123,42 +64,31 @@ SoilBinSpec soil_bin_spec_from_json(const json& j, const std::string& source) {
   SoilBinSpec s;
   s.source = source;
   s.bond = paper_soil_bin_bonds();
-  Reader r(j, source, "");
-  std::string fid = "reduced", ignored;
-  r.str("fidelity", fid);
-  apply_fidelity(s, fid, source);
-  r.str("name", ignored);
-  r.str("description", ignored);
-  r.str("kind", ignored);
-  std::int64_t seed = static_cast<std::int64_t>(s.seed), threads = s.threads;
-  r.integer("seed", seed, 0);
-  r.integer("threads", threads, 1);
-  s.seed = static_cast<std::uint64_t>(seed);
-  s.threads = static_cast<int>(threads);
-  r.num("depth_m", s.depth);
-  r.num("speed_m_s", s.speed);
-  r.str("cache_dir", s.cache_dir);
+  ObjectReader r(j, source, "");
+  apply_fidelity(s, r.string("fidelity", "reduced"), source);
+  for (const char* label : {"name", "description", "kind"}) r.string(label, "");  // free text, checked as strings
+  s.seed = static_cast<std::uint64_t>(r.integer("seed", static_cast<std::int64_t>(s.seed), 0));
+  s.threads = static_cast<int>(r.integer("threads", s.threads, 1));
+  s.depth = finite(r, "depth_m", s.depth);
+  s.speed = finite(r, "speed_m_s", s.speed);
+  s.cache_dir = r.string("cache_dir", s.cache_dir);
   if (r.has("bin")) {
-    Reader b(r.raw("bin"), source, "bin");
-    b.num("length", s.length);
-    b.num("width", s.width);
-    b.num("height", s.height);
+    ObjectReader b = r.object("bin");
+    s.length = finite(b, "length", s.length);
+    s.width = finite(b, "width", s.width);
+    s.height = finite(b, "height", s.height);
     b.finish();
   }
   if (r.has("soil")) {
-    Reader so(r.raw("soil"), source, "soil");
-    so.num("density", s.density);
-    so.num("porosity", s.porosity);
+    ObjectReader so = r.object("soil");
+    s.density = finite(so, "density", s.density);
+    s.porosity = finite(so, "porosity", s.porosity);
     if (so.has("sizes")) {
-      Reader z(so.raw("sizes"), source, "soil.sizes");
-      std::string kind = "uniform";
-      z.str("kind", kind);
+      ObjectReader z = so.object("sizes");
+      const std::string kind = z.string("kind", "uniform");
       if (kind == "uniform") {
-        double a = 0, b = 0;
-        z.num("r_min", a);
-        z.num("r_max", b);
         if (!z.has("r_min") || !z.has("r_max")) z.fail("soil.sizes", "uniform sizes need r_min and r_max");
-        s.sizes = SizeDistribution::uniform(a, b);
+        s.sizes = SizeDistribution::uniform(finite(z, "r_min", 0.0), finite(z, "r_max", 0.0));
       } else if (kind == "discrete") {
         if (!z.has("radii") || !z.has("mass_fractions")) z.fail("soil.sizes", "discrete sizes need radii and mass_fractions");
         s.sizes = SizeDistribution::discrete(z.numbers("radii"), z.numbers("mass_fractions"));
@@ -170,56 +100,54 @@ SoilBinSpec soil_bin_spec_from_json(const json& j, const std::string& source) {
     so.finish();
   }
   if (r.has("contact")) {
-    Reader c(r.raw("contact"), source, "contact");
-    c.num("E_c", s.E_c);
-    c.num("kappa", s.kappa);
-    c.num("mu", s.mu);
-    c.num("kn", s.kn);
-    c.num("ks", s.ks);
-    c.boolean("tension_cutoff", s.tension_cutoff);
+    ObjectReader c = r.object("contact");
+    s.E_c = finite(c, "E_c", s.E_c);
+    s.kappa = finite(c, "kappa", s.kappa);
+    s.mu = finite(c, "mu", s.mu);
+    s.kn = finite(c, "kn", s.kn);
+    s.ks = finite(c, "ks", s.ks);
+    s.tension_cutoff = c.boolean("tension_cutoff", s.tension_cutoff);
     c.finish();
   }
   if (r.has("tool")) {
-    Reader t(r.raw("tool"), source, "tool");
+    ObjectReader t = r.object("tool");
     if (t.has("generator") && t.has("mesh_file")) t.fail("tool", "give either generator or mesh_file, not both");
     if (t.has("generator")) {
-      Reader g(t.raw("generator"), source, "tool.generator");
-      std::string kind = "sweep";
-      g.str("kind", kind);
-      if (kind != "sweep") g.fail("tool.generator.kind", "expected \"sweep\"");
-      g.num("width", s.sweep.width);
-      g.num("cutting_angle_deg", s.sweep.cutting_angle_deg);
-      g.num("rake_deg", s.sweep.rake_deg);
-      g.num("wing_chord", s.sweep.wing_chord);
-      g.num("wing_thickness", s.sweep.wing_thickness);
-      g.num("shank_width", s.sweep.shank_width);
-      g.num("shank_thickness", s.sweep.shank_thickness);
-      g.num("shank_top", s.sweep.shank_top);
+      ObjectReader g = t.object("generator");
+      if (g.string("kind", "sweep") != "sweep") g.fail("tool.generator.kind", "expected \"sweep\"");
+      s.sweep.width = finite(g, "width", s.sweep.width);
+      s.sweep.cutting_angle_deg = finite(g, "cutting_angle_deg", s.sweep.cutting_angle_deg);
+      s.sweep.rake_deg = finite(g, "rake_deg", s.sweep.rake_deg);
+      s.sweep.wing_chord = finite(g, "wing_chord", s.sweep.wing_chord);
+      s.sweep.wing_thickness = finite(g, "wing_thickness", s.sweep.wing_thickness);
+      s.sweep.shank_width = finite(g, "shank_width", s.sweep.shank_width);
+      s.sweep.shank_thickness = finite(g, "shank_thickness", s.sweep.shank_thickness);
+      s.sweep.shank_top = finite(g, "shank_top", s.sweep.shank_top);
       g.finish();
     }
     if (t.has("mesh_file")) {
-      t.str("mesh_file", s.mesh_file);
+      s.mesh_file = t.string("mesh_file");
       std::filesystem::path p(s.mesh_file);
       if (p.is_relative() && source.find('/') != std::string::npos)
         s.mesh_file = (std::filesystem::path(source).parent_path() / p).string();
       s.tool_kind = SoilBinSpec::ToolKind::Mesh;
     }
-    t.num("mesh_scale", s.mesh_scale);
-    t.vec3("rotation_deg", s.tool_rotation_deg);
-    t.num("y", s.tool_y);
-    t.num("kn", s.tool_kn);
-    t.num("ks", s.tool_ks);
-    t.num("mu_ratio", s.tool_mu_ratio);
+    s.mesh_scale = finite(t, "mesh_scale", s.mesh_scale);
+    s.tool_rotation_deg = t.vec3("rotation_deg", s.tool_rotation_deg);
+    s.tool_y = finite(t, "y", s.tool_y);
+    s.tool_kn = finite(t, "kn", s.tool_kn);
+    s.tool_ks = finite(t, "ks", s.tool_ks);
+    s.tool_mu_ratio = finite(t, "mu_ratio", s.tool_mu_ratio);
     t.finish();
   }
   if (r.has("bonds")) {
-    Reader b(r.raw("bonds"), source, "bonds");
-    b.boolean("enabled", s.bonds);
-    b.num("pb_kn", s.bond.kn);
-    b.num("pb_ks", s.bond.ks);
-    b.num("pb_sigma", s.bond.sigma_c);
-    b.num("pb_tau", s.bond.tau_c);
-    b.num("pb_lambda", s.bond.lambda);
+    ObjectReader b = r.object("bonds");
+    s.bonds = b.boolean("enabled", s.bonds);
+    s.bond.kn = finite(b, "pb_kn", s.bond.kn);
+    s.bond.ks = finite(b, "pb_ks", s.bond.ks);
+    s.bond.sigma_c = finite(b, "pb_sigma", s.bond.sigma_c);
+    s.bond.tau_c = finite(b, "pb_tau", s.bond.tau_c);
+    s.bond.lambda = finite(b, "pb_lambda", s.bond.lambda);
     b.finish();
   }
   if (r.has("damping")) {
@@ -233,28 +161,26 @@ SoilBinSpec soil_bin_spec_from_json(const json& j, const std::string& source) {
       else
         r.fail("damping", "expected \"paper\", \"off\" or {\"c0\": .., \"c1\": ..}");
     } else {
-      Reader dr(d, source, "damping");
-      dr.num("c0", s.damping.c0);
-      dr.num("c1", s.damping.c1);
+      ObjectReader dr(d, source, "damping");
+      s.damping.c0 = finite(dr, "c0", s.damping.c0);
+      s.damping.c1 = finite(dr, "c1", s.damping.c1);
       dr.finish();
     }
   }
   if (r.has("effects")) {
-    Reader e(r.raw("effects"), source, "effects");
-    e.num("rolling_mu_r", s.rolling_mu_r);
-    e.num("capillary_water", s.capillary_water);
-    e.num("capillary_surface_tension", s.capillary_surface_tension);
-    e.num("tool_mu_ratio", s.tool_mu_ratio);
+    ObjectReader e = r.object("effects");
+    s.rolling_mu_r = finite(e, "rolling_mu_r", s.rolling_mu_r);
+    s.capillary_water = finite(e, "capillary_water", s.capillary_water);
+    s.capillary_surface_tension = finite(e, "capillary_surface_tension", s.capillary_surface_tension);
+    s.tool_mu_ratio = finite(e, "tool_mu_ratio", s.tool_mu_ratio);
     e.finish();
   }
   if (r.has("numerics")) {
-    Reader n(r.raw("numerics"), source, "numerics");
-    n.num("dt_safety", s.dt_safety);
-    n.num("settle_time_s", s.settle_time_s);
-    n.num("end_margin_m", s.end_margin);
-    std::int64_t samples = s.samples;
-    n.integer("samples", samples, 40);
-    s.samples = static_cast<int>(samples);
+    ObjectReader n = r.object("numerics");
+    s.dt_safety = finite(n, "dt_safety", s.dt_safety);
+    s.settle_time_s = finite(n, "settle_time_s", s.settle_time_s);
+    s.end_margin = finite(n, "end_margin_m", s.end_margin);
+    s.samples = static_cast<int>(n.integer("samples", s.samples, 40));
     n.finish();
   }
   r.finish();
