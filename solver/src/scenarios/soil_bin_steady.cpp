@@ -40,11 +40,11 @@ SteadyWindow detect_steady_state(const std::vector<double>& y) {
     for (std::size_t i = 0; i < kBatch; ++i) z[k] += y[k * kBatch + i];
     z[k] /= static_cast<double>(kBatch);
   }
-  // MSER: d* = argmin_d  sum_{k>=d} (z_k - mean_d)^2 / (n - d)^2, over d < n/2 (+ one beyond to
-  // see whether the minimum lies past half).
+  // MSER: d* = argmin_d  sum_{k>=d} (z_k - mean_d)^2 / (n - d)^2 over d <= n/2 (White 1997's
+  // MSER-5; truncating more than half the run leaves too little to average).
   std::size_t best = 0;
   double best_v = 1e300;
-  for (std::size_t d = 0; d + kMinBatches <= nb; ++d) {
+  for (std::size_t d = 0; d <= nb / 2 && d + kMinBatches <= nb; ++d) {
     double s = 0.0, s2 = 0.0;
     for (std::size_t k = d; k < nb; ++k) {
       s += z[k];
@@ -57,10 +57,37 @@ SteadyWindow detect_steady_state(const std::vector<double>& y) {
       best = d;
     }
   }
-  if (best > nb / 2) {
-    w.note = "no steady state: the force keeps changing (MSER truncation at " + std::to_string(best * kBatch) + " of " +
-             std::to_string(y.size()) + " samples, beyond half the cut)";
-    w.first = best * kBatch;
+  // Is what is left steady? Regress 10 batch means of the window on their index: a slope whose
+  // t-statistic exceeds 5.04 (two-sided p < 0.001 with 8 degrees of freedom) means the force is
+  // still drifting. The earlier rule (MSER's minimum beyond half the run) flagged about one
+  // reduced-fidelity DEM cut in ten whose force was merely noisy; a trend test asks the question
+  // directly and errs at the stated rate.
+  constexpr int kTrendBatches = 10;
+  constexpr double kTrendT = 5.04;
+  const std::size_t first = best * kBatch;
+  const std::size_t len = (y.size() - first) / kTrendBatches;
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  std::vector<double> bm(kTrendBatches, 0.0);
+  for (int k = 0; k < kTrendBatches; ++k) {
+    for (std::size_t i = 0; i < len; ++i) bm[k] += y[first + static_cast<std::size_t>(k) * len + i];
+    bm[k] /= static_cast<double>(len);
+    sx += k;
+    sy += bm[k];
+    sxx += static_cast<double>(k) * k;
+    sxy += k * bm[k];
+  }
+  const double n = kTrendBatches;
+  const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  const double icpt = (sy - slope * sx) / n;
+  double sse = 0.0;
+  for (int k = 0; k < kTrendBatches; ++k) sse += (bm[k] - icpt - slope * k) * (bm[k] - icpt - slope * k);
+  const double se_slope = std::sqrt(sse / (n - 2.0) / (sxx - sx * sx / n));
+  const double t = se_slope > 0.0 ? slope / se_slope : (slope != 0.0 ? 1e300 : 0.0);
+  if (std::fabs(t) > kTrendT) {
+    w.note = "no steady state: the force keeps changing (after MSER truncation at " + std::to_string(first) + " of " +
+             std::to_string(y.size()) + " samples it still drifts by " + std::to_string(slope * (n - 1.0)) +
+             " over the window, trend t = " + std::to_string(t) + ")";
+    w.first = first;
     return w;
   }
   w.steady = true;
