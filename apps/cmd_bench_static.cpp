@@ -20,7 +20,7 @@ tilth::app::Registration reg{{"bench-static", "Benchmark: shear-box series (4 no
     std::string fidelity = "paper";
     std::vector<double> stresses{20e3, 40e3, 60e3, 80e3};
     double confining = 48698.0;
-    int threads = 2;
+    int threads = 1;  // on this shared 2-core machine 2 threads ran slower than 1 under load
     long long seed = 1;
     bool no_triaxial = false;
   };

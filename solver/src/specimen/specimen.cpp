@@ -149,7 +149,9 @@ std::size_t ball_count(const SpecimenSpec& spec) {
   return count;
 }
 
-System generate(const SpecimenSpec& spec, Specimen& out) {
+// The generation system: gravity, local damping, the frictionless generation law, a closed box
+// [spec.lo, top] of the same law.
+System generation_system(const SpecimenSpec& spec, const Vec3& top) {
   System s;
   s.options.gravity = spec.gravity;
   s.options.threads = spec.threads;
@@ -158,19 +160,19 @@ System generate(const SpecimenSpec& spec, Specimen& out) {
   s.contact.E = spec.E_gen;
   s.contact.kappa = 2.0;
   s.contact.mu = 0.0;
-  ContactModel wall = s.contact;
-  s.add_box(spec.lo, spec.hi, wall, /*open_top=*/false, "container");
+  s.add_box(spec.lo, top, s.contact, /*open_top=*/false, "container");
+  return s;
+}
 
-  const double a = spec.r_min, b = spec.r_max;
-  const double solid = (1.0 - spec.porosity) * (spec.hi - spec.lo).prod();
+// Inserts ball_count(spec) balls of radii uniform in scale x [r_min, r_max] into [spec.lo, top];
+// returns the factor f that makes the nominal porosity exact (final radius = f x inserted radius).
+double insert_balls(System& s, const SpecimenSpec& spec, const Vec3& top, double scale) {
   const std::size_t count = ball_count(spec);
-  // Insert at a radius scale giving a 25% solid fraction, which random insertion reaches easily.
-  const double s0 = std::min(1.0, std::cbrt(0.25 / (1.0 - spec.porosity)));
   InsertionRegion reg;
   reg.lo = spec.lo;
-  reg.hi = spec.hi;
+  reg.hi = top;
   reg.count = count;
-  reg.sizes = SizeDistribution::uniform(s0 * a, s0 * b);
+  reg.sizes = SizeDistribution::uniform(scale * spec.r_min, scale * spec.r_max);
   reg.density = spec.density;
   reg.seed = spec.seed;
   try {
@@ -181,7 +183,14 @@ System generate(const SpecimenSpec& spec, Specimen& out) {
   }
   double vins = 0.0;
   for (double r : s.balls.r) vins += 4.0 / 3.0 * kPi * r * r * r;
-  const double f = std::cbrt(solid / vins);  // final radius = f x inserted radius: exact porosity
+  return std::cbrt((1.0 - spec.porosity) * (spec.hi - spec.lo).prod() / vins);
+}
+
+System generate(const SpecimenSpec& spec, Specimen& out) {
+  System s = generation_system(spec, spec.hi);
+  // Insert at a radius scale giving a 25% solid fraction, which random insertion reaches easily.
+  const double s0 = std::min(1.0, std::cbrt(0.25 / (1.0 - spec.porosity)));
+  const double f = insert_balls(s, spec, spec.hi, s0);
   // Inserted radii by stable id (slots are permuted by the spatial re-sort).
   std::vector<double> r0(s.balls.next_id, 0.0);
   for (std::size_t i = 0; i < s.balls.size(); ++i) r0[s.balls.id[i]] = s.balls.r[i];
@@ -206,38 +215,14 @@ System generate(const SpecimenSpec& spec, Specimen& out) {
 // porosity is exact (ball count and one common radius factor, as for growth); the porosity the
 // pour actually gives is checked against the target by check_reachable.
 System pour(const SpecimenSpec& spec, Specimen& out) {
-  System s;
-  s.options.gravity = spec.gravity;
-  s.options.threads = spec.threads;
-  s.options.local_damping = spec.local_damping;
-  s.contact.stiffness = StiffnessMode::Deformability;
-  s.contact.E = spec.E_gen;
-  s.contact.kappa = 2.0;
-  s.contact.mu = 0.0;
   const Vec3 ext = spec.hi - spec.lo;
   const double solid = (1.0 - spec.porosity) * ext.prod();
-  const std::size_t count = ball_count(spec);
   // Column tall enough to hold the balls at a 25% solid fraction.
   const double column = std::max(ext.z(), solid / (0.25 * ext.x() * ext.y()));
   const Vec3 top(spec.hi.x(), spec.hi.y(), spec.lo.z() + column);
-  const std::size_t first = s.add_box(spec.lo, top, s.contact, /*open_top=*/false, "container");
-  const std::size_t lid = first + 5;
-  InsertionRegion reg;
-  reg.lo = spec.lo;
-  reg.hi = top;
-  reg.count = count;
-  reg.sizes = SizeDistribution::uniform(spec.r_min, spec.r_max);
-  reg.density = spec.density;
-  reg.seed = spec.seed;
-  try {
-    insert_random(s.balls, reg);
-  } catch (const std::exception& e) {
-    bad("porosity", "target " + std::to_string(spec.porosity) + " unreachable: cannot place " + std::to_string(count) +
-                        " balls in the pouring column (" + e.what() + ")");
-  }
-  double vins = 0.0;
-  for (double r : s.balls.r) vins += 4.0 / 3.0 * kPi * r * r * r;
-  const double f = std::cbrt(solid / vins);  // exact nominal porosity (|f − 1| ~ 1/sqrt(N))
+  System s = generation_system(spec, top);
+  const std::size_t lid = 5;  // container.zmax
+  const double f = insert_balls(s, spec, top, 1.0);  // |f − 1| ~ 1/sqrt(N)
   for (std::size_t i = 0; i < s.balls.size(); ++i) s.balls.set_radius(i, f * s.balls.r[i]);
   s.prepare();
   std::int64_t steps = 0;
