@@ -4,7 +4,10 @@
 #   tests/bench/compare_liggghts.sh            # 3 seeds each, 25000 settle + 12500 cut steps, v 1 m/s, c 5 Ns/m
 #   SEEDS="1" SETTLE=5000 CUT=2500 tests/bench/compare_liggghts.sh   # a quick look
 #
-# tilth runs with 2 OpenMP threads (`tilth bench soilbin --threads 2`), LIGGGHTS with
+# tilth runs the SHIPPED example solver/scenarios/soilbin_liggghts.json (the in.soilbin work: same
+# balls, box, contact law, dt, skin, insertion region, settle/cut steps, blade pose and speed; passed
+# explicitly with --scenario, override with SCENARIO=...), so the mean draft compared here is that
+# example's. tilth runs with 2 OpenMP threads (`tilth bench soilbin --threads 2`), LIGGGHTS with
 # `mpirun --allow-run-as-root -np 2`. The runs alternate (tilth seed 1, LIGGGHTS seed 1, tilth seed 2, ...)
 # so both codes see the same machine load; they never run at the same time (that would put four
 # threads on two cores). Throughput = 10,000 x cut steps / cut-phase wall time. The mean horizontal
@@ -20,6 +23,7 @@ V="${V:-1.0}"
 C="${C:-5}"
 SEEDS="${SEEDS:-1 2 3}"
 WINDOW="${WINDOW:-0.3}"
+SCENARIO="${SCENARIO:-$repo/solver/scenarios/soilbin_liggghts.json}"
 work="$repo/tests/bench/work"
 mkdir -p "$work"
 
@@ -39,7 +43,7 @@ for d in "$repo/../shared/bench/liggghts" /work/shared/bench/liggghts; do
 done
 [ -n "$shared" ] || { echo "compare_liggghts: cannot find ../shared/bench/liggghts/in.soilbin" >&2; exit 2; }
 if ! (cd "$work" && python3 "$shared/make_tool_stl.py") 2>/dev/null; then
-  "$TILTH" bench soilbin --write-tool-stl "$work/tool.stl"
+  "$TILTH" bench soilbin --scenario "$SCENARIO" --write-tool-stl "$work/tool.stl"
 fi
 
 # Seeds: LIGGGHTS needs primes > 10000. Seed 1 is the file as shipped.
@@ -47,9 +51,10 @@ pdd_seed() { case "$1" in 1) echo 32452843;; 2) echo 49979687;; 3) echo 86028121
 ins_seed() { case "$1" in 1) echo 32452867;; 2) echo 67867967;; 3) echo 104395301;; esac; }
 
 echo "machine: $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)" >&2
+echo "tilth scenario: $SCENARIO (shipped example of in.soilbin); LIGGGHTS input: $shared/in.soilbin" >&2
 for s in $SEEDS; do
   echo "seed $s: tilth ..." >&2
-  OMP_PROC_BIND=${OMP_PROC_BIND:-false} "$TILTH" bench soilbin --threads 2 --seed "$s" --settle-steps "$SETTLE" \
+  OMP_PROC_BIND=${OMP_PROC_BIND:-false} "$TILTH" bench soilbin --scenario "$SCENARIO" --threads 2 --seed "$s" --settle-steps "$SETTLE" \
     --cut-steps "$CUT" --v "$V" --c "$C" > "$work/tilth_$s.json"
   echo "seed $s: liggghts ..." >&2
   sed -e "s/32452843/$(pdd_seed "$s")/; s/32452867/$(ins_seed "$s")/; s/^thermo[[:space:]]\+1000[[:space:]]*$/thermo 100/" \
@@ -59,8 +64,8 @@ for s in $SEEDS; do
     echo "compare_liggghts: liggghts failed (see $work/log_$s.lammps)" >&2; exit 1; }
 done
 
-python3 - "$work" "$CUT" "$V" "$WINDOW" $SEEDS <<'PY'
-import json, re, sys
+SCENARIO="$SCENARIO" python3 - "$work" "$CUT" "$V" "$WINDOW" $SEEDS <<'PY'
+import json, os, re, sys
 work, cut, v, window = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
 seeds = sys.argv[5:]
 dt = 4e-5
@@ -96,7 +101,7 @@ for s, t, l in zip(seeds, T, L):
 tc, lc = mean([t["cut_psps"] for t in T]), mean([l["cut_psps"] for l in L])
 ts, ls = mean([t["settle_psps"] for t in T]), mean([l["settle_psps"] for l in L])
 tf, lf = mean([t["fx"] for t in T]), mean([l["fx"] for l in L])
-summary = {"seeds": seeds, "cut_steps": cut, "v_m_s": v, "window_m": window,
+summary = {"tilth_scenario": os.environ["SCENARIO"], "seeds": seeds, "cut_steps": cut, "v_m_s": v, "window_m": window,
            "tilth": {"settle_psps": ts, "cut_psps": tc, "mean_fx_N": tf},
            "liggghts": {"settle_psps": ls, "cut_psps": lc, "mean_fx_N": lf},
            "cut_throughput_ratio": tc / lc, "settle_throughput_ratio": ts / ls, "force_ratio": tf / lf,

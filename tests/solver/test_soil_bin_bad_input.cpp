@@ -58,3 +58,16 @@ TEST(SoilBinSteadyState, AcceptsANoisyPlateauAndRefusesADrift) {
   EXPECT_FALSE(d.steady);
   EXPECT_NE(d.note.find("no steady state"), std::string::npos);
 }
+
+TEST(SoilBinSteadyState, AResultWithoutSteadyStateSaysSoInsteadOfAMean) {
+  SoilBinResult r;
+  r.steady = false;
+  r.steady_note = "no steady state: the best truncation lies beyond half of the series";
+  r.draft_N = 123.0;  // must not be reported
+  const nlohmann::json j = r.to_json(false);
+  EXPECT_FALSE(j.at("steady").get<bool>());
+  EXPECT_NE(j.at("steady_note").get<std::string>().find("no steady state"), std::string::npos);
+  EXPECT_FALSE(j.contains("draft_N"));
+  EXPECT_FALSE(j.contains("vertical_N"));
+  EXPECT_FALSE(j.contains("window_tip_x_m"));
+}
