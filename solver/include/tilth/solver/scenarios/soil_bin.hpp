@@ -11,7 +11,8 @@
 //    kn = pi R E_c/2 at E_c = 0.55 MPa is 1.41e4-1.83e4 N/m, bracketing the paper's Kn 1.73e4
 //    (which is the value for R = 20 mm), whereas 10-13 mm balls would give 0.86e4-1.12e4.
 //  - "reduced": bin 1.0 x 0.4 x 0.35 m, radii x 1.5 of paper (24.5-31.8 mm), ~920 balls; a cut at
-//    0.8 m/s takes ~4,000 steps (~3 s on one core); seed-to-seed draft noise ~2 % (solver/README.md).
+//    0.8 m/s takes ~4,000 steps (~1-3 s on one core); seed-to-seed draft sd at 0.25 m depth 3-10 %
+//    (up to ~10 % at 0.8 m/s, solver/README.md "Soil bin: issue 4 status").
 // Every field of a fidelity's defaults can be overridden in the scenario.
 #include <cstdint>
 #include <limits>
