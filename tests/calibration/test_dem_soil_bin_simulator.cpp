@@ -62,6 +62,9 @@ TEST(DemSoilBin, ObservablesCommonRandomNumbersAndSpecimenCache) {
   ASSERT_TRUE(rd.observables.count("bonds_broken_fraction"));
   EXPECT_GT(rd.observables.at("bonds_broken_fraction").value, 0.0);
   EXPECT_LE(rd.observables.at("bonds_broken_fraction").value, 1.0);
+  ASSERT_TRUE(rd.observables.count("bonds_broken_in_path_fraction"));
+  ASSERT_TRUE(rd.observables.count("bonds_broken_outside_path_fraction"));
+  EXPECT_GT(rd.observables.at("bonds_broken_in_path_fraction").value, rd.observables.at("bonds_broken_outside_path_fraction").value);
   // mu shapes the settled packing: a new specimen.
   SimulationRequest e = request(cache);
   e.parameters["mu"] = 0.3;
