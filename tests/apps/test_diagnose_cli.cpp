@@ -1,0 +1,89 @@
+// `tilth diagnose DIR` and `tilth diagnose DIR --add EFFECT` end to end on the analytic surrogate:
+// soil-bin data generated in the test with the damping line on (c0 = 30, c1 = −8, 2% noise); `tilth
+// fit` without it misses; the diagnosis written to DIR ranks damping_line first, significant; the
+// refit brings the RMS whitened residual to ≤ 1.5 with the drop within ×2 of the predicted one and
+// writes the before/after files and the side-by-side report. Bad input: unknown effect, no fit.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "../calibration/test_diag_support.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+struct CliRun {
+  int code = -1;
+  std::string out;
+};
+
+CliRun run(const std::string& args) {
+  const std::string cmd = std::string("CI=true ") + TILTH_BINARY + " " + args + " 2>&1";
+  CliRun r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+nlohmann::json read(const fs::path& p) { return nlohmann::json::parse(std::ifstream(p)); }
+}  // namespace
+
+TEST(DiagnoseCli, FitDiagnoseAddDampingLine) {
+  diagtest::register_all();
+  const fs::path dir = diagtest::temp_dir("cli");
+  auto truth = diagtest::soil();
+  truth["damping_c0"] = 30.0;
+  truth["damping_c1"] = -8.0;
+  const std::string data = diagtest::write_draft_data(dir, truth, 301);
+  const std::string job = diagtest::write_job(dir, data, {"gamma_kg_m3"});
+  const fs::path out = dir / "fit";
+
+  CliRun r = run("fit " + job + " --out " + out.string() + " --threads 2 --store none --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto fit = read(out / "fit.json");
+  EXPECT_LT(fit.at("p_value").get<double>(), 1e-4) << "the undamped baseline must miss";
+
+  r = run("diagnose " + out.string() + " --threads 2 --no-store --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto d = read(out / "diagnosis.json");
+  EXPECT_EQ(d.at("format"), "tilth.diagnosis/1");
+  const auto& top = d.at("candidates").at(0);
+  EXPECT_EQ(top.at("effect"), "damping_line");
+  EXPECT_EQ(top.at("rank"), 1);
+  EXPECT_TRUE(top.at("significant").get<bool>());
+  EXPECT_LT(top.at("p_value").get<double>(), 0.01);
+  EXPECT_TRUE(fs::exists(out / "diagnosis.md"));
+
+  r = run("diagnose " + out.string() + " --add damping_line --threads 2 --no-store --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto ba = read(out / "before_after.json");
+  EXPECT_EQ(ba.at("format"), "tilth.before_after/1");
+  EXPECT_EQ(ba.at("effect"), "damping_line");
+  const double rms_after = ba.at("error_after").at("rms_whitened_residual").get<double>();
+  EXPECT_LE(rms_after, 1.5) << ba.at("error_after");
+  EXPECT_LT(rms_after, ba.at("error_before").at("rms_whitened_residual").get<double>());
+  const double ratio = ba.at("drop").at("ratio").get<double>();
+  EXPECT_GT(ratio, 0.5);
+  EXPECT_LT(ratio, 2.0);
+  EXPECT_TRUE(fs::exists(out / "add_damping_line" / "fit.json"));
+  EXPECT_TRUE(fs::exists(out / "report.html"));
+
+  // Bad input: an unknown effect and a directory with no finished fit are clear errors.
+  r = run("diagnose " + out.string() + " --add no_such_effect --quiet");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("no_such_effect"), std::string::npos) << r.out;
+  const fs::path empty = dir / "empty";
+  fs::create_directories(empty);
+  r = run("diagnose " + empty.string() + " --quiet");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("no finished fit"), std::string::npos) << r.out;
+  fs::remove_all(dir);
+}
