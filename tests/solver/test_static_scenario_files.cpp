@@ -169,6 +169,7 @@ TEST(StaticScenarioFiles, SmallSeriesWritesCurvesAndSeedToSeedErrors) {
   }
   const json& mc = r.at("mohr_coulomb").at("peak");
   EXPECT_EQ(mc.at("dof"), 0);
+  EXPECT_FALSE(mc.contains("warning")) << "two seeds: the errors are seed-to-seed";
   EXPECT_NEAR(mc.at("phi_ci95_deg").get<double>(), 1.959964 * mc.at("phi_se_deg").get<double>(), 1e-9);
   EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(st.out_dir) / "result.json"));
   // A servo given too few steps to bring the plate to σ_n stops at that limit with an error (the

@@ -26,8 +26,8 @@ constexpr double kH = 0.08;  // two halves of 40 mm
 
 void radii(const std::string& fidelity, double& rmin, double& rmax) {
   if (fidelity == "paper") {
-    rmin = 5.25e-3;
-    rmax = 7.09e-3;
+    rmin = 5.156e-3;  // N = round(0.6 x box / mean ball volume) = 2016, the paper's count
+    rmax = 6.961e-3;
   } else {
     rmin = 7.5e-3;
     rmax = 10.1e-3;

@@ -367,12 +367,19 @@ json run_static_scenario(const StaticScenario& sc, const StaticRunSettings& sett
     } else {
       out["mohr_coulomb"] = {{"peak", triaxial_mohr_coulomb_json(sc.stresses, peaks, peak_ses)}};
     }
+    // With one seed the stated errors are the within-run ones; with two stresses nothing is left
+    // to check them against, so the intervals are far too narrow: say so.
+    if (sc.seeds.size() == 1 && sc.stresses.size() == 2)
+      for (auto& fit : out["mohr_coulomb"])
+        fit["warning"] = "one seed and two stresses: the intervals rest on the within-run errors alone, which leave out "
+                         "the seed-to-seed noise; list several seeds or more stresses";
     const json& m = out["mohr_coulomb"]["peak"];
     if (log && m.contains("phi_deg"))
       *log << sc.name << ": sigma-tau line (peaks, " << m["points"].get<std::size_t>() << " stresses, "
            << (sc.seeds.size() > 1 ? "seed-to-seed" : "within-run") << " errors): c = " << m["cohesion_Pa"].get<double>()
            << " +/- " << m["cohesion_ci95_Pa"].get<double>() << " Pa, phi = " << m["phi_deg"].get<double>() << " +/- "
-           << m["phi_ci95_deg"].get<double>() << " deg (95%)" << std::endl;
+           << m["phi_ci95_deg"].get<double>() << " deg (95%)" << (m.contains("warning") ? "; WARNING: " : "")
+           << (m.contains("warning") ? m["warning"].get<std::string>() : "") << std::endl;
   }
   if (!settings.out_dir.empty()) {
     const auto path = std::filesystem::path(settings.out_dir) / "result.json";

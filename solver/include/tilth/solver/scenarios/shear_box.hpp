@@ -19,10 +19,9 @@
 // Quasi-static check: inertial number I = γ̇ d̄ sqrt(ρ/σ_n) with γ̇ = v / (10 d̄) (a shear band ten
 // diameters thick), reported with quasi_static = I < kQuasiStaticInertialLimit (static_test.hpp).
 //
-// Fidelity: `paper` = 2016 balls (the paper's count; at 40% porosity they need r ≈ 6.1 mm, so
-// r 5.25–7.09 mm with the paper's r_max/r_min = 1.35 — the paper's r 2.55–3.45 mm would need about
-// 17 000 balls), `reduced` = r 7.5–10.1 mm (~660 balls) and a shorter consolidation. Physics,
-// rates and displacements are the same.
+// Fidelity: `paper` = 2016 balls (the paper's count; at 40% porosity they need r 5.156–6.961 mm
+// with the paper's r_max/r_min = 1.35 — the paper's r 2.55–3.45 mm would need about 17 000
+// balls), `reduced` = r 7.5–10.1 mm (658 balls). Physics, rates and displacements are the same.
 #include <cstdint>
 #include <string>
 #include <vector>
