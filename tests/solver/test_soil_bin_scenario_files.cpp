@@ -39,3 +39,11 @@ TEST(SoilBinFiles, PaperFidelityHoldsTenThousandBallsInThePapersBin) {
   EXPECT_DOUBLE_EQ(r.mu, s.mu);
   EXPECT_DOUBLE_EQ(r.E_c, s.E_c);
 }
+
+TEST(SoilBinFiles, DampingDefaultsToThePapersLineAndCanBeSwitchedOff) {
+  const SoilBinSpec d = soil_bin_spec_from_json(nlohmann::json::object(), "default.json");
+  EXPECT_DOUBLE_EQ(d.damping.at(0.8), 31.5 - 13.6 * 0.8);
+  EXPECT_DOUBLE_EQ(d.damping.at(2.8), 0.0);  // clamped at zero above 31.5 / 13.6 = 2.32 m/s
+  const SoilBinSpec off = soil_bin_spec_from_json({{"damping", "off"}}, "off.json");
+  EXPECT_DOUBLE_EQ(off.damping.at(0.8), 0.0);
+}

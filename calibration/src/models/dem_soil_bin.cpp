@@ -50,6 +50,8 @@ json soil_bin_json(const SimulationRequest& req, int threads) {
   if (bonds || any_pb) j["bonds"]["enabled"] = bonds;
   if (P.count("damping_c0") || P.count("damping_c1"))
     j["damping"] = {{"c0", P.count("damping_c0") ? P.at("damping_c0") : 0.0}, {"c1", P.count("damping_c1") ? P.at("damping_c1") : 0.0}};
+  else
+    j["damping"] = "off";  // damping is a fit parameter here: none given, none applied
   put("effects", "rolling_mu_r", "rolling_mu_r");
   put("effects", "capillary_water", "capillary_water");
   put("effects", "capillary_surface_tension", "capillary_surface_tension");

@@ -62,7 +62,7 @@ struct SoilBinSpec {
   bool bonds = false;
   BondModel bond = paper_soil_bin_bonds();  // pb_kn, pb_ks (per area), pb_sigma, pb_tau, pb_lambda
   // Effects.
-  DampingLine damping;        // damping_line (off by default)
+  DampingLine damping = DampingLine::paper();  // damping_line: the paper's c(v) = max(0, 31.5 - 13.6 v) unless "off"
   double rolling_mu_r = 0.0;  // rolling_resistance
   double capillary_water = 0.0, capillary_surface_tension = 0.072;  // capillary
   // Numerics and durations.
