@@ -82,6 +82,17 @@ TEST(TwinAnalytic, GlobalThenPolish) {
   ASSERT_GE(r.history.size(), 25u);
 }
 
+// The job's max_evaluations bounds LM too (Ceres itself counts iterations, each 2p + 1 or more
+// evaluations): at most one iteration's worth beyond the budget (the check runs between iterations).
+TEST(TwinAnalytic, LevenbergMarquardtRespectsTheEvaluationBudget) {
+  auto ex = executor();
+  const int budget = 15, p = 3;
+  const auto r = run_fit(twin_job("lm_budget", {{"method", "lm"}, {"diff_step", 0.01}, {"max_evaluations", budget}}, 11), *ex);
+  std::cout << "LM evaluations with a budget of " << budget << ": " << r.history.size() << "\n";
+  EXPECT_GE(static_cast<int>(r.history.size()), 2 * p + 1);
+  EXPECT_LE(static_cast<int>(r.history.size()), budget + 2 * (2 * p + 1));
+}
+
 TEST(TwinAnalytic, SameSeedSameResult) {
   auto ex1 = executor(1), ex2 = executor(2);
   const auto a = run_fit(twin_job("det1", {{"method", "bobyqa"}}, 5), *ex1);

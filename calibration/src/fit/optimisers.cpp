@@ -115,6 +115,21 @@ class CentralDifferenceCost : public ceres::CostFunction {
 };
 }  // namespace
 
+// Ceres limits iterations, not model evaluations, and one LM iteration costs 2p + 1 or more (the
+// trial point, then residuals and central differences at an accepted one): without this the
+// job's max_evaluations was overrun by up to ~2.5x (measured on the DEM twin job: 105 for 60).
+class EvaluationBudget : public ceres::IterationCallback {
+ public:
+  EvaluationBudget(const StageObjective& objective, int budget) : objective_(objective), budget_(budget) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+    return objective_.evaluations() >= budget_ ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const StageObjective& objective_;
+  int budget_;
+};
+
 OptimiserOutcome optimise_lm(StageObjective& objective, const std::vector<double>& u0, const OptimiserOptions& options,
                              const LossOptions& loss) {
   const std::size_t p = u0.size();
@@ -140,6 +155,8 @@ OptimiserOutcome optimise_lm(StageObjective& objective, const std::vector<double
   so.function_tolerance = options.ftol;
   so.parameter_tolerance = options.xtol;
   so.gradient_tolerance = 1e-12;
+  EvaluationBudget budget(objective, default_max_evaluations(options, p));
+  so.callbacks.push_back(&budget);
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
   OptimiserOutcome out;
