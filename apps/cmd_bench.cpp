@@ -100,7 +100,7 @@ tilth::app::Registration reg{{"bench", "Benchmarks of the solver (soilbin: the L
   auto& b = o->bonded;
   const std::string only = "soilbin-bonded only: ";
   sub.add_option("--fidelity", b.fidelity, only + "paper or reduced")->check(CLI::IsMember({"paper", "reduced"}))->capture_default_str();
-  sub.add_option("--speeds", b.speeds, only + "tool speeds [m/s]")->check(CLI::PositiveNumber)->capture_default_str();
+  sub.add_option("--speeds", b.speeds, only + "tool speeds [m/s] (each > 0; the scenario check names a bad one)")->capture_default_str();
   sub.add_option("--depth", b.depth, only + "working depth [m]")->capture_default_str();
   sub.add_option("--damping", b.damping, only + "damping law: paper (c = max(0, 31.5 - 13.6 v)) or off")
       ->check(CLI::IsMember({"paper", "off"}))->capture_default_str();
