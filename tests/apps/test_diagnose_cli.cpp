@@ -5,35 +5,15 @@
 // writes the before/after files and the side-by-side report. Bad input: unknown effect, no fit.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include "../calibration/test_diag_support.hpp"
+#include "cli_support.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
-struct CliRun {
-  int code = -1;
-  std::string out;
-};
-
-CliRun run(const std::string& args) {
-  const std::string cmd = std::string("CI=true ") + TILTH_BINARY + " " + args + " 2>&1";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-nlohmann::json read(const fs::path& p) { return nlohmann::json::parse(std::ifstream(p)); }
+using cliapp::CliRun;
+using cliapp::run;
+using cliapp::read_json;
 }  // namespace
 
 TEST(DiagnoseCli, FitDiagnoseAddDampingLine) {
@@ -48,12 +28,12 @@ TEST(DiagnoseCli, FitDiagnoseAddDampingLine) {
 
   CliRun r = run("fit " + job + " --out " + out.string() + " --threads 2 --store none --quiet");
   ASSERT_EQ(r.code, 0) << r.out;
-  const auto fit = read(out / "fit.json");
+  const auto fit = read_json(out / "fit.json");
   EXPECT_LT(fit.at("p_value").get<double>(), 1e-4) << "the undamped baseline must miss";
 
   r = run("diagnose " + out.string() + " --threads 2 --no-store --quiet");
   ASSERT_EQ(r.code, 0) << r.out;
-  const auto d = read(out / "diagnosis.json");
+  const auto d = read_json(out / "diagnosis.json");
   EXPECT_EQ(d.at("format"), "tilth.diagnosis/1");
   const auto& top = d.at("candidates").at(0);
   EXPECT_EQ(top.at("effect"), "damping_line");
@@ -64,7 +44,7 @@ TEST(DiagnoseCli, FitDiagnoseAddDampingLine) {
 
   r = run("diagnose " + out.string() + " --add damping_line --threads 2 --no-store --quiet");
   ASSERT_EQ(r.code, 0) << r.out;
-  const auto ba = read(out / "before_after.json");
+  const auto ba = read_json(out / "before_after.json");
   EXPECT_EQ(ba.at("format"), "tilth.before_after/1");
   EXPECT_EQ(ba.at("effect"), "damping_line");
   const double rms_after = ba.at("error_after").at("rms_whitened_residual").get<double>();

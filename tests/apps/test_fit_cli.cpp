@@ -2,36 +2,19 @@
 // input with a message naming file and field, and write nothing that looks like a finished fit.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
-#include <sys/wait.h>
 #include <unistd.h>
+
+#include "cli_support.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
-struct Run {
-  int code = -1;
-  std::string out;
-};
-
-Run run(const std::string& args) {
-  const std::string cmd = std::string("CI=true ") + TILTH_BINARY + " " + args + " 2>&1";
-  Run r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using cliapp::run;
 
 fs::path examples() { return fs::path(TILTH_SOURCE_DIR) / "experiments_data" / "examples"; }
 
@@ -42,7 +25,7 @@ fs::path scratch(const std::string& name) {
   return d;
 }
 
-nlohmann::json read(const fs::path& p) { return nlohmann::json::parse(std::ifstream(p)); }
+using cliapp::read_json;
 void write(const fs::path& p, const nlohmann::json& j) { std::ofstream(p) << j.dump(1); }
 }  // namespace
 
@@ -56,7 +39,7 @@ TEST(ValidateCli, ShippedExamplesAreValid) {
 
 TEST(ValidateCli, BadDataFilesNameFileAndField) {
   const auto dir = scratch("validate_data");
-  auto d = read(examples() / "soil_bin_analytic.json");
+  auto d = read_json(examples() / "soil_bin_analytic.json");
   d["points"][2].erase("sigma");
   d["points"][5]["covariates"]["velocity_m_s"] = 1.0;
   d["units"]["draft_N"] = "kN";
@@ -77,7 +60,7 @@ TEST(ValidateCli, BadDataFilesNameFileAndField) {
 TEST(ValidateCli, BadJobNamesFileAndField) {
   const auto dir = scratch("validate_job");
   fs::copy(examples() / "soil_bin_analytic.json", dir / "soil_bin_analytic.json");
-  auto j = read(examples() / "job_draft.json");
+  auto j = read_json(examples() / "job_draft.json");
   j["optimiser"]["trust_radius"] = 0.3;
   j["parameters"]["phi_deg"]["bounds"] = {45, 15};
   j["parameters"]["gamma_kg_m3"]["start"] = 5000;
@@ -92,7 +75,7 @@ TEST(ValidateCli, BadJobNamesFileAndField) {
 TEST(FitCli, BadJobFailsBeforeAnySimulationAndLeavesNoFit) {
   const auto dir = scratch("fit_bad");
   fs::copy(examples() / "soil_bin_analytic.json", dir / "soil_bin_analytic.json");
-  auto j = read(examples() / "job_draft.json");
+  auto j = read_json(examples() / "job_draft.json");
   j["parameters"]["phi_deg"]["start"] = 60;
   write(dir / "job.json", j);
   const auto r = run("fit " + (dir / "job.json").string() + " --out " + (dir / "out").string());
@@ -108,7 +91,7 @@ TEST(FitCli, FitsTheExampleJobAndWritesTheFitDirectory) {
   const auto r = run("fit " + (examples() / "job_draft.json").string() + " --out " + (dir / "out").string() + " --threads 2");
   ASSERT_EQ(r.code, 0) << r.out;
   for (const char* f : {"job.json", "fit.json", "report.json"}) EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
-  const auto fit = read(dir / "out" / "fit.json");
+  const auto fit = read_json(dir / "out" / "fit.json");
   EXPECT_EQ(fit["format"], "tilth.fit/1");
   for (const char* key : {"parameters", "free_parameters", "covariance", "correlation", "identifiability", "points", "jacobian",
                           "chi2", "dof", "p_value", "simulations", "wall_s", "history", "optimiser", "seed"})
@@ -125,7 +108,7 @@ TEST(FitCli, FitsTheExampleJobAndWritesTheFitDirectory) {
   EXPECT_EQ(fit["points"].size(), 12u);
   EXPECT_EQ(fit["jacobian"]["values"].size(), 12u);
   // The job copy has absolute data paths and validates on its own.
-  const auto job = read(dir / "out" / "job.json");
+  const auto job = read_json(dir / "out" / "job.json");
   EXPECT_TRUE(fs::path(job["datasets"][0]["file"].get<std::string>()).is_absolute());
   EXPECT_EQ(run("validate " + (dir / "out" / "job.json").string()).code, 0);
 }

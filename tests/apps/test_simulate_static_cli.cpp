@@ -4,37 +4,20 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
+
+#include "cli_support.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct CmdResult {
-  int status = -1;
-  std::string out, err;
-};
-CmdResult run(const std::string& args, const fs::path& cwd) {
-  const std::string cmd =
-      "cd '" + cwd.string() + "' && '" + std::string(TILTH_BINARY) + "' " + args + " 2> err.txt";
-  CmdResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  char buf[4096];
-  while (p && fgets(buf, sizeof buf, p)) r.out += buf;
-  const int st = p ? pclose(p) : -1;
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  std::ifstream e(cwd / "err.txt");
-  std::ostringstream s;
-  s << e.rdbuf();
-  r.err = s.str();
-  return r;
-}
+using cliapp::CmdResult;
+using cliapp::run_in;
 fs::path temp_dir(const std::string& name) {
   auto p = fs::temp_directory_path() /
            ("tilth_simstatic_" + name + "_" + std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
@@ -53,7 +36,7 @@ nlohmann::json short_triaxial() {
 TEST(SimulateStaticCli, ShortTriaxialWritesCurveAndResult) {
   const auto dir = temp_dir("run");
   write(dir / "tx.json", short_triaxial());
-  const CmdResult r = run("simulate tx.json --out out", dir);
+  const CmdResult r = run_in("simulate tx.json --out out", dir);
   ASSERT_EQ(r.status, 0) << r.err;
   const auto printed = nlohmann::json::parse(r.out);
   std::ifstream f(dir / "out" / "result.json");
@@ -76,16 +59,16 @@ TEST(SimulateStaticCli, BadFilesExitTwoNamingFileAndField) {
   auto j = short_triaxial();
   j["soil"] = {{"porosity", 1.2}};
   write(dir / "porous.json", j);
-  CmdResult r = run("simulate porous.json", dir);
+  CmdResult r = run_in("simulate porous.json", dir);
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("porous.json: soil.porosity: must lie in (0, 1)"), std::string::npos) << r.err;
   j = short_triaxial();
   j["bonds"] = {{"sigma_c", -1.0}};
   write(dir / "weak.json", j);
-  r = run("simulate weak.json", dir);
+  r = run_in("simulate weak.json", dir);
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("weak.json: bonds.sigma_c: must be >= 0"), std::string::npos) << r.err;
-  r = run("simulate weak.json --checkpoint x.h5", dir);
+  r = run_in("simulate weak.json --checkpoint x.h5", dir);
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("do not apply"), std::string::npos) << r.err;
   fs::remove_all(dir);
