@@ -5,23 +5,13 @@
 #include <cmath>
 #include <set>
 
+#include "spec_support.hpp"
 #include "tilth/calibration/fit/optimisers.hpp"
 #include "tilth/calibration/uncertainty/chi2.hpp"
 #include "tilth/calibration/uncertainty/covariance.hpp"
 
 using namespace tilth::calibration;
-
-namespace {
-ParameterSpec make_spec(const char* name, double lo, double hi, Scale scale, double start) {
-  ParameterSpec s;
-  s.name = name;
-  s.lower = lo;
-  s.upper = hi;
-  s.scale = scale;
-  s.start = start;
-  return s;
-}
-}  // namespace
+using tilth::calibration::testing::make_spec;
 
 TEST(Chi2, KnownQuantiles) {
   // Tabulated 95% points of χ²: 3.841459 (1 dof), 5.991465 (2), 18.307038 (10), 124.342113 (100).

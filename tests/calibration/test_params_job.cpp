@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "spec_support.hpp"
 #include "test_fit_support.hpp"
 #include "tilth/calibration/fit/job.hpp"
 #include "tilth/calibration/models/evaluate.hpp"
@@ -12,16 +13,6 @@ using namespace tilth::calibration;
 using namespace tilth::calibration::testing;
 
 namespace {
-ParameterSpec make_spec(const char* name, double lo, double hi, Scale scale, double start) {
-  ParameterSpec s;
-  s.name = name;
-  s.lower = lo;
-  s.upper = hi;
-  s.scale = scale;
-  s.start = start;
-  return s;
-}
-
 struct Files {
   fs::path dir, job;
 };
