@@ -40,7 +40,10 @@ void register_damping_line_effect() {
   c0.lower = 0.0;
   c0.upper = 200.0;
   c0.neutral = 0.0;
-  c0.fd_step = 5.0;
+  // Steps large enough that a DEM draft moves well above its run-to-run noise (about 5% at reduced
+  // fidelity): c = 20 Ns/m raises the reduced bin's draft at 0.8 m/s by about 28% (measured, 8
+  // seeds), c = 5 Ns/m by only ~1.3 noise SDs, which left the score test differentiating noise.
+  c0.fd_step = 20.0;
   c0.meaning = "damping coefficient at zero speed (intercept of the line)";
   EffectParameter c1;
   c1.name = "damping_c1";
@@ -48,7 +51,7 @@ void register_damping_line_effect() {
   c1.lower = -100.0;
   c1.upper = 100.0;
   c1.neutral = 0.0;
-  c1.fd_step = 2.0;
+  c1.fd_step = 5.0;
   // At c0 = c1 = 0 the clamp max(0, ·) has a kink: a negative c1 gives c ≡ 0 (no change), so a
   // central difference would halve the slope. Step into the region where the effect is on.
   c1.step_rule = StepRule::Forward;

@@ -58,7 +58,9 @@ double plan_value(const nlohmann::json& v) {
   return 0.0;
 }
 
-nlohmann::json stage_parameters(const ReproducePlan& plan, const std::vector<std::string>& free, const ParameterMap& held) {
+// priors: name → (mean, sd) attached to parameters free in this stage.
+nlohmann::json stage_parameters(const ReproducePlan& plan, const std::vector<std::string>& free, const ParameterMap& held,
+                                const std::map<std::string, std::pair<double, double>>& priors = {}) {
   nlohmann::json out = nlohmann::json::object();
   for (const auto& [name, v] : plan.parameters.items()) {
     if (v.is_object() && v.contains("tie")) {
@@ -73,6 +75,8 @@ nlohmann::json stage_parameters(const ReproducePlan& plan, const std::vector<std
         p["start"] = std::clamp(h->second, lo, hi);
         p.erase("value");
       }
+      const auto pr = priors.find(name);
+      if (pr != priors.end()) p["prior"] = {{"mean", pr->second.first}, {"sd", pr->second.second}};
       out[name] = p;
     } else {
       out[name] = h != held.end() ? h->second : plan_value(v);
@@ -92,11 +96,12 @@ nlohmann::json stage_datasets(const ReproducePlan& plan, const std::vector<std::
   return ds;
 }
 
-nlohmann::json job_document(const ReproducePlan& plan, const std::string& stage, const PlanStage& s, const ParameterMap& held) {
+nlohmann::json job_document(const ReproducePlan& plan, const std::string& stage, const PlanStage& s, const ParameterMap& held,
+                            const std::map<std::string, std::pair<double, double>>& priors = {}) {
   nlohmann::json j = {{"name", plan.name + ": " + stage},
                       {"description", "stage '" + stage + "' of the reproduction plan " + plan.path},
                       {"datasets", stage_datasets(plan, s.datasets)},
-                      {"parameters", stage_parameters(plan, s.free, held)},
+                      {"parameters", stage_parameters(plan, s.free, held, priors)},
                       {"seed", plan.seed}};
   const nlohmann::json& opt = s.optimiser.is_null() ? plan.optimiser : s.optimiser;
   if (!opt.is_null()) j["optimiser"] = opt;
@@ -135,6 +140,15 @@ nlohmann::json dynamic_job_document(const ReproducePlan& plan, const ParameterMa
   return job_document(plan, "dynamic baseline", plan.dynamic_stage, static_values);
 }
 
+nlohmann::json dynamic_job_document(const ReproducePlan& plan, const FitResult& static_fit) {
+  std::map<std::string, std::pair<double, double>> priors;
+  if (plan.dynamic_stage.prior_from_static)
+    for (const auto& p : static_fit.parameters)
+      if (p.free && contains(plan.dynamic_stage.free, p.name) && std::isfinite(p.se) && p.se > 0.0)
+        priors[p.name] = {p.value, p.se};
+  return job_document(plan, "dynamic baseline", plan.dynamic_stage, static_fit.values(), priors);
+}
+
 Reproduction run_reproduction(const ReproducePlan& plan, Executor& executor, const ReproduceOptions& options) {
   if (options.out_dir.empty()) throw std::invalid_argument("run_reproduction: no output directory");
   const auto t0 = std::chrono::steady_clock::now();
@@ -165,7 +179,7 @@ Reproduction run_reproduction(const ReproducePlan& plan, Executor& executor, con
   // 2. Dynamic baseline, static values held, no effect.
   say(options, "dynamic baseline: fitting " + std::to_string(plan.dynamic_stage.free.size()) +
                    " parameters on the soil bin, static values held, no damping");
-  const nlohmann::json ddoc = dynamic_job_document(plan, r.static_fit.values());
+  const nlohmann::json ddoc = dynamic_job_document(plan, r.static_fit);
   write_file_atomically((out / "dynamic" / "job_input.json").string(), ddoc.dump(2) + "\n");
   r.dynamic_job = job_from_json(ddoc, (out / "dynamic" / "job_input.json").string());
   r.baseline = fit_stage(r.dynamic_job, exec, (out / "dynamic").string(), options, "dynamic baseline");

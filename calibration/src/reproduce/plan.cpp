@@ -44,8 +44,13 @@ PlanStage parse_stage(const nlohmann::json& doc, const char* key, const std::str
   const auto& j = doc.at(key);
   const std::string k = key;
   for (const auto& [name, v] : j.items())
-    if (name != "datasets" && name != "free" && name != "optimiser")
-      faults.push_back({file, k + "." + name, "unknown field; expected datasets, free, optimiser"});
+    if (name != "datasets" && name != "free" && name != "optimiser" && !(k == "dynamic" && name == "prior_from_static"))
+      faults.push_back({file, k + "." + name,
+                        std::string("unknown field; expected datasets, free, optimiser") + (k == "dynamic" ? ", prior_from_static" : "")});
+  if (j.contains("prior_from_static")) {
+    if (!j.at("prior_from_static").is_boolean()) faults.push_back({file, k + ".prior_from_static", "expected true or false"});
+    else s.prior_from_static = j.at("prior_from_static").get<bool>();
+  }
   if (j.contains("datasets")) s.datasets = string_list(j.at("datasets"), k + ".datasets", file, faults);
   if (s.datasets.empty()) faults.push_back({file, k + ".datasets", "missing; expected the ids of the stage's data sets"});
   for (const auto& id : s.datasets)

@@ -194,8 +194,12 @@ nlohmann::json reproduction_json(const Reproduction& r) {
     ranking.push_back({{"effect", c.effect}, {"status", c.status}, {"rank", c.rank}, {"p_value", num(c.test.p_value)},
                        {"p_bonferroni", num(c.p_bonferroni)}, {"significant", c.significant}});
   std::string top;
+  const Candidate* top_candidate = nullptr;
   for (const auto& c : r.diagnosis.candidates)
-    if (c.rank == 1) top = c.effect;
+    if (c.rank == 1) {
+      top = c.effect;
+      top_candidate = &c;
+    }
   j["diagnosis"] = {{"top", top}, {"ranking", ranking}, {"findings", r.diagnosis.findings}};
   if (r.effect_added)
     j["before_after"] = {{"effect", r.effect},          {"rms_before", r.added.before.rms},
@@ -216,7 +220,14 @@ nlohmann::json reproduction_json(const Reproduction& r) {
                  {"paper_hours_per_run", {plan.paper_hours_lo, plan.paper_hours_hi}}};
 
   nlohmann::json findings = nlohmann::json::array();
-  if (!top.empty()) findings.push_back("The diagnosis of the undamped baseline ranks '" + top + "' first.");
+  // Say whether the top-ranked effect is significant: a first rank at p = 0.3 is no finding.
+  if (top_candidate && top_candidate->significant)
+    findings.push_back("The diagnosis of the undamped baseline ranks '" + top + "' first (p = " +
+                       fmt(top_candidate->test.p_value, "%.2g") + ", significant).");
+  else if (top_candidate)
+    findings.push_back("The diagnosis of the undamped baseline ranks '" + top + "' first, but it is not significant (p = " +
+                       fmt(top_candidate->test.p_value, "%.2g") + ", Bonferroni p = " + fmt(top_candidate->p_bonferroni, "%.2g") +
+                       "): the data do not show it above their noise, so nothing is added.");
   else findings.push_back("The diagnosis of the baseline ranks no registered effect.");
   if (r.effect_added) {
     double worst_b = 0, worst_a = 0;

@@ -59,5 +59,7 @@ Reproduction run_reproduction(const ReproducePlan& plan, Executor& executor, con
 // a stage by hand). `static_values` holds the static stage's fitted values (for the dynamic job).
 nlohmann::json static_job_document(const ReproducePlan& plan);
 nlohmann::json dynamic_job_document(const ReproducePlan& plan, const ParameterMap& static_values);
+// As above, and with the plan's dynamic.prior_from_static: normal priors from the static fit.
+nlohmann::json dynamic_job_document(const ReproducePlan& plan, const FitResult& static_fit);
 
 }  // namespace tilth::calibration

@@ -35,6 +35,11 @@ struct PlanDataSet {
 struct PlanStage {
   std::vector<std::string> datasets, free;
   nlohmann::json optimiser;  // null = the plan's
+  // Dynamic stage only: a parameter free here that the static stage fitted gets a normal prior
+  // at the static value with the static standard error, so the soil bin refines what the
+  // laboratory tests measured instead of forgetting it (sequential calibration). Without it a
+  // free E_c alone can mimic a missing speed-dependent effect on a DEM draft series.
+  bool prior_from_static = false;
 };
 
 struct PlanComparison {
