@@ -102,6 +102,12 @@ std::string gp_quote(const std::string& s) {
   return out + "'";
 }
 
+std::string gp_tics(const std::vector<std::string>& names) {
+  std::string s = "(";
+  for (std::size_t i = 0; i < names.size(); ++i) s += (i ? ", " : "") + gp_quote(names[i]) + " " + std::to_string(i);
+  return s + ")";
+}
+
 std::string gp_num(double v) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", v);

@@ -2,6 +2,7 @@
 // Draws plots by running gnuplot on a script (svg terminal), one script and one SVG per plot
 // under DIR/plots/. When gnuplot is absent every plot comes back "missing" with the reason.
 #include <string>
+#include <vector>
 
 #include "document.hpp"
 
@@ -21,6 +22,8 @@ class Gnuplot {
 };
 
 std::string gp_quote(const std::string& s);  // a single-quoted gnuplot string literal
+// A tics list `('a' 0, 'b' 1, ...)`: names[i] labels position i.
+std::string gp_tics(const std::vector<std::string>& names);
 std::string gp_num(double v);                // round-trip text of a finite double
 // A datablock `$name << EOD ... EOD` from rows of already formatted cells.
 std::string gp_datablock(const std::string& name, const std::vector<std::vector<std::string>>& rows);

@@ -9,12 +9,6 @@
 namespace tilth::calibration::report {
 
 namespace {
-std::string tics(const std::vector<std::string>& names) {
-  std::string s = "(";
-  for (std::size_t i = 0; i < names.size(); ++i) s += (i ? ", " : "") + gp_quote(names[i]) + " " + std::to_string(i);
-  return s + ")";
-}
-
 // An array of objects as a table of their scalar fields (columns in first-seen order).
 void generic_table(Document& doc, const nlohmann::json& rows) {
   std::vector<std::string> columns;
@@ -55,7 +49,7 @@ void sensitivity_section(Context& c, const nlohmann::json& report) {
     c.doc.table({"parameter", "μ*", "μ", "σ"}, rows);
     if (!names.empty()) {
       std::string body = gp_datablock("M", data);
-      body += "set xtics " + tics(names) + "\nset xrange [-0.6:" + std::to_string(names.size()) + "-0.4]\n";
+      body += "set xtics " + gp_tics(names) + "\nset xrange [-0.6:" + std::to_string(names.size()) + "-0.4]\n";
       body += "set yrange [0:*]\nset ylabel 'μ* [σ per unit step]'\nset style fill solid 0.6\nset boxwidth 0.6\nset grid y\n";
       body += "plot $M using 1:2 with boxes lc rgb '#4393c3' title 'μ*', $M using 1:3 with points pt 7 lc rgb '#b2182b' title 'σ'\n";
       c.doc.plots({c.gnuplot.draw(c.prefix + "morris", "Morris screening", body)});
@@ -88,7 +82,7 @@ void sensitivity_section(Context& c, const nlohmann::json& report) {
       if (extent > 0 && values.size() <= 200) {
         std::string body = gp_datablock("E", data);
         body += "set palette defined (-1 '#2166ac', 0 '#f7f7f7', 1 '#b2182b')\nset cbrange [" + gp_num(-extent) + ":" + gp_num(extent) + "]\n";
-        body += "set xtics " + tics(names) + "\nset ylabel 'data point'\nset yrange [-0.5:" + std::to_string(values.size()) +
+        body += "set xtics " + gp_tics(names) + "\nset ylabel 'data point'\nset yrange [-0.5:" + std::to_string(values.size()) +
                 "-0.5] reverse\nset xrange [-0.5:" + std::to_string(names.size()) + "-0.5]\n";
         body += "plot $E matrix with image notitle\n";
         c.doc.plots({c.gnuplot.draw(c.prefix + "elasticities", "Local elasticities", body, 560,
@@ -179,10 +173,7 @@ void before_after_section(Context& c, const nlohmann::json& ba) {
                       std::isfinite(fa) ? gp_num(fa) : "NaN"});
     }
     if (data.empty()) continue;
-    std::sort(data.begin(), data.end(), [](const auto& a, const auto& b) { return std::stod(a[0]) < std::stod(b[0]); });
-    std::string body = gp_datablock("D", data);
-    body += "set xlabel " + gp_quote(g.axis.empty() ? "point" : g.axis) + "\nset ylabel " + gp_quote(g.observable) +
-            "\nset key top left\nset grid\nset offsets graph 0.04, graph 0.04, 0, 0\n";
+    std::string body = group_plot_head(g, std::move(data));
     body += "plot $D using 1:2:3 with yerrorbars pt 7 lc rgb '#000000' title 'measured ± σ', "
             "$D using 1:4 with linespoints pt 6 dt 2 lc rgb '#878787' title " + gp_quote(lb) + ", "
             "$D using 1:5 with linespoints pt 6 lc rgb '#d6604d' title " + gp_quote(la) + "\n";

@@ -10,18 +10,18 @@
 
 namespace tilth::calibration::report {
 
-namespace {
-std::string tics(const std::vector<std::string>& names) {
-  std::string s = "(";
-  for (std::size_t i = 0; i < names.size(); ++i) s += (i ? ", " : "") + gp_quote(names[i]) + " " + std::to_string(i);
-  return s + ")";
-}
-}  // namespace
-
 std::string safe_name(const std::string& s) {
   std::string out;
   for (char c : s) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-') ? c : '_';
   return out.substr(0, 60);
+}
+
+std::string group_plot_head(const PointGroup& g, std::vector<std::vector<std::string>> rows) {
+  std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return std::stod(a[0]) < std::stod(b[0]); });
+  std::string body = gp_datablock("D", rows);
+  body += "set xlabel " + gp_quote(g.axis.empty() ? "point" : g.axis) + "\nset ylabel " + gp_quote(g.observable) +
+          "\nset key top left\nset grid\nset offsets graph 0.04, graph 0.04, 0, 0\n";
+  return body;
 }
 
 std::vector<PointGroup> group_points(const nlohmann::json& points) {
@@ -131,7 +131,7 @@ void parameter_section(Context& c, const nlohmann::json& fit) {
     data.push_back({std::to_string(i), gp_num(bars[i].x), gp_num(bars[i].lo), gp_num(bars[i].hi)});
   }
   std::string body = gp_datablock("P", data);
-  body += "set ytics " + tics(names) + "\nset yrange [-0.5:" + std::to_string(bars.size()) + "-0.5] reverse\n";
+  body += "set ytics " + gp_tics(names) + "\nset yrange [-0.5:" + std::to_string(bars.size()) + "-0.5] reverse\n";
   body += relative ? "set xlabel 'fitted value (0) and 95% interval, relative to the value [%]'\n"
                    : "set xlabel 'fitted value and 95% interval within the bounds (0 = lower, 1 = upper; log where the scale is)'\n"
                      "set xrange [-0.05:1.05]\n";
@@ -190,7 +190,7 @@ void correlation_section(Context& c, const nlohmann::json& fit) {
   const int n = static_cast<int>(names.size());
   std::string body = gp_datablock("C", data);
   body += "set palette defined (-1 '#2166ac', 0 '#f7f7f7', 1 '#b2182b')\nset cbrange [-1:1]\n";
-  body += "set xtics " + tics(names) + "\nset ytics " + tics(names) + "\n";
+  body += "set xtics " + gp_tics(names) + "\nset ytics " + gp_tics(names) + "\n";
   body += "set xrange [-0.5:" + std::to_string(n) + "-0.5]\nset yrange [-0.5:" + std::to_string(n) + "-0.5] reverse\n";
   body += "set size ratio -1\n" + labels + "plot $C matrix with image notitle\n";
   c.doc.plots({c.gnuplot.draw(c.prefix + "correlation", "Correlation matrix of the fitted parameters", body, 560, 480)});
@@ -214,10 +214,7 @@ void data_section(Context& c, const nlohmann::json& fit) {
       data.push_back({gp_num(x), gp_num(y), std::isfinite(s) ? gp_num(s) : "0", std::isfinite(f) ? gp_num(f) : "NaN", gp_num(fse)});
     }
     if (data.empty()) continue;
-    std::sort(data.begin(), data.end(), [](const auto& a, const auto& b) { return std::stod(a[0]) < std::stod(b[0]); });
-    std::string body = gp_datablock("D", data);
-    body += "set xlabel " + gp_quote(g.axis.empty() ? "point" : g.axis) + "\nset ylabel " + gp_quote(g.observable) +
-            "\nset key top left\nset grid\nset offsets graph 0.04, graph 0.04, 0, 0\n";
+    std::string body = group_plot_head(g, std::move(data));
     body += "plot $D using 1:2:3 with yerrorbars pt 7 lc rgb '#000000' title 'measured ± σ', "
             "$D using 1:4:5 with yerrorbars pt 6 lc rgb '#d6604d' title 'model ± se', "
             "$D using 1:4 with lines lc rgb '#d6604d' notitle\n";
