@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "command.hpp"
+#include "executor_setup.hpp"
 #include "tilth/calibration/builtin_simulators.hpp"
 #include "tilth/calibration/diagnosis/add_effect.hpp"
 #include "tilth/calibration/diagnosis/diagnosis.hpp"
@@ -39,16 +40,11 @@ int run(const DiagnoseArgs& a) {
   register_builtin_simulators();
   register_effect_simulators();
   register_builtin_effects();
-  if (mpi_active() && mpi_rank() != 0) {
-    run_mpi_worker();
-    return 0;
-  }
+  if (tilth::app::ran_as_mpi_worker()) return 0;
   if (!a.add.empty()) find_effect(a.add);  // unknown effect: fail before reading anything else
   for (const auto& e : a.effects) find_effect(e);
   const FitDirectory fd = read_fit_directory(a.dir);  // no finished fit → clear error
-  ExecutorOptions eo;
-  eo.threads = a.threads;
-  eo.quiet = a.quiet;
+  ExecutorOptions eo = tilth::app::executor_options(a.threads, a.quiet);
   if (!a.no_store) {
     eo.store_path = (std::filesystem::path(a.dir) / "store").string();
     eo.resume = true;  // the fit's own runs answer repeated requests

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "command.hpp"
+#include "executor_setup.hpp"
 #include "tilth/calibration/builtin_simulators.hpp"
 #include "tilth/calibration/executors.hpp"
 #include "tilth/calibration/fit/fit.hpp"
@@ -39,19 +40,13 @@ void print_summary(const FitResult& r, std::ostream& os) {
 
 int run(const FitArgs& a) {
   register_builtin_simulators();
-  if (mpi_active() && mpi_rank() != 0) {  // MPI workers only run simulations
-    run_mpi_worker();
-    return 0;
-  }
+  if (tilth::app::ran_as_mpi_worker()) return 0;
   const Job job = load_job(a.job);  // every input fault, before any simulation
   std::filesystem::create_directories(a.out);
   // A previous finished fit in DIR is replaced only when this one finishes (atomic rename).
-  ExecutorOptions eo;
-  eo.threads = a.threads;
-  eo.store_path = a.store.empty() ? (std::filesystem::path(a.out) / "store").string() : a.store;
-  if (a.store == "none") eo.store_path.clear();
+  ExecutorOptions eo = tilth::app::executor_options(a.threads, a.quiet);
+  eo.store_path = tilth::app::store_option_path(a.store, a.out);
   eo.resume = a.resume;
-  eo.quiet = a.quiet;
   auto executor = make_executor(eo);
   ProgressOptions po;
   po.quiet = a.quiet;

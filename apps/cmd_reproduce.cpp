@@ -7,6 +7,7 @@
 #include <string>
 
 #include "command.hpp"
+#include "executor_setup.hpp"
 #include "tilth/calibration/executors.hpp"
 #include "tilth/calibration/reproduce/pipeline.hpp"
 #include "tilth/calibration/reproduce/plan.hpp"
@@ -23,12 +24,8 @@ struct Args {
 };
 
 int run(const Args& a) {
-  if (mpi_active() && mpi_rank() != 0) {
-    register_reproduce_simulators();
-    run_mpi_worker();
-    return 0;
-  }
   register_reproduce_simulators();
+  if (tilth::app::ran_as_mpi_worker()) return 0;
   const std::string plan_path = a.plan.empty() ? default_plan_path(TILTH_SOURCE_DIR, a.fidelity) : a.plan;
   if (!std::filesystem::exists(plan_path))
     throw std::runtime_error("plan file '" + plan_path + "' does not exist (--plan, or --fidelity reduced|paper)");
@@ -42,9 +39,7 @@ int run(const Args& a) {
     throw std::runtime_error("plan '" + plan_path + "' is for fidelity '" + plan.fidelity + "', not '" + a.fidelity + "'");
   verify_plan_files(plan);  // before the store is even opened
   const std::string out = a.out.empty() ? "out/reproduce_" + plan.fidelity : a.out;
-  ExecutorOptions eo;
-  eo.threads = a.threads;
-  eo.quiet = a.quiet;
+  ExecutorOptions eo = tilth::app::executor_options(a.threads, a.quiet);
   eo.store_path = (std::filesystem::path(out) / "store").string();
   eo.resume = a.resume;
   eo.threads_per_simulation = a.threads_per_simulation;

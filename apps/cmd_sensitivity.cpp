@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "command.hpp"
+#include "executor_setup.hpp"
 #include "tilth/calibration/builtin_simulators.hpp"
 #include "tilth/calibration/executors.hpp"
 #include "tilth/calibration/fit/fit_result.hpp"
@@ -22,10 +23,7 @@ struct SensArgs {
 
 int run(const SensArgs& a) {
   register_builtin_simulators();
-  if (mpi_active() && mpi_rank() != 0) {
-    run_mpi_worker();
-    return 0;
-  }
+  if (tilth::app::ran_as_mpi_worker()) return 0;
   const Job job = load_job(a.job);
   ParameterMap at = job.parameters.start_values();
   if (!a.at.empty()) {
@@ -34,12 +32,9 @@ int run(const SensArgs& a) {
       if (fitted.count(k)) v = fitted.at(k);
   }
   std::filesystem::create_directories(a.out);
-  ExecutorOptions eo;
-  eo.threads = a.threads;
-  eo.store_path = a.store.empty() ? (std::filesystem::path(a.out) / "store").string() : a.store;
-  if (a.store == "none") eo.store_path.clear();
+  ExecutorOptions eo = tilth::app::executor_options(a.threads, a.quiet);
+  eo.store_path = tilth::app::store_option_path(a.store, a.out);
   eo.resume = true;  // a sensitivity run reuses whatever the store already knows
-  eo.quiet = a.quiet;
   auto ex = make_executor(eo);
   const auto e = local_elasticities(job, at, *ex);
   const auto m = morris_screening(job, *ex, a.trajectories, a.levels, a.seed ? a.seed : job.seed);

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "command.hpp"
+#include "executor_setup.hpp"
 #include "tilth/calibration/data/dataset.hpp"
 #include "tilth/calibration/executors.hpp"
 #include "tilth/calibration/fit/fit_result.hpp"
@@ -23,12 +24,8 @@ struct Args {
 };
 
 int run(const Args& a) {
-  if (mpi_active() && mpi_rank() != 0) {
-    register_reproduce_simulators();
-    run_mpi_worker();
-    return 0;
-  }
   register_reproduce_simulators();
+  if (tilth::app::ran_as_mpi_worker()) return 0;
   const nlohmann::json spec = read_json_file(a.spec);
   // The command as the user typed it (program name normalised), recorded in the provenance; no
   // time stamp or absolute path enters the file, so the same spec gives the same bytes.
@@ -36,9 +33,7 @@ int run(const Args& a) {
   if (a.threads) command += " --threads " + std::to_string(a.threads);
   if (!a.store.empty()) command += " --store " + a.store;
   if (a.quiet) command += " --quiet";
-  ExecutorOptions eo;
-  eo.threads = a.threads;
-  eo.quiet = a.quiet;
+  ExecutorOptions eo = tilth::app::executor_options(a.threads, a.quiet);
   if (!a.store.empty()) {
     eo.store_path = a.store;
     eo.resume = true;  // a synthesis store is a cache: reuse it freely
