@@ -133,6 +133,14 @@ ContactModel unpack(const std::vector<double>& v, std::size_t o) {
 }
 constexpr std::size_t kMaterialSize = 12;
 
+// The per-pair fields the contact parts registered, one "name:width:odd|even" line each: saved
+// with the pairs and compared on load, so a checkpoint only loads into a system built alike.
+std::string pair_fields_signature(const PairList& pairs) {
+  std::string fields;
+  for (const auto& fl : pairs.fields()) fields += fl.name + ":" + std::to_string(fl.width) + (fl.odd ? ":odd" : ":even") + "\n";
+  return fields;
+}
+
 }  // namespace
 
 void CheckpointAccess::save(const System& s, const std::string& path) {
@@ -163,9 +171,7 @@ void CheckpointAccess::save(const System& s, const std::string& path) {
   f.put("pairs_extra", P.extra);
   f.put("pairs_adj_start", P.adj_start);
   f.put("pairs_adj_pair", P.adj_pair);
-  std::string fields;
-  for (const auto& fl : P.fields()) fields += fl.name + ":" + std::to_string(fl.width) + (fl.odd ? ":odd" : ":even") + "\n";
-  f.put_string("pairs_fields", fields);
+  f.put_string("pairs_fields", pair_fields_signature(P));
   // wall contacts
   const WallContacts& wc = s.wall_contacts_;
   f.put_scalar<std::int64_t>("wc_n", static_cast<std::int64_t>(wc.size()));
@@ -231,8 +237,7 @@ void CheckpointAccess::load(System& s, const std::string& path) {
   b.id = f.get_n<std::uint32_t>("balls_id", n);
   b.next_id = f.get_scalar<std::uint32_t>("balls_next_id");
   // pairs: the fields registered by the parts already added must match the file
-  std::string fields;
-  for (const auto& fl : s.pairs_.fields()) fields += fl.name + ":" + std::to_string(fl.width) + (fl.odd ? ":odd" : ":even") + "\n";
+  const std::string fields = pair_fields_signature(s.pairs_);
   const std::string file_fields = f.get_string("pairs_fields");
   if (fields != file_fields)
     f.fail("per-pair fields differ: file has [" + file_fields + "], this system has [" + fields +
