@@ -4,19 +4,11 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "tilth/solver/stable_hash.hpp"
+
 namespace tilth::calibration {
 
 namespace {
-// FNV-1a, 64 bit: stable across runs and machines (std::hash is not).
-std::uint64_t fnv1a(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
 struct Registry {
   std::mutex mutex;
   std::map<std::string, Simulator> sims;
@@ -49,9 +41,7 @@ std::string SimulationRequest::key() const {
   // nlohmann::json objects keep keys sorted, and doubles print round-trip exact, so equal
   // requests give equal dumps. The solver version is part of the key: a new solver reruns.
   const std::string text = to_json().dump() + "|solver=" + TILTH_VERSION;
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv1a(text)));
-  return buf;
+  return solver::hex16(solver::fnv1a(text));
 }
 
 nlohmann::json SimulationResult::to_json() const {

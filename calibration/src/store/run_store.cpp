@@ -13,6 +13,8 @@
 
 #include "hdf5_util.hpp"
 
+#include "tilth/solver/stable_hash.hpp"
+
 namespace tilth::calibration {
 
 namespace fs = std::filesystem;
@@ -21,20 +23,8 @@ namespace {
 
 constexpr long long kFormat = 1;
 
-std::uint64_t fnv1a(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
-std::string hex16(std::uint64_t v) {
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
-  return buf;
-}
+using solver::fnv1a;
+using solver::hex16;
 
 // Covers everything a reader reconstructs, so any damaged byte that still parses is caught.
 std::string content_checksum(const StoredRun& run) {

@@ -14,6 +14,7 @@
 
 #include "tilth/solver/checkpoint.hpp"
 #include "tilth/solver/measure.hpp"
+#include "tilth/solver/stable_hash.hpp"
 #include "tilth/solver/version.hpp"
 
 namespace tilth::solver {
@@ -22,15 +23,6 @@ namespace {
 
 [[noreturn]] void bad(const std::string& field, const std::string& what) {
   throw std::invalid_argument("specimen." + field + ": " + what);
-}
-
-std::uint64_t fnv1a(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
 }
 
 constexpr int kGrowthIncrements = 40;
@@ -64,9 +56,7 @@ std::string specimen_hash(const SpecimenSpec& s) {
     << s.equilibrium_ratio << '|' << s.growth_steps << '|' << s.max_steps << '|' << s.max_mean_overlap << '|'
     << s.porosity_tolerance << '|' << s.gravity.transpose() << '|' << s.seed << '|' << s.threads;
   if (s.method != "grow") o << "|method=" << s.method;  // grown specimens keep their earlier hashes
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv1a(o.str())));
-  return buf;
+  return hex16(fnv1a(o.str()));
 }
 
 double unbalanced_force_ratio(const System& s) {
