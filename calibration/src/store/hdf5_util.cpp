@@ -17,26 +17,51 @@ std::string strip_nuls(std::vector<char> buf) {
   return std::string(buf.data(), n);
 }
 
+// The byte size of a fixed-length string type; `what` ("attribute 'x'") names the object in errors.
+std::size_t fixed_string_size(hid_t ftype, const std::string& what) {
+  if (H5Tget_class(ftype) != H5T_STRING || H5Tis_variable_str(ftype) > 0)
+    throw std::runtime_error(what + " is not a fixed-length string");
+  return H5Tget_size(ftype);
+}
+
 Handle scalar_space() { return Handle(check(H5Screate(H5S_SCALAR), "H5Screate"), H5Sclose); }
+
+Handle create_attr(hid_t loc, const std::string& name, hid_t file_type, hid_t space) {
+  return Handle(check(H5Acreate2(loc, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT),
+                      "cannot create attribute '" + name + "'"),
+                H5Aclose);
+}
+
+Handle open_attr(hid_t loc, const std::string& name) {
+  return Handle(check(H5Aopen(loc, name.c_str(), H5P_DEFAULT), "missing attribute '" + name + "'"), H5Aclose);
+}
+
+// One scalar attribute: `value` in memory as `mem_type`, stored as `file_type`.
+void write_scalar_attr(hid_t loc, const std::string& name, hid_t file_type, hid_t mem_type, const void* value) {
+  Handle space = scalar_space();
+  Handle attr = create_attr(loc, name, file_type, space.get());
+  if (H5Awrite(attr.get(), mem_type, value) < 0) throw std::runtime_error("cannot write attribute '" + name + "'");
+}
+
+void read_scalar_attr(hid_t loc, const std::string& name, hid_t mem_type, void* value) {
+  Handle attr = open_attr(loc, name);
+  if (H5Aread(attr.get(), mem_type, value) < 0) throw std::runtime_error("cannot read attribute '" + name + "'");
+}
 }  // namespace
 
 void write_string_attr(hid_t loc, const std::string& name, const std::string& value) {
   Handle type = string_type(value.size());
   Handle space = scalar_space();
-  Handle attr(check(H5Acreate2(loc, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
-                    "cannot create attribute '" + name + "'"),
-              H5Aclose);
+  Handle attr = create_attr(loc, name, type.get(), space.get());
   std::string padded = value.empty() ? std::string(1, '\0') : value;
   if (H5Awrite(attr.get(), type.get(), padded.data()) < 0)
     throw std::runtime_error("cannot write attribute '" + name + "'");
 }
 
 std::string read_string_attr(hid_t loc, const std::string& name) {
-  Handle attr(check(H5Aopen(loc, name.c_str(), H5P_DEFAULT), "missing attribute '" + name + "'"), H5Aclose);
+  Handle attr = open_attr(loc, name);
   Handle ftype(check(H5Aget_type(attr.get()), "attribute '" + name + "' has no type"), H5Tclose);
-  if (H5Tget_class(ftype.get()) != H5T_STRING || H5Tis_variable_str(ftype.get()) > 0)
-    throw std::runtime_error("attribute '" + name + "' is not a fixed-length string");
-  const std::size_t n = H5Tget_size(ftype.get());
+  const std::size_t n = fixed_string_size(ftype.get(), "attribute '" + name + "'");
   Handle mtype = string_type(n);
   std::vector<char> buf(n, '\0');
   if (H5Aread(attr.get(), mtype.get(), buf.data()) < 0)
@@ -58,9 +83,7 @@ void write_string_dataset(hid_t loc, const std::string& name, const std::string&
 std::string read_string_dataset(hid_t loc, const std::string& name) {
   Handle ds(check(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), "missing dataset '" + name + "'"), H5Dclose);
   Handle ftype(check(H5Dget_type(ds.get()), "dataset '" + name + "' has no type"), H5Tclose);
-  if (H5Tget_class(ftype.get()) != H5T_STRING || H5Tis_variable_str(ftype.get()) > 0)
-    throw std::runtime_error("dataset '" + name + "' is not a fixed-length string");
-  const std::size_t n = H5Tget_size(ftype.get());
+  const std::size_t n = fixed_string_size(ftype.get(), "dataset '" + name + "'");
   Handle mtype = string_type(n);
   std::vector<char> buf(n, '\0');
   if (H5Dread(ds.get(), mtype.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0)
@@ -70,15 +93,13 @@ std::string read_string_dataset(hid_t loc, const std::string& name) {
 
 void write_double_attr(hid_t loc, const std::string& name, const double* values, hsize_t n) {
   Handle space(check(H5Screate_simple(1, &n, nullptr), "H5Screate_simple"), H5Sclose);
-  Handle attr(check(H5Acreate2(loc, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT),
-                    "cannot create attribute '" + name + "'"),
-              H5Aclose);
+  Handle attr = create_attr(loc, name, H5T_IEEE_F64LE, space.get());
   if (H5Awrite(attr.get(), H5T_NATIVE_DOUBLE, values) < 0)
     throw std::runtime_error("cannot write attribute '" + name + "'");
 }
 
 std::vector<double> read_double_attr(hid_t loc, const std::string& name) {
-  Handle attr(check(H5Aopen(loc, name.c_str(), H5P_DEFAULT), "missing attribute '" + name + "'"), H5Aclose);
+  Handle attr = open_attr(loc, name);
   Handle space(check(H5Aget_space(attr.get()), "attribute '" + name + "' has no dataspace"), H5Sclose);
   const hssize_t n = H5Sget_simple_extent_npoints(space.get());
   if (n < 0) throw std::runtime_error("attribute '" + name + "' has a bad dataspace");
@@ -89,34 +110,22 @@ std::vector<double> read_double_attr(hid_t loc, const std::string& name) {
 }
 
 void write_int64_attr(hid_t loc, const std::string& name, long long value) {
-  Handle space = scalar_space();
-  Handle attr(check(H5Acreate2(loc, name.c_str(), H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT),
-                    "cannot create attribute '" + name + "'"),
-              H5Aclose);
-  if (H5Awrite(attr.get(), H5T_NATIVE_LLONG, &value) < 0)
-    throw std::runtime_error("cannot write attribute '" + name + "'");
+  write_scalar_attr(loc, name, H5T_STD_I64LE, H5T_NATIVE_LLONG, &value);
 }
 
 long long read_int64_attr(hid_t loc, const std::string& name) {
-  Handle attr(check(H5Aopen(loc, name.c_str(), H5P_DEFAULT), "missing attribute '" + name + "'"), H5Aclose);
   long long v = 0;
-  if (H5Aread(attr.get(), H5T_NATIVE_LLONG, &v) < 0) throw std::runtime_error("cannot read attribute '" + name + "'");
+  read_scalar_attr(loc, name, H5T_NATIVE_LLONG, &v);
   return v;
 }
 
 void write_uint64_attr(hid_t loc, const std::string& name, unsigned long long value) {
-  Handle space = scalar_space();
-  Handle attr(check(H5Acreate2(loc, name.c_str(), H5T_STD_U64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT),
-                    "cannot create attribute '" + name + "'"),
-              H5Aclose);
-  if (H5Awrite(attr.get(), H5T_NATIVE_ULLONG, &value) < 0)
-    throw std::runtime_error("cannot write attribute '" + name + "'");
+  write_scalar_attr(loc, name, H5T_STD_U64LE, H5T_NATIVE_ULLONG, &value);
 }
 
 unsigned long long read_uint64_attr(hid_t loc, const std::string& name) {
-  Handle attr(check(H5Aopen(loc, name.c_str(), H5P_DEFAULT), "missing attribute '" + name + "'"), H5Aclose);
   unsigned long long v = 0;
-  if (H5Aread(attr.get(), H5T_NATIVE_ULLONG, &v) < 0) throw std::runtime_error("cannot read attribute '" + name + "'");
+  read_scalar_attr(loc, name, H5T_NATIVE_ULLONG, &v);
   return v;
 }
 
