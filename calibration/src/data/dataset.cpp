@@ -88,6 +88,30 @@ void check_unit(Checker& c, const nlohmann::json& doc, NameKind kind, const std:
     c.fault("units." + name, "unit mismatch: '" + given + "' given, '" + name + "' is in " + *canon);
 }
 
+// An object (else a fault saying `shape`) whose every key is in `keys` (else a fault per key,
+// saying `expected`). False when it is not an object: there is nothing further to check.
+bool check_object(Checker& c, const nlohmann::json& obj, const std::string& at, const std::set<std::string>& keys,
+                  const std::string& shape, const std::string& expected) {
+  if (!obj.is_object()) {
+    c.fault(at, "expected an object " + shape);
+    return false;
+  }
+  for (const auto& [k, v] : obj.items())
+    if (!keys.count(k)) c.fault(at + "." + k, "unknown field; expected " + expected);
+  return true;
+}
+
+// A string field `key` naming a registered observable or covariate (`what`): known, and its unit
+// declared in the document's units.
+void check_named(Checker& c, const nlohmann::json& doc, const nlohmann::json& obj, const std::string& key,
+                 NameKind kind, const std::string& what, const std::string& at, std::set<std::string>& unit_checked) {
+  const std::string f = at + "." + key;
+  if (!c.string(obj, key, f)) return;
+  const std::string name = obj.at(key).get<std::string>();
+  if (!is_known(kind, name)) c.fault(f, "unknown " + what + " '" + name + "'");
+  else check_unit(c, doc, kind, name, unit_checked);
+}
+
 void check_provenance(Checker& c, const nlohmann::json& doc) {
   if (!doc.contains("provenance")) {
     c.fault("provenance", "missing; every data set needs a provenance block (type paper|measured|synthetic, source)");
@@ -139,17 +163,8 @@ void check_covariates(Checker& c, const nlohmann::json& doc, const nlohmann::jso
 
 void check_series(Checker& c, const nlohmann::json& doc, const nlohmann::json& s, const std::string& at,
                   std::set<std::string>& unit_checked) {
-  if (!s.is_object()) {
-    c.fault(at, "expected an object {axis, x, values, sigma}");
-    return;
-  }
-  for (const auto& [k, v] : s.items())
-    if (!kSeriesKeys.count(k)) c.fault(at + "." + k, "unknown field; expected axis, x, values, sigma");
-  if (c.string(s, "axis", at + ".axis")) {
-    const std::string axis = s.at("axis").get<std::string>();
-    if (!is_known(NameKind::covariate, axis)) c.fault(at + ".axis", "unknown covariate '" + axis + "'");
-    else check_unit(c, doc, NameKind::covariate, axis, unit_checked);
-  }
+  if (!check_object(c, s, at, kSeriesKeys, "{axis, x, values, sigma}", "axis, x, values, sigma")) return;
+  check_named(c, doc, s, "axis", NameKind::covariate, "covariate", at, unit_checked);
   std::size_t n = 0;
   for (const char* key : {"x", "values"}) {
     const std::string f = at + "." + key;
@@ -207,17 +222,10 @@ std::vector<Fault> validate_dataset(const nlohmann::json& doc, const std::string
   for (std::size_t i = 0; i < points.size(); ++i) {
     const std::string at = "points[" + std::to_string(i) + "]";
     const auto& p = points[i];
-    if (!p.is_object()) {
-      c.fault(at, "expected an object {observable, value, sigma, covariates}");
+    if (!check_object(c, p, at, kPointKeys, "{observable, value, sigma, covariates}",
+                      "observable, value, sigma, covariates, series"))
       continue;
-    }
-    for (const auto& [k, v] : p.items())
-      if (!kPointKeys.count(k)) c.fault(at + "." + k, "unknown field; expected observable, value, sigma, covariates, series");
-    if (c.string(p, "observable", at + ".observable")) {
-      const std::string obs = p.at("observable").get<std::string>();
-      if (!is_known(NameKind::observable, obs)) c.fault(at + ".observable", "unknown observable '" + obs + "'");
-      else check_unit(c, doc, NameKind::observable, obs, unit_checked);
-    }
+    check_named(c, doc, p, "observable", NameKind::observable, "observable", at, unit_checked);
     check_covariates(c, doc, p, at, unit_checked);
     if (p.contains("series")) {
       if (p.contains("value") || p.contains("sigma"))
