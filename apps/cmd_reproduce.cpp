@@ -20,7 +20,9 @@ using namespace tilth::calibration;
 struct Args {
   std::string fidelity = "reduced", plan, out;
   bool resume = false, quiet = false, refresh = false;
-  int threads = 0, threads_per_simulation = 0;
+  // One thread per simulation by default: a DEM run's last bits depend on its thread count, and
+  // a reproduction must give the same numbers on a machine with more cores.
+  int threads = 0, threads_per_simulation = 1;
 };
 
 int run(const Args& a) {
@@ -67,7 +69,7 @@ const tilth::app::Registration reg{
        sub.add_option("--out", a->out, "output directory (default out/reproduce_<fidelity>)");
        sub.add_flag("--resume", a->resume, "reuse the run store of an interrupted run (redoes no finished run)");
        sub.add_option("--threads", a->threads, "threads of the local pool (0 = all cores)");
-       sub.add_option("--threads-per-simulation", a->threads_per_simulation, "pin threads per simulation (0 = automatic)");
+       sub.add_option("--threads-per-simulation", a->threads_per_simulation, "threads per simulation (default 1, so results do not depend on the core count; 0 = split the pool automatically)");
        sub.add_flag("--quiet", a->quiet, "no progress or messages");
        sub.add_flag("--refresh-checksums", a->refresh, "rewrite the plan's data-file checksums (after an intended regeneration) and exit");
        return [a] { return run(*a); };

@@ -34,6 +34,9 @@ int run(const Args& a) {
   if (!a.store.empty()) command += " --store " + a.store;
   if (a.quiet) command += " --quiet";
   ExecutorOptions eo = tilth::app::executor_options(a.threads, a.quiet);
+  // One thread per simulation: a DEM run's last bits depend on its thread count, so the data file
+  // must not depend on how many cores the machine that regenerates it has.
+  eo.threads_per_simulation = 1;
   if (!a.store.empty()) {
     eo.store_path = a.store;
     eo.resume = true;  // a synthesis store is a cache: reuse it freely

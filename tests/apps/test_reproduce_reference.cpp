@@ -1,8 +1,9 @@
 // The committed reference data are exactly what the committed commands produce: the regeneration
 // script is run into a scratch directory and every file compared byte for byte, and each committed
-// plan's checksums match the committed files. Covered sets: the stand-ins (and, once committed,
-// the reduced-fidelity DEM sets listed in kSets); the paper-fidelity sets are too slow for CI and
-// are checked by their plan checksums only.
+// plan's checksums match the committed files. Covered sets: the stand-ins and the reduced-fidelity
+// DEM sets (about 15 s of DEM); the paper-fidelity sets (minutes) are checked by their plan
+// checksums only. DEM files are bit-exact for the same build flags and CPU family (synthesize pins
+// one thread per simulation, so the core count does not matter).
 #include <gtest/gtest.h>
 
 #include "test_reproduce_support.hpp"
@@ -14,6 +15,7 @@ namespace {
 
 const std::vector<std::pair<std::string, std::vector<std::string>>> kSets = {
     {"standin", {"standin_shear_box", "standin_triaxial", "standin_soil_bin"}},
+    {"reduced", {"shear_box_reduced", "triaxial_reduced", "soil_bin_reduced"}},
 };
 
 TEST(ReproduceReference, RegeneratedFilesAreByteIdenticalToTheCommittedOnes) {

@@ -28,6 +28,11 @@ struct Spec {
   nlohmann::json points;  // as written
   double relative = 0.0;
   std::map<std::string, double> absolute;
+  // Whether a point's σ also carries the simulation's own standard error (default). Off: σ is the
+  // measurement noise alone, as for a laboratory value; a fit adds the model's standard error to
+  // each point itself (σ² + se², models/evaluate.cpp), so a DEM stand-in generated on the fit's
+  // own specimen (common random numbers) would otherwise count that error twice.
+  bool sigma_includes_model_se = true;
   std::uint64_t seed = 0;
   std::vector<std::uint64_t> model_seeds;
 };
@@ -134,7 +139,12 @@ Spec parse_spec(const nlohmann::json& j, const std::string& file) {
   } else {
     const auto& n = j.at("noise");
     for (const auto& [k, v] : n.items())
-      if (k != "relative" && k != "absolute") fault("noise." + k, "unknown field; expected relative, absolute");
+      if (k != "relative" && k != "absolute" && k != "sigma_includes_model_se")
+        fault("noise." + k, "unknown field; expected relative, absolute, sigma_includes_model_se");
+    if (n.contains("sigma_includes_model_se")) {
+      if (!n.at("sigma_includes_model_se").is_boolean()) fault("noise.sigma_includes_model_se", "expected true or false");
+      else s.sigma_includes_model_se = n.at("sigma_includes_model_se").get<bool>();
+    }
     if (n.contains("relative")) {
       if (!finite_number(n.at("relative")) || n.at("relative").get<double>() < 0) fault("noise.relative", "expected a number >= 0 (e.g. 0.02 for 2%)");
       else s.relative = n.at("relative").get<double>();
@@ -221,6 +231,7 @@ SynthesisResult synthesize(const nlohmann::json& spec_json, const std::string& s
       {"noise", s.relative},
       {"noise_absolute", s.absolute},
       {"solver_version", TILTH_VERSION}};
+  if (!s.sigma_includes_model_se) provenance["sigma_includes_model_se"] = false;  // (absent = true, as before)
   nlohmann::json doc = skeleton(s, provenance);
   const DataSet data = dataset_from_json(doc, spec_file);
 
@@ -280,7 +291,7 @@ SynthesisResult synthesize(const nlohmann::json& spec_json, const std::string& s
     const auto abs_it = s.absolute.find(p.observable);
     const double a = abs_it == s.absolute.end() ? 0.0 : abs_it->second;
     const double sigma_noise = std::hypot(s.relative * std::fabs(f), a);
-    const double sigma = std::hypot(sigma_noise, se_model);
+    const double sigma = s.sigma_includes_model_se ? std::hypot(sigma_noise, se_model) : sigma_noise;
     if (!(sigma > 0) || !std::isfinite(sigma))
       throw std::runtime_error(spec_file + ": noise: gives sigma = 0 for point " + p.label + " (" + p.observable +
                                " = " + std::to_string(f) + "); give noise.relative > 0 or noise.absolute." + p.observable);

@@ -12,7 +12,9 @@
 //                | {"covariates": {...}, "series": {"axis": "displacement_m",
 //                                                   "x": [...], "observable": "shear_stress_Pa"}} ]
 //   noise        {"relative": 0.02, "absolute": {"draft_N": 5.0}}: the measurement noise added,
-//                σ_noise = sqrt((relative·|f|)² + absolute²) (at least one must be > 0)
+//                σ_noise = sqrt((relative·|f|)² + absolute²) (at least one must be > 0);
+//                "sigma_includes_model_se": false makes a point's σ the noise alone (default
+//                true: σ = sqrt(σ_noise² + se_model²))
 //   seed         seed of the measurement-noise generator (std::mt19937_64, normal draws in data order)
 //   model_seeds  optional [s1, s2, ...]: the model's own seeds (packings); f = mean over them.
 //                Default [seed]. With k > 1 seeds the model scatter se = sd/sqrt(k) (else the
