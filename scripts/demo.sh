@@ -3,10 +3,14 @@
 # the DEM at reduced fidelity (`tilth reproduce`: static stage on the shear-box and triaxial data,
 # undamped soil-bin baseline, diagnosis, the top effect added and refitted; about 5-6 minutes on
 # 2 cores). The report lands in out/reproduce_reduced/report.{md,html,json}.
-# `./scripts/demo.sh --resume` continues an interrupted run from its run store.
+# A second run (or one after an interruption) resumes from the run store in that directory: no
+# finished simulation is redone. Remove out/reproduce_reduced to start afresh.
 # The quick settle-and-cut demonstration of the solver alone is `./build/apps/tilth demo`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/setup.sh
 ./scripts/build.sh
-./build/apps/tilth reproduce --fidelity reduced --out out/reproduce_reduced "$@"
+out=out/reproduce_reduced
+resume=()
+if [ -d "$out/store" ] && [[ " $* " != *" --resume "* ]]; then resume=(--resume); fi
+./build/apps/tilth reproduce --fidelity reduced --out "$out" "${resume[@]}" "$@"

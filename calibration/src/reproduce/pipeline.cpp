@@ -136,10 +136,6 @@ void say(const ReproduceOptions& o, const std::string& s) {
 
 nlohmann::json static_job_document(const ReproducePlan& plan) { return job_document(plan, "static stage", plan.static_stage, {}); }
 
-nlohmann::json dynamic_job_document(const ReproducePlan& plan, const ParameterMap& static_values) {
-  return job_document(plan, "dynamic baseline", plan.dynamic_stage, static_values);
-}
-
 nlohmann::json dynamic_job_document(const ReproducePlan& plan, const FitResult& static_fit) {
   std::map<std::string, std::pair<double, double>> priors;
   if (plan.dynamic_stage.prior_from_static)

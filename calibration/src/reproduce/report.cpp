@@ -193,13 +193,10 @@ nlohmann::json reproduction_json(const Reproduction& r) {
   for (const auto& c : r.diagnosis.candidates)
     ranking.push_back({{"effect", c.effect}, {"status", c.status}, {"rank", c.rank}, {"p_value", num(c.test.p_value)},
                        {"p_bonferroni", num(c.p_bonferroni)}, {"significant", c.significant}});
-  std::string top;
   const Candidate* top_candidate = nullptr;
   for (const auto& c : r.diagnosis.candidates)
-    if (c.rank == 1) {
-      top = c.effect;
-      top_candidate = &c;
-    }
+    if (c.rank == 1) top_candidate = &c;
+  const std::string top = top_candidate ? top_candidate->effect : "";
   j["diagnosis"] = {{"top", top}, {"ranking", ranking}, {"findings", r.diagnosis.findings}};
   if (r.effect_added)
     j["before_after"] = {{"effect", r.effect},          {"rms_before", r.added.before.rms},

@@ -56,10 +56,9 @@ struct Reproduction {
 Reproduction run_reproduction(const ReproducePlan& plan, Executor& executor, const ReproduceOptions& options);
 
 // The job documents of the two stages (exposed for tests and for `tilth fit` users who want to run
-// a stage by hand). `static_values` holds the static stage's fitted values (for the dynamic job).
+// a stage by hand). The dynamic job holds the static fit's values; with the plan's
+// dynamic.prior_from_static it also puts normal priors from the static fit on its free parameters.
 nlohmann::json static_job_document(const ReproducePlan& plan);
-nlohmann::json dynamic_job_document(const ReproducePlan& plan, const ParameterMap& static_values);
-// As above, and with the plan's dynamic.prior_from_static: normal priors from the static fit.
 nlohmann::json dynamic_job_document(const ReproducePlan& plan, const FitResult& static_fit);
 
 }  // namespace tilth::calibration
