@@ -1,5 +1,6 @@
 // tilth simulate SCENARIO.json: runs a solver scenario file (schema: solver/README.md): a generic
-// scenario (balls, walls, stages), or a static test ("kind": "shear_box" / "triaxial").
+// scenario (balls, walls, stages), a static test ("kind": "shear_box" / "triaxial") or a soil bin
+// ("kind": "soil_bin").
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -7,6 +8,7 @@
 
 #include "command.hpp"
 #include "tilth/solver/scenario.hpp"
+#include "tilth/solver/scenarios/soil_bin.hpp"
 #include "tilth/solver/scenarios/static_scenario.hpp"
 
 namespace {
@@ -40,6 +42,27 @@ tilth::app::Registration reg{{"simulate", "Run a DEM scenario file (JSON) and wr
       st.threads = o->threads;
       st.with_series = o->series;
       std::cout << run_static_scenario(sc, st, &std::cerr).dump(2) << std::endl;
+      return 0;
+    }
+    if (j.is_object() && j.contains("kind") && j.at("kind") == "soil_bin") {
+      // Soil bin: settle (or load the cached specimen) and cut; draft over the steady state.
+      if (!o->checkpoint.empty() || o->vtk_every > 0)
+        throw std::invalid_argument(o->scenario + ": --checkpoint and --vtk-every do not apply to a soil_bin scenario");
+      nlohmann::json spec_json = j;
+      if (o->threads > 0) spec_json["threads"] = o->threads;
+      const SoilBinResult r = run_soil_bin(soil_bin_spec_from_json(spec_json, o->scenario));
+      if (!o->out.empty()) {
+        std::filesystem::create_directories(o->out);
+        const auto path = std::filesystem::path(o->out) / "result.json";
+        std::ofstream f(path);
+        f << r.to_json(true).dump(2) << "\n";
+        if (!f) throw std::runtime_error("cannot write " + path.string());
+      }
+      std::cout << r.to_json(o->series).dump(2) << std::endl;
+      if (!r.steady) {
+        std::cerr << o->scenario << ": the draft reached no steady state (" << r.steady_note << "); it is not averaged\n";
+        return 3;
+      }
       return 0;
     }
     const Scenario sc = parse_scenario(j, o->scenario);

@@ -154,8 +154,8 @@ Job parse_job(const nlohmann::json& doc, const std::string& file, std::vector<Fa
         rel = ds[i].get<std::string>();
       } else if (ds[i].is_object()) {
         for (const auto& [k, v] : ds[i].items())
-          if (k != "file" && k != "id" && k != "simulator" && k != "scenario")
-            fault(at + "." + k, "unknown field; expected file, id, simulator, scenario");
+          if (k != "file" && k != "id" && k != "simulator" && k != "scenario" && k != "replicates")
+            fault(at + "." + k, "unknown field; expected file, id, simulator, scenario, replicates");
         if (!ds[i].contains("file") || !ds[i].at("file").is_string()) {
           fault(at + ".file", "missing; expected the data-set path");
           continue;
@@ -173,8 +173,15 @@ Job parse_job(const nlohmann::json& doc, const std::string& file, std::vector<Fa
           if (!ds[i].at("scenario").is_object()) fault(at + ".scenario", "expected an object");
           else entry_scenario = ds[i].at("scenario");
         }
+        if (ds[i].contains("replicates")) {
+          const auto& r = ds[i].at("replicates");
+          if (!r.is_number_integer() || r.get<long long>() < 1 || r.get<long long>() > 1000)
+            fault(at + ".replicates", "expected an integer from 1 to 1000 (independent specimens per prediction), got " + r.dump());
+          else
+            jd.replicates = r.get<int>();
+        }
       } else {
-        fault(at, "expected a path or {file, id, simulator, scenario}");
+        fault(at, "expected a path or {file, id, simulator, scenario, replicates}");
         continue;
       }
       if (jd.simulator.empty()) fault(at + ".simulator", "no simulator: give one here or at the job's top level");
@@ -359,6 +366,7 @@ nlohmann::json Job::to_json() const {
   nlohmann::json ds = nlohmann::json::array();
   for (const auto& d : datasets) {
     nlohmann::json e = {{"file", d.file}, {"id", d.id}, {"simulator", d.simulator}};
+    if (d.replicates != 1) e["replicates"] = d.replicates;
     // Only the entry's own scenario needs writing: the job and data-set parts are re-merged on load.
     if (raw.contains("datasets"))
       for (const auto& r : raw.at("datasets"))

@@ -83,31 +83,98 @@ RequestPlan plan_requests(const Job& job, const ParameterMap& full_params, const
     // Group this data set's points by their request covariates; collect the observables asked for.
     std::map<std::map<std::string, double>, std::set<std::string>> groups;
     for (const auto& p : jd.data.points) groups[request_covariates(p)].insert(p.observable);
-    std::map<std::map<std::string, double>, std::size_t> group_request;
-    for (const auto& [cov, observables] : groups) {
-      SimulationRequest r;
-      r.simulator = jd.simulator;
-      r.scenario = jd.scenario.is_object() ? jd.scenario : nlohmann::json::object();
-      r.scenario["kind"] = jd.data.kind;
-      r.scenario["covariates"] = cov;
-      for (const auto& [k, v] : cov) r.scenario[k] = v;
-      r.scenario["observables"] = std::vector<std::string>(observables.begin(), observables.end());
-      r.parameters = apply_laws(job.laws, full_params, cov);
-      r.seed = job.seed;
-      const std::string key = r.to_json().dump();
-      auto it = by_key.find(key);
-      if (it == by_key.end()) {
-        it = by_key.emplace(key, plan.requests.size()).first;
-        plan.requests.push_back(std::move(r));
+    std::map<std::map<std::string, double>, std::vector<std::size_t>> group_request;
+    for (const auto& [cov, observables] : groups)
+      for (int rep = 0; rep < std::max(1, jd.replicates); ++rep) {
+        SimulationRequest r;
+        r.simulator = jd.simulator;
+        r.scenario = jd.scenario.is_object() ? jd.scenario : nlohmann::json::object();
+        r.scenario["kind"] = jd.data.kind;
+        r.scenario["covariates"] = cov;
+        for (const auto& [k, v] : cov) r.scenario[k] = v;
+        r.scenario["observables"] = std::vector<std::string>(observables.begin(), observables.end());
+        r.parameters = apply_laws(job.laws, full_params, cov);
+        r.seed = job.seed + static_cast<std::uint64_t>(rep);
+        const std::string key = r.to_json().dump();
+        auto it = by_key.find(key);
+        if (it == by_key.end()) {
+          it = by_key.emplace(key, plan.requests.size()).first;
+          plan.requests.push_back(std::move(r));
+        }
+        group_request[cov].push_back(it->second);
       }
-      group_request[cov] = it->second;
-    }
     for (const auto& p : jd.data.points) {
       plan.points.push_back(&p);
       plan.point_request.push_back(group_request.at(request_covariates(p)));
     }
   }
   return plan;
+}
+
+namespace {
+
+// One run's answer for one point.
+Prediction read_point(const DataPoint& p, const SimulationResult& res, const std::string& simulator) {
+  Prediction pr;
+  if (!res.ok) {
+    pr.error = "simulation failed: " + res.error;
+    return pr;
+  }
+  if (p.series_axis.empty()) {
+    auto it = res.observables.find(p.observable);
+    if (it == res.observables.end()) {
+      pr.error = "simulator '" + simulator + "' returned no observable '" + p.observable + "'";
+    } else {
+      pr.value = it->second.value;
+      pr.std_error = it->second.std_error;
+      pr.ok = std::isfinite(pr.value) && std::isfinite(pr.std_error);
+      if (!pr.ok) pr.error = "non-finite prediction of '" + p.observable + "'";
+    }
+    return pr;
+  }
+  auto xs = res.series.find(p.series_axis);
+  auto ys = res.series.find(p.observable);
+  if (xs == res.series.end() || ys == res.series.end()) {
+    pr.error = "simulator returned no series '" + p.observable + "' against '" + p.series_axis + "'";
+    return pr;
+  }
+  std::size_t lo = 0;
+  double w = 0;
+  const double x = p.covariates.at(p.series_axis);
+  if (!interpolate(xs->second, ys->second, x, pr.value, lo, w)) {
+    pr.error = "series '" + p.observable + "' does not cover " + p.series_axis + " = " + std::to_string(x);
+    return pr;
+  }
+  auto se = res.series.find(p.observable + "_se");
+  if (se != res.series.end() && se->second.size() == xs->second.size())
+    pr.std_error = se->second[lo] + (lo + 1 < se->second.size() ? w * (se->second[lo + 1] - se->second[lo]) : 0.0);
+  pr.ok = std::isfinite(pr.value) && std::isfinite(pr.std_error);
+  if (!pr.ok) pr.error = "non-finite series value of '" + p.observable + "'";
+  return pr;
+}
+
+}  // namespace
+
+Prediction combine_replicates(const std::vector<Prediction>& reps) {
+  for (const auto& r : reps)
+    if (!r.ok) return r;
+  if (reps.size() == 1) return reps.front();
+  const double k = static_cast<double>(reps.size());
+  double sum = 0, within2 = 0;
+  for (const auto& r : reps) {
+    sum += r.value;
+    within2 += r.std_error * r.std_error;
+  }
+  const double mean = sum / k;
+  double ss = 0;
+  for (const auto& r : reps) ss += (r.value - mean) * (r.value - mean);
+  const double between2 = ss / (k - 1);
+  Prediction out;
+  out.value = mean;
+  out.std_error = std::sqrt(std::max(between2, within2 / k) / k);
+  out.ok = std::isfinite(out.value) && std::isfinite(out.std_error);
+  if (!out.ok) out.error = "non-finite mean of replicates";
+  return out;
 }
 
 Predictions read_predictions(const RequestPlan& plan, const std::vector<SimulationResult>& results) {
@@ -118,45 +185,9 @@ Predictions read_predictions(const RequestPlan& plan, const std::vector<Simulati
   out.requests = plan.requests.size();
   for (const auto& r : results) out.failed_requests += r.ok ? 0 : 1;
   for (std::size_t i = 0; i < plan.points.size(); ++i) {
-    const DataPoint& p = *plan.points[i];
-    const SimulationResult& res = results[plan.point_request[i]];
-    Prediction pr;
-    if (!res.ok) {
-      pr.error = "simulation failed: " + res.error;
-      out.points.push_back(pr);
-      continue;
-    }
-    if (p.series_axis.empty()) {
-      auto it = res.observables.find(p.observable);
-      if (it == res.observables.end()) {
-        pr.error = "simulator '" + plan.requests[plan.point_request[i]].simulator + "' returned no observable '" + p.observable + "'";
-      } else {
-        pr.value = it->second.value;
-        pr.std_error = it->second.std_error;
-        pr.ok = std::isfinite(pr.value) && std::isfinite(pr.std_error);
-        if (!pr.ok) pr.error = "non-finite prediction of '" + p.observable + "'";
-      }
-    } else {
-      auto xs = res.series.find(p.series_axis);
-      auto ys = res.series.find(p.observable);
-      if (xs == res.series.end() || ys == res.series.end()) {
-        pr.error = "simulator returned no series '" + p.observable + "' against '" + p.series_axis + "'";
-      } else {
-        std::size_t lo = 0;
-        double w = 0;
-        const double x = p.covariates.at(p.series_axis);
-        if (!interpolate(xs->second, ys->second, x, pr.value, lo, w)) {
-          pr.error = "series '" + p.observable + "' does not cover " + p.series_axis + " = " + std::to_string(x);
-        } else {
-          auto se = res.series.find(p.observable + "_se");
-          if (se != res.series.end() && se->second.size() == xs->second.size())
-            pr.std_error = se->second[lo] + (lo + 1 < se->second.size() ? w * (se->second[lo + 1] - se->second[lo]) : 0.0);
-          pr.ok = std::isfinite(pr.value) && std::isfinite(pr.std_error);
-          if (!pr.ok) pr.error = "non-finite series value of '" + p.observable + "'";
-        }
-      }
-    }
-    out.points.push_back(pr);
+    std::vector<Prediction> reps;
+    for (std::size_t q : plan.point_request[i]) reps.push_back(read_point(*plan.points[i], results[q], plan.requests[q].simulator));
+    out.points.push_back(combine_replicates(reps));
   }
   return out;
 }

@@ -91,6 +91,7 @@ nlohmann::json stage_datasets(const ReproducePlan& plan, const std::vector<std::
     const auto& d = plan.dataset(id);
     nlohmann::json e = {{"id", d.id}, {"file", d.file}, {"simulator", d.simulator}};
     if (!d.scenario.is_null()) e["scenario"] = d.scenario;
+    if (d.replicates != 1) e["replicates"] = d.replicates;
     ds.push_back(e);
   }
   return ds;

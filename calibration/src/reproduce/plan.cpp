@@ -132,8 +132,8 @@ ReproducePlan load_plan(const std::string& path) {
         continue;
       }
       for (const auto& [k, v] : d.items())
-        if (k != "id" && k != "file" && k != "simulator" && k != "sha256" && k != "scenario")
-          fault(at + "." + k, "unknown field; expected id, file, simulator, sha256, scenario");
+        if (k != "id" && k != "file" && k != "simulator" && k != "sha256" && k != "scenario" && k != "replicates")
+          fault(at + "." + k, "unknown field; expected id, file, simulator, sha256, scenario, replicates");
       for (const char* k : {"id", "file", "simulator", "sha256"})
         if (!d.contains(k) || !d.at(k).is_string() || d.at(k).get<std::string>().empty())
           fault(at + "." + k, "missing; expected a non-empty string");
@@ -145,6 +145,13 @@ ReproducePlan load_plan(const std::string& path) {
       e.sha256 = d.at("sha256").get<std::string>();
       if (e.sha256.size() != 64) fault(at + ".sha256", "expected 64 hex digits (SHA-256 of the file)");
       if (d.contains("scenario")) e.scenario = d.at("scenario");
+      if (d.contains("replicates")) {
+        const auto& r = d.at("replicates");
+        if (!r.is_number_integer() || r.get<long long>() < 1 || r.get<long long>() > 1000)
+          fault(at + ".replicates", "expected an integer from 1 to 1000, got " + r.dump());
+        else
+          e.replicates = r.get<int>();
+      }
       if (!ids.insert(e.id).second) fault(at + ".id", "duplicate id '" + e.id + "'");
       p.datasets.push_back(e);
     }

@@ -107,6 +107,7 @@ nlohmann::json reproduction_json(const Reproduction& r) {
   nlohmann::json data = nlohmann::json::array();
   for (const auto& d : plan.datasets) {
     nlohmann::json e = {{"id", d.id}, {"file", d.file_as_written}, {"simulator", d.simulator}, {"sha256", d.sha256}};
+    if (d.replicates != 1) e["replicates"] = d.replicates;
     for (const Job* job : {&r.static_job, &r.dynamic_job})
       for (const auto& jd : job->datasets)
         if (jd.id == d.id) {

@@ -278,16 +278,16 @@ SynthesisResult synthesize(const nlohmann::json& spec_json, const std::string& s
   std::vector<double> values(n), sigmas(n);
   for (std::size_t i = 0; i < n; ++i) {
     const DataPoint& p = data.points[i];
-    double sum = 0, sum2 = 0;
+    // The mean over the model seeds, with the fit's rule for replicates (models/evaluate.hpp), so
+    // data and model state their scatter the same way.
+    std::vector<Prediction> reps;
     for (const auto& pr : per_seed) {
       if (!pr.points[i].ok) throw std::runtime_error(spec_file + ": point " + p.label + " (" + p.observable + "): " + pr.points[i].error);
-      sum += pr.points[i].value;
-      sum2 += pr.points[i].value * pr.points[i].value;
+      reps.push_back(pr.points[i]);
     }
-    const double k = static_cast<double>(per_seed.size());
-    const double f = sum / k;
-    const double se_model = per_seed.size() > 1 ? std::sqrt(std::max(0.0, (sum2 - k * f * f) / (k - 1)) / k)
-                                                : per_seed.front().points[i].std_error;
+    const Prediction mean = combine_replicates(reps);
+    const double f = mean.value;
+    const double se_model = mean.std_error;
     const auto abs_it = s.absolute.find(p.observable);
     const double a = abs_it == s.absolute.end() ? 0.0 : abs_it->second;
     const double sigma_noise = std::hypot(s.relative * std::fabs(f), a);

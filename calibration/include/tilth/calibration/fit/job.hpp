@@ -57,6 +57,10 @@ struct JobDataSet {
   std::string file;          // absolute path
   std::string simulator;     // per-data-set simulator (defaults to the job's)
   nlohmann::json scenario;   // job scenario ⊕ data set "scenario" ⊕ this entry's "scenario"
+  // Independent specimens (seeds job.seed, job.seed+1, ...) averaged per prediction. A chaotic DEM
+  // run is one draw of its scatter; the mean of k draws has 1/sqrt(k) of it, and its standard
+  // error is measured from the k draws (see models/evaluate.hpp).
+  int replicates = 1;
   DataSet data;
 };
 

@@ -8,7 +8,12 @@
 //   scenario  = job scenario ⊕ data-set scenario ⊕ {"kind": kind, "covariates": {...}} where the
 //               covariates are also copied to the top level of the scenario (e.g. "speed_m_s")
 //   parameters = full_params (extra effect parameters pass through) ⊕ law outputs at these covariates
-//   seed      = job seed (common random numbers for every evaluation)
+//   seed      = job seed (common random numbers for every evaluation); a data set with
+//               replicates = k gets k requests per group, seeds job.seed + 0 .. k-1
+// Replicates: a point's prediction is the mean of its k runs' values; its standard error is
+// sqrt(max(s², mean within-run se²) / k), s the sample sd of the k values. The between-run s is
+// what a chaotic DEM run scatters by (its within-run, batch-means error can be far smaller: the
+// shear box at paper size, solver/README.md); the max keeps a small k from claiming a tiny s by chance.
 // A scalar point reads result.observables[observable]. A series point (series_axis = x) reads
 // result.series[observable] against result.series[x], linearly interpolated at its x; its standard
 // error is read from series[observable + "_se"] if present, else 0.
@@ -40,11 +45,14 @@ using DataSelection = std::vector<std::size_t>;
 // The requests for one parameter map, and which request answers each point.
 struct RequestPlan {
   std::vector<SimulationRequest> requests;
-  std::vector<std::size_t> point_request;    // per selected point → index into requests
+  std::vector<std::vector<std::size_t>> point_request;  // per selected point → its replicate requests
   std::vector<const DataPoint*> points;      // selected points in data order
 };
 RequestPlan plan_requests(const Job& job, const ParameterMap& full_params, const DataSelection& sel = {});
 Predictions read_predictions(const RequestPlan& plan, const std::vector<SimulationResult>& results);
+// The mean of k replicate answers for one point, with the standard error of the rule above; any
+// failed replicate fails the point.
+Prediction combine_replicates(const std::vector<Prediction>& reps);
 
 Predictions evaluate(const Job& job, const ParameterMap& full_params, Executor& executor,
                      const DataSelection& sel = {});

@@ -29,6 +29,7 @@ namespace tilth::calibration {
 
 struct PlanDataSet {
   std::string id, file_as_written, file, simulator, sha256;
+  int replicates = 1;  // independent specimens per prediction (JobDataSet::replicates)
   nlohmann::json scenario;  // null when absent
 };
 
