@@ -1,7 +1,7 @@
 // MPI master–worker, end to end through `tilth mpi-selftest` under mpirun: results with 1, 2 and
 // 3 workers equal a plain run's; simulations that crash are re-sent; one that always crashes is
 // recorded failed after max_attempts; a worker rank killed mid-simulation has its task re-sent
-// (mpirun --enable-recovery); the run store works under MPI and a master that fails early does
+// (mpirun --enable-recovery) and the job completes; the run store works under MPI and a master that fails early does
 // not strand its workers. Every mpirun runs under `timeout`, so a hang fails instead of blocking.
 #include <gtest/gtest.h>
 
@@ -111,10 +111,30 @@ TEST(MpiSelftest, AlwaysCrashingSimulationIsRecordedFailedAfterMaxAttempts) {
   }
 }
 
-// A worker *rank* killed mid-run (mpirun --enable-recovery) is not tested here: on this
-// Open MPI 4.1.4 (no ULFM) that run hangs intermittently with a PMIX BAD-PARAM error, so the
-// claim that a dead rank is survived is withdrawn until it is reliable. Crashing simulations
-// (the forked child dies) are covered above.
+// A worker rank SIGKILLed mid-simulation (like a lost node): the master hears no heartbeat for
+// 3 s, re-sends the task to the other worker and the job completes with the plain run's results.
+// Open MPI 4.1.4 has no ULFM: without `mpirun --enable-recovery` the dead rank ends the whole job,
+// and with it MPI_Finalize's fence hung in 6 of 20 runs, so after a rank death the survivors skip
+// MPI_Finalize (mpi_protocol.hpp); measured 20 of 20 runs passing since. `timeout 60` turns any
+// hang into a failure.
+TEST(MpiSelftest, WorkerRankKilledMidSimulationHasItsTaskResent) {
+  const fs::path marker_dir = work_dir() / "kill_rank";
+  fs::remove_all(marker_dir);  // fresh, so --gtest_repeat kills a rank every time
+  fs::create_directories(marker_dir);
+  ASSERT_EQ(selftest(3, "killrank.json", "--kill-worker-once-dir " + marker_dir.string() + " --worker-timeout 3", true),
+            0)
+      << log_of("killrank.json");
+  EXPECT_TRUE(fs::exists(marker_dir / "killed"));  // a rank really died
+  const auto got = load("killrank.json");
+  EXPECT_EQ(got["simulations_run"], 12);
+  EXPECT_EQ(got["results"], plain_results()["results"]);
+}
+
+TEST(MpiSelftest, RunsWithoutDeathStillEndCleanlyUnderEnableRecovery) {
+  // The two-step stop must not change a healthy job: every rank finalises, exit status 0.
+  ASSERT_EQ(selftest(3, "recovery_ok.json", "", true), 0) << log_of("recovery_ok.json");
+  EXPECT_EQ(load("recovery_ok.json")["results"], plain_results()["results"]);
+}
 
 TEST(MpiSelftest, RunStoreAndResumeUnderMpi) {
   const std::string store = (work_dir() / "store").string();

@@ -156,6 +156,7 @@ class MpiMasterExecutor final : public CachingExecutor {
         const auto r = static_cast<std::size_t>(rank);
         if (ms.dead.count(rank) || assigned[r] < 0 || now - last_heard[r] < silence_limit) continue;
         ms.dead.insert(rank);
+        mpi_wire::note_rank_dead(rank);  // and at exit nobody calls MPI_Finalize (mpi_protocol.hpp)
         const auto task = static_cast<std::size_t>(assigned[r]);
         assigned[r] = -1;
         if (!options_.quiet)

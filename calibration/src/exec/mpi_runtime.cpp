@@ -2,10 +2,14 @@
 // process was launched by mpirun, so a plain `tilth fit` never loads MPI's runtime.
 #include <mpi.h>
 
+#include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <mutex>
+#include <set>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "mpi_protocol.hpp"
@@ -20,6 +24,8 @@ struct MpiState {
   int rank = 0;
   int size = 1;
   bool workers_stopped = false;
+  bool finalize_is_safe = true;   // false once a rank died or a worker was told to skip it
+  std::set<int> dead;             // rank 0: worker ranks given up on
 };
 MpiState& state() {
   static MpiState s;
@@ -44,10 +50,16 @@ void shutdown_at_exit() {
   int finalized = 0;
   MPI_Finalized(&finalized);
   if (finalized) return;
+  bool finalize = state().finalize_is_safe;
   try {
-    if (state().rank == 0) mpi_wire::stop_workers();
+    if (state().rank == 0) finalize = mpi_wire::stop_workers() && finalize;
   } catch (...) {
-    // Exiting anyway; a worker left waiting is killed by mpirun when rank 0 finalises.
+    finalize = false;  // the handshake itself failed: a fence now could wait for ever
+  }
+  // After a rank died, MPI_Finalize's fence can hang (see mpi_protocol.hpp): leave without it.
+  if (!finalize) {
+    std::fflush(nullptr);
+    return;
   }
   MPI_Finalize();
 }
@@ -114,12 +126,55 @@ bool try_receive_text(int source, int tag, std::string* text, int* actual_source
   return true;
 }
 
-void stop_workers() {
-  MpiState& s = state();
-  if (!s.active || s.rank != 0 || s.workers_stopped) return;
-  s.workers_stopped = true;
-  for (int r = 1; r < s.size; ++r) send_text(r, kTagStop, "");
+void note_rank_dead(int rank) {
+  state().dead.insert(rank);
+  state().finalize_is_safe = false;
 }
+
+bool rank_known_dead(int rank) { return state().dead.count(rank) > 0; }
+
+bool stop_workers() {
+  MpiState& s = state();
+  if (!s.active || s.rank != 0 || s.workers_stopped) return s.finalize_is_safe;
+  s.workers_stopped = true;
+  using Clock = std::chrono::steady_clock;
+  // A live worker answers within milliseconds when idle and sends a heartbeat every second when
+  // busy, so 5 s without a word means the rank is gone.
+  const auto patience = std::chrono::seconds(5);
+  std::vector<int> waiting;
+  for (int r = 1; r < s.size; ++r)
+    if (!rank_known_dead(r)) {
+      send_text(r, kTagStop, "");
+      waiting.push_back(r);
+    }
+  std::vector<Clock::time_point> last_heard(static_cast<std::size_t>(s.size), Clock::now());
+  std::set<int> answered;
+  auto pending = [&] {
+    std::size_t n = 0;
+    for (int r : waiting) n += (!answered.count(r) && !rank_known_dead(r)) ? 1 : 0;
+    return n;
+  };
+  while (pending() > 0) {
+    std::string text;
+    int source = -1, tag = -1;
+    if (try_receive_text(MPI_ANY_SOURCE, MPI_ANY_TAG, &text, &source, &tag)) {
+      if (source < 1 || source >= s.size || rank_known_dead(source)) continue;
+      if (tag == kTagBye) answered.insert(source);
+      else last_heard[static_cast<std::size_t>(source)] = Clock::now();  // a late result or heartbeat: busy, alive
+      continue;
+    }
+    const auto now = Clock::now();
+    for (int r : waiting)
+      if (!answered.count(r) && !rank_known_dead(r) && now - last_heard[static_cast<std::size_t>(r)] > patience)
+        note_rank_dead(r);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  const bool finalize = s.finalize_is_safe;
+  for (int r : answered) send_text(r, kTagFinal, finalize ? "finalize" : "exit");
+  return finalize;
+}
+
+void skip_finalize_at_exit() { state().finalize_is_safe = false; }
 
 }  // namespace mpi_wire
 }  // namespace tilth::calibration

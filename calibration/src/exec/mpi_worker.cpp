@@ -16,7 +16,15 @@ void run_mpi_worker() {
   for (;;) {
     int tag = 0;
     const std::string text = mpi_wire::receive_text(0, MPI_ANY_TAG, nullptr, &tag);
-    if (tag == mpi_wire::kTagStop) return;
+    if (tag == mpi_wire::kTagStop) {
+      // Two-step stop (mpi_protocol.hpp): say goodbye, then learn whether MPI_Finalize is safe.
+      mpi_wire::send_text(0, mpi_wire::kTagBye, "");
+      int final_tag = 0;
+      std::string how;
+      while (final_tag != mpi_wire::kTagFinal) how = mpi_wire::receive_text(0, MPI_ANY_TAG, nullptr, &final_tag);
+      if (how != "finalize") mpi_wire::skip_finalize_at_exit();
+      return;
+    }
     if (tag != mpi_wire::kTagTask) continue;  // nothing else is ever sent to a worker
     nlohmann::json reply;
     try {

@@ -34,6 +34,8 @@
 //     heartbeat; after worker_timeout_s the master re-sends its task elsewhere and never uses
 //     that rank again. Open MPI 4 kills the whole job when a rank dies unless launched with
 //     `mpirun --enable-recovery ...` (tested on this machine): use it for long cluster jobs.
+//     After a rank death the survivors exit without MPI_Finalize, whose fence would hang
+//     (src/exec/mpi_protocol.hpp says why and how the stop handshake decides).
 #include <cstddef>
 #include <memory>
 #include <string>
