@@ -3,6 +3,9 @@ include(GoogleTest)
 
 # One test executable per .cpp file, so one unfinished file never blocks another suite.
 # Named <folder>_<file>, e.g. solver_test_impact.
+# Tests listed here take minutes (DEM fits): they also carry the label "slow", so
+# `ctest -LE slow` runs the quick suite and `ctest -L slow` only these.
+set(TILTH_SLOW_TESTS apps_test_dem_twin_shear_box)
 function(tilth_test_folder folder)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
   foreach(src ${sources})
@@ -12,8 +15,15 @@ function(tilth_test_folder folder)
     target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
     target_compile_definitions(${name} PRIVATE TILTH_SOURCE_DIR="${TILTH_SOURCE_DIR}"
                                TILTH_BINARY="$<TARGET_FILE:tilth>")
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                         PROPERTIES TIMEOUT 900 LABELS ${folder})
+    if(name IN_LIST TILTH_SLOW_TESTS)
+      # One ctest entry for the whole executable: labels are a list, which the properties of
+      # gtest_discover_tests cannot carry.
+      add_test(NAME ${name} COMMAND ${name})
+      set_tests_properties(${name} PROPERTIES TIMEOUT 900 LABELS "${folder};slow")
+    else()
+      gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                           PROPERTIES TIMEOUT 900 LABELS ${folder})
+    endif()
   endforeach()
 endfunction()
 
