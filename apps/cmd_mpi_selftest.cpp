@@ -47,7 +47,9 @@ SimulationResult selftest_model(const SimulationRequest& r, int) {
     if (fd >= 0) {  // like losing a node: the worker rank itself dies mid-simulation
       ::close(fd);
       ::kill(::getppid(), SIGKILL);
-      ::_exit(9);
+      // A real simulation would go on computing: linger, so the test also shows that the child
+      // of a dead rank is killed with it (else mpirun waits for it and the job never ends).
+      for (;;) ::pause();
     }
   }
   const double a = r.parameters.at("a"), b = r.parameters.at("b");

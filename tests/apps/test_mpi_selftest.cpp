@@ -115,8 +115,9 @@ TEST(MpiSelftest, AlwaysCrashingSimulationIsRecordedFailedAfterMaxAttempts) {
 // 3 s, re-sends the task to the other worker and the job completes with the plain run's results.
 // Open MPI 4.1.4 has no ULFM: without `mpirun --enable-recovery` the dead rank ends the whole job,
 // and with it MPI_Finalize's fence hung in 6 of 20 runs, so after a rank death the survivors skip
-// MPI_Finalize (mpi_protocol.hpp); measured 20 of 20 runs passing since. `timeout 60` turns any
-// hang into a failure.
+// MPI_Finalize (mpi_protocol.hpp); measured 20 of 20 runs passing since. The dying rank's
+// simulation child lingers (as a real one would compute on) and must die with its rank, or mpirun
+// never ends. `timeout 60` turns any hang into a failure.
 TEST(MpiSelftest, WorkerRankKilledMidSimulationHasItsTaskResent) {
   const fs::path marker_dir = work_dir() / "kill_rank";
   fs::remove_all(marker_dir);  // fresh, so --gtest_repeat kills a rank every time

@@ -1,6 +1,7 @@
 #include "forked_simulation.hpp"
 
 #include <poll.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -53,6 +54,7 @@ ForkedOutcome run_in_forked_child(const SimulationRequest& request, int threads,
   std::cout.flush();
   std::cerr.flush();
   std::fflush(nullptr);  // else the child would repeat buffered output
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) {
     ::close(fds[0]);
@@ -64,6 +66,10 @@ ForkedOutcome run_in_forked_child(const SimulationRequest& request, int threads,
   if (pid == 0) {
     // Child: run, send the result, leave with _exit so no atexit handler (MPI_Finalize) runs here.
     ::close(fds[0]);
+    // If the worker rank dies (SIGKILL, lost node) this child must not live on as an orphan: it
+    // would keep computing and keep mpirun's output pipes open, so mpirun would never finish.
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(4);  // the parent died before prctl took effect
     // Open MPI's crash handlers (backtrace printing) are inherited; a crash here is expected and
     // reported by the parent, so die quietly and leave no core file behind.
     for (int sig : {SIGSEGV, SIGABRT, SIGBUS, SIGFPE, SIGILL}) std::signal(sig, SIG_DFL);
