@@ -9,12 +9,14 @@
 //
 // Why the two-step stop: MPI_Finalize in Open MPI 4.1 is a PMIx fence over every process of the
 // job. When a rank has died (survivable only under `mpirun --enable-recovery`; there is no ULFM
-// here), that fence hangs intermittently (measured: 3 of 20 runs of a 3-rank program; 6 of 20
-// runs of `mpi-selftest --kill-worker-once-dir`). So rank 0 first asks every worker it has not
-// given up on to stop and waits for each one's kTagBye (a busy worker's heartbeats extend its
-// wait); only when every worker answered and no rank died does anybody call MPI_Finalize.
-// Otherwise every survivor leaves without it, which `mpirun --enable-recovery` accepts (exit
-// status 0, 20 of 20 runs); without --enable-recovery a dead rank has already ended the job.
+// here), that fence can wait on the dead process for ever (the mechanism Open MPI's developers
+// describe in open-mpi/ompi#9434 for PRTE), and here it hangs intermittently (measured: 3 of 20
+// runs of a 3-rank program; 6 of 20 runs of `mpi-selftest --kill-worker-once-dir`). So rank 0
+// first asks every worker it has not given up on to stop and waits for each one's kTagBye (a busy
+// worker's heartbeats extend its wait); only when every worker answered and no rank died does
+// anybody call MPI_Finalize. Otherwise every survivor leaves without it, which
+// `mpirun --enable-recovery` accepts (exit status 0, 20 of 20 runs); without --enable-recovery a
+// dead rank has already ended the job.
 #include <string>
 
 namespace tilth::calibration::mpi_wire {
