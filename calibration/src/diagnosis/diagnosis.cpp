@@ -151,13 +151,30 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
     d.candidates.push_back(std::move(c));
   }
 
-  // ONE batch for every candidate, with the job's seed (common random numbers).
+  // A one-sided difference needs the model at θ itself. Not the fit's own prediction: on a chaotic
+  // simulator (the DEM) that prediction's scatter e is in the residual r = y − f as −e and in the
+  // difference (f(θ+h) − f)/h as −e/h, so every effect would look correlated with the misfit.
+  // The sensitivity runs, θ included, use the next block of seeds (after the fit's replicates):
+  // their scatter is independent of the residuals. A deterministic model gives the same numbers.
+  bool one_sided = false;
+  for (const auto& rk : runs) {
+    const Effect& e = find_effect(d.candidates[rk.candidate].effect);
+    one_sided = one_sided || e.parameters[rk.parameter].resolved_step_rule() != StepRule::Central;
+  }
+  if (one_sided) maps.push_back(theta);
+  Job sensitivity_job = job;
+  int replicates = 1;
+  for (const auto& ds : job.datasets) replicates = std::max(replicates, ds.replicates);
+  sensitivity_job.seed = job.seed + static_cast<std::uint64_t>(replicates);
+  d.sensitivity_seed = sensitivity_job.seed;
+
+  // ONE batch for every candidate.
   const std::size_t sims_before = executor.simulations_run();
   std::vector<Predictions> preds;
   std::string batch_error;
   if (!maps.empty()) {
     try {
-      preds = evaluate_batch(job, maps, executor);
+      preds = evaluate_batch(sensitivity_job, maps, executor);
       for (const auto& p : preds) {
         d.requests += p.requests;
         if (p.points.size() != fit.points.size())
@@ -180,6 +197,11 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
       continue;
     }
     const Effect& e = find_effect(c.effect);
+    if (one_sided)
+      for (std::size_t i : tested)
+        if (!preds.back().points[i].ok && c.reason.empty())
+          c.reason = fmt::format("the sensitivity run at the fitted parameters failed at {} ({}): {}", fit.points[i].label,
+                                 fit.points[i].dataset, preds.back().points[i].error);
     Eigen::MatrixXd plus = Eigen::MatrixXd::Constant(np, static_cast<Eigen::Index>(c.parameters.size()), NAN);
     Eigen::MatrixXd minus = plus;
     for (std::size_t k = 0; k < runs.size(); ++k) {
@@ -205,7 +227,7 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
       const StepRule rule = p.resolved_step_rule();
       for (std::size_t i : tested) {
         const Eigen::Index ii = static_cast<Eigen::Index>(i);
-        const double f0 = fit.points[i].prediction;
+        const double f0 = one_sided ? preds.back().points[i].value : fit.points[i].prediction;
         D(ii, j) = rule == StepRule::Central    ? (plus(ii, j) - minus(ii, j)) / (2 * h)
                    : rule == StepRule::Forward ? (plus(ii, j) - f0) / h
                                                 : (f0 - minus(ii, j)) / h;

@@ -126,7 +126,7 @@ nlohmann::json diagnosis_to_json(const Diagnosis& d) {
   }
   j["tested_rows"] = rows;
   j["findings"] = d.findings;
-  j["cost"] = {{"simulations", d.simulations}, {"requests", d.requests}, {"wall_s", d.wall_s}};
+  j["cost"] = {{"simulations", d.simulations}, {"requests", d.requests}, {"wall_s", d.wall_s}, {"sensitivity_seed", d.sensitivity_seed}};
   return j;
 }
 

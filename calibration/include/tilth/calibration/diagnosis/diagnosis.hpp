@@ -90,6 +90,7 @@ struct Diagnosis {
   std::vector<ResidualEntry> residuals;
   std::vector<std::string> findings;       // sentences for people, most important first
   std::size_t simulations = 0, requests = 0;  // beyond the fit
+  std::uint64_t sensitivity_seed = 0;  // first seed of the sensitivity runs (after the fit's replicates)
   double wall_s = 0;
   TestedRows rows;                         // what was tested (not serialised)
 };
