@@ -206,12 +206,21 @@ Reproduction run_reproduction(const ReproducePlan& plan, Executor& executor, con
       say(options, "the refit reached " + std::to_string(r.added.drop_ratio) +
                        " of the predicted drop: restarting it from a space-filling design");
       Job j2 = r.added.job;
-      j2.optimiser.method = "global";
-      j2.optimiser.local = "bobyqa";
-      for (auto& st : j2.stages) {
-        st.optimiser.method = "global";
-        st.optimiser.local = "bobyqa";
-      }
+      // A plan that budgets its evaluations (DEM: every one is a batch of cuts) keeps its budget:
+      // a design of 4 points per free parameter plus the local method's allowance, not the
+      // global default of 8p + 60(p + 1) evaluations.
+      const int budget = j2.optimiser.max_evaluations;
+      const int design = 4 * static_cast<int>(r.added.fit.free_parameters.size());
+      auto restart = [&](OptimiserOptions& o) {
+        o.method = "global";
+        o.local = "bobyqa";
+        if (budget > 0) {
+          o.points = design;
+          o.max_evaluations = design + budget;
+        }
+      };
+      restart(j2.optimiser);
+      for (auto& st : j2.stages) restart(st.optimiser);
       const FitResult f2 = fit_stage(j2, exec, (out / "dynamic" / "restart").string(), options, "refit restart");
       if (f2.chi2 < r.added.fit.chi2) {
         r.added.job = j2;
