@@ -5,7 +5,8 @@
 // must contain the truth. The spec and job are the benchmark's own files
 // (tests/bench/dem_twin_shear_box/), so the script and this test cannot drift apart; the script
 // takes another noise seed for robustness checks (measured: seeds 11, 12 and 13 all pass).
-// Costs ~170–210 DEM simulations, about 3 min on two free cores (5–6 min on one busy core).
+// Costs 147 DEM simulations (LM capped at 42 objective evaluations), about 2 min on two free
+// cores, 3.5–4 min on one busy core. Figures per seed: calibration/README.md, "DEM twin test".
 #include <gtest/gtest.h>
 
 #include <chrono>
