@@ -186,6 +186,10 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
     }
   }
   d.simulations = executor.simulations_run() - sims_before;
+  if (one_sided && batch_error.empty() && !preds.empty())
+    for (std::size_t i : tested)
+      if (!preds.back().points[i].ok)
+        d.reference_fallbacks.push_back(fmt::format("{} ({}): {}", fit.points[i].label, fit.points[i].dataset, preds.back().points[i].error));
 
   const Eigen::Index np = static_cast<Eigen::Index>(fit.points.size());
   for (std::size_t ci = 0; ci < d.candidates.size(); ++ci) {
@@ -197,11 +201,6 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
       continue;
     }
     const Effect& e = find_effect(c.effect);
-    if (one_sided)
-      for (std::size_t i : tested)
-        if (!preds.back().points[i].ok && c.reason.empty())
-          c.reason = fmt::format("the sensitivity run at the fitted parameters failed at {} ({}): {}", fit.points[i].label,
-                                 fit.points[i].dataset, preds.back().points[i].error);
     Eigen::MatrixXd plus = Eigen::MatrixXd::Constant(np, static_cast<Eigen::Index>(c.parameters.size()), NAN);
     Eigen::MatrixXd minus = plus;
     for (std::size_t k = 0; k < runs.size(); ++k) {
@@ -227,7 +226,10 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
       const StepRule rule = p.resolved_step_rule();
       for (std::size_t i : tested) {
         const Eigen::Index ii = static_cast<Eigen::Index>(i);
-        const double f0 = one_sided ? preds.back().points[i].value : fit.points[i].prediction;
+        // A reference point that failed (a DEM cut with no steady state) falls back to the fit's
+        // own prediction there, so one failed run does not leave every effect untested.
+        const bool reference_ok = one_sided && preds.back().points[i].ok;
+        const double f0 = reference_ok ? preds.back().points[i].value : fit.points[i].prediction;
         D(ii, j) = rule == StepRule::Central    ? (plus(ii, j) - minus(ii, j)) / (2 * h)
                    : rule == StepRule::Forward ? (plus(ii, j) - f0) / h
                                                 : (f0 - minus(ii, j)) / h;
@@ -288,14 +290,23 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
                             best->effect, best->test.predicted_drop, best->test.LM, p_text(best->test.p_value),
                             p_text(best->p_bonferroni), one_step_text(*best), best->effect));
     for (std::size_t i = 1; i < d.candidates.size(); ++i)
-      if (d.candidates[i].significant)
+      if (d.candidates[i].significant) {
         F.push_back(fmt::format("{} is also significant (Bonferroni p = {}, delta BIC {:.4g} vs {:.4g})",
                                 d.candidates[i].effect, p_text(d.candidates[i].p_bonferroni), d.candidates[i].test.delta_bic,
                                 best->test.delta_bic));
+        // A BIC difference below 2 is "not worth more than a bare mention" (Kass & Raftery 1995).
+        if (d.candidates[i].test.delta_bic - best->test.delta_bic < 2.0)
+          F.push_back(fmt::format("the data barely tell {} from {} (delta BIC within 2): data along another covariate "
+                                  "(depth, or more speeds) would separate them",
+                                  best->effect, d.candidates[i].effect));
+      }
   } else {
     F.push_back(fmt::format("no registered effect is significant at Bonferroni p < {} ({} tested)", opt.alpha,
                             d.family_size));
   }
+  for (const auto& f : d.reference_fallbacks)
+    F.push_back("the sensitivity run at the fitted parameters failed at " + f +
+                "; one-sided differences there use the fit's own prediction");
   int shown = 0;
   for (const auto& g : d.generic) {
     if (!g.significant || !g.best_for_covariate || shown >= 3) continue;

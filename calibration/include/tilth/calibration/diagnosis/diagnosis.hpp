@@ -91,6 +91,9 @@ struct Diagnosis {
   std::vector<std::string> findings;       // sentences for people, most important first
   std::size_t simulations = 0, requests = 0;  // beyond the fit
   std::uint64_t sensitivity_seed = 0;  // first seed of the sensitivity runs (after the fit's replicates)
+  // Points where the sensitivity run at the fitted parameters failed; their one-sided differences
+  // use the fit's own prediction instead (stated in the findings).
+  std::vector<std::string> reference_fallbacks;
   double wall_s = 0;
   TestedRows rows;                         // what was tested (not serialised)
 };
