@@ -225,8 +225,21 @@ nlohmann::json reproduction_json(const Reproduction& r) {
   else if (top_candidate)
     findings.push_back("The diagnosis of the undamped baseline ranks '" + top + "' first, but it is not significant (p = " +
                        fmt(top_candidate->test.p_value, "%.2g") + ", Bonferroni p = " + fmt(top_candidate->p_bonferroni, "%.2g") +
-                       "): the data do not show it above their noise, so nothing is added.");
+                       (r.effect_added ? std::string("): the data do not show it above their noise.")
+                                       : std::string("): the data do not show it above their noise, so nothing is added.")));
   else findings.push_back("The diagnosis of the baseline ranks no registered effect.");
+  // The plan may name the effect to add (the paper's choice); say where the diagnosis put it.
+  if (r.effect_added && r.effect != top) {
+    std::string where = "The plan adds '" + r.effect + "' by name (the paper's choice)";
+    for (const auto& c : r.diagnosis.candidates)
+      if (c.effect == r.effect && c.status == "ranked")
+        where += ", which the diagnosis ranks " + std::to_string(c.rank) + " (p = " + fmt(c.test.p_value, "%.2g") +
+                 (c.significant ? ", significant" : ", not significant") + "; delta BIC " + fmt(c.test.delta_bic, "%.3g") +
+                 (top_candidate ? " against " + fmt(top_candidate->test.delta_bic, "%.3g") + " for '" + top + "'" : std::string()) + ")";
+    findings.push_back(where + ".");
+  }
+  for (const auto& f : r.diagnosis.findings)
+    if (f.find("barely tell") != std::string::npos) findings.push_back("Diagnosis: " + f + ".");
   if (r.effect_added) {
     double worst_b = 0, worst_a = 0;
     for (const auto& d : draft) {
