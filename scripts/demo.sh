@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The main job on its embedded default data: set-up, build, then the paper's calibration story on
 # the DEM at reduced fidelity (`tilth reproduce`: static stage on the shear-box and triaxial data,
-# undamped soil-bin baseline, diagnosis, the top effect added and refitted; about 5-6 minutes on
-# 2 cores). The report lands in out/reproduce_reduced/report.{md,html,json}.
+# undamped soil-bin baseline, diagnosis, the paper's damping line added and refitted; each soil-bin
+# prediction averages four DEM specimens, so about 1,900 DEM runs, some 20 minutes on 2 cores).
+# The report lands in out/reproduce_reduced/report.{md,html,json}.
 # A second run (or one after an interruption) resumes from the run store in that directory: no
 # finished simulation is redone. Remove out/reproduce_reduced to start afresh.
 # The quick settle-and-cut demonstration of the solver alone is `./build/apps/tilth demo`.

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -59,5 +60,14 @@ inline CmdResult run_in(const std::string& args, const fs::path& cwd) {
 }
 
 inline nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(std::ifstream(p)); }
+inline void write_json(const fs::path& p, const nlohmann::json& j) { std::ofstream(p) << j.dump(2); }
+
+// A fresh scratch directory per call: tilth_<prefix>_<name>_<clock ticks>.
+inline fs::path fresh_dir(const std::string& prefix, const std::string& name) {
+  auto p = fs::temp_directory_path() /
+           ("tilth_" + prefix + "_" + name + "_" + std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
+  fs::create_directories(p);
+  return p;
+}
 
 }  // namespace cliapp

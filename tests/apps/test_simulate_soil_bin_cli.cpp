@@ -19,14 +19,8 @@ namespace {
 
 using cliapp::CmdResult;
 using cliapp::run_in;
-
-fs::path temp_dir(const std::string& name) {
-  auto p = fs::temp_directory_path() /
-           ("tilth_simbin_" + name + "_" + std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
-  fs::create_directories(p);
-  return p;
-}
-void write(const fs::path& p, const nlohmann::json& j) { std::ofstream(p) << j.dump(2); }
+fs::path temp_dir(const std::string& name) { return cliapp::fresh_dir("simbin", name); }
+void write(const fs::path& p, const nlohmann::json& j) { cliapp::write_json(p, j); }
 
 // The reduced bin at 2.5 m/s: a short cut (~1,500 steps).
 nlohmann::json bin(const nlohmann::json& damping) {
