@@ -13,6 +13,15 @@
 
 namespace {
 
+// DIR/result.json (the directory is created).
+void write_result(const std::string& out_dir, const nlohmann::json& result) {
+  std::filesystem::create_directories(out_dir);
+  const auto path = std::filesystem::path(out_dir) / "result.json";
+  std::ofstream f(path);
+  f << result.dump(2) << "\n";
+  if (!f) throw std::runtime_error("cannot write " + path.string());
+}
+
 tilth::app::Registration reg{{"simulate", "Run a DEM scenario file (JSON) and write its results", [](CLI::App& sub) {
   struct Opts {
     std::string scenario, out, checkpoint;
@@ -48,16 +57,10 @@ tilth::app::Registration reg{{"simulate", "Run a DEM scenario file (JSON) and wr
       // Soil bin: settle (or load the cached specimen) and cut; draft over the steady state.
       if (!o->checkpoint.empty() || o->vtk_every > 0)
         throw std::invalid_argument(o->scenario + ": --checkpoint and --vtk-every do not apply to a soil_bin scenario");
-      nlohmann::json spec_json = j;
+      nlohmann::json spec_json = j;  // --threads overrides the file's
       if (o->threads > 0) spec_json["threads"] = o->threads;
       const SoilBinResult r = run_soil_bin(soil_bin_spec_from_json(spec_json, o->scenario));
-      if (!o->out.empty()) {
-        std::filesystem::create_directories(o->out);
-        const auto path = std::filesystem::path(o->out) / "result.json";
-        std::ofstream f(path);
-        f << r.to_json(true).dump(2) << "\n";
-        if (!f) throw std::runtime_error("cannot write " + path.string());
-      }
+      if (!o->out.empty()) write_result(o->out, r.to_json(true));
       std::cout << r.to_json(o->series).dump(2) << std::endl;
       if (!r.steady) {
         std::cerr << o->scenario << ": the draft reached no steady state (" << r.steady_note << "); it is not averaged\n";
@@ -72,12 +75,7 @@ tilth::app::Registration reg{{"simulate", "Run a DEM scenario file (JSON) and wr
     rs.vtk_every = o->vtk_every;
     rs.checkpoint_path = o->checkpoint;
     const ScenarioResult r = run_scenario(sc, rs);
-    if (!o->out.empty()) {
-      const auto path = std::filesystem::path(o->out) / "result.json";
-      std::ofstream f(path);
-      f << r.to_json(true).dump(2) << "\n";
-      if (!f) throw std::runtime_error("cannot write " + path.string());
-    }
+    if (!o->out.empty()) write_result(o->out, r.to_json(true));
     std::cout << r.to_json(o->series).dump(2) << std::endl;
     return 0;
   };

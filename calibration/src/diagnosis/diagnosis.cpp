@@ -294,8 +294,7 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
         F.push_back(fmt::format("{} is also significant (Bonferroni p = {}, delta BIC {:.4g} vs {:.4g})",
                                 d.candidates[i].effect, p_text(d.candidates[i].p_bonferroni), d.candidates[i].test.delta_bic,
                                 best->test.delta_bic));
-        // A BIC difference below 2 is "not worth more than a bare mention" (Kass & Raftery 1995).
-        if (d.candidates[i].test.delta_bic - best->test.delta_bic < 2.0)
+        if (d.candidates[i].test.delta_bic - best->test.delta_bic < kBicNearTie)
           F.push_back(fmt::format("the data barely tell {} from {} (delta BIC within 2): data along another covariate "
                                   "(depth, or more speeds) would separate them",
                                   best->effect, d.candidates[i].effect));

@@ -84,25 +84,27 @@ RequestPlan plan_requests(const Job& job, const ParameterMap& full_params, const
     std::map<std::map<std::string, double>, std::set<std::string>> groups;
     for (const auto& p : jd.data.points) groups[request_covariates(p)].insert(p.observable);
     std::map<std::map<std::string, double>, std::vector<std::size_t>> group_request;
-    for (const auto& [cov, observables] : groups)
+    for (const auto& [cov, observables] : groups) {
+      SimulationRequest r;
+      r.simulator = jd.simulator;
+      r.scenario = jd.scenario.is_object() ? jd.scenario : nlohmann::json::object();
+      r.scenario["kind"] = jd.data.kind;
+      r.scenario["covariates"] = cov;
+      for (const auto& [k, v] : cov) r.scenario[k] = v;
+      r.scenario["observables"] = std::vector<std::string>(observables.begin(), observables.end());
+      r.parameters = apply_laws(job.laws, full_params, cov);
+      // The replicates differ only in their seed.
       for (int rep = 0; rep < std::max(1, jd.replicates); ++rep) {
-        SimulationRequest r;
-        r.simulator = jd.simulator;
-        r.scenario = jd.scenario.is_object() ? jd.scenario : nlohmann::json::object();
-        r.scenario["kind"] = jd.data.kind;
-        r.scenario["covariates"] = cov;
-        for (const auto& [k, v] : cov) r.scenario[k] = v;
-        r.scenario["observables"] = std::vector<std::string>(observables.begin(), observables.end());
-        r.parameters = apply_laws(job.laws, full_params, cov);
         r.seed = job.seed + static_cast<std::uint64_t>(rep);
         const std::string key = r.to_json().dump();
         auto it = by_key.find(key);
         if (it == by_key.end()) {
           it = by_key.emplace(key, plan.requests.size()).first;
-          plan.requests.push_back(std::move(r));
+          plan.requests.push_back(r);
         }
         group_request[cov].push_back(it->second);
       }
+    }
     for (const auto& p : jd.data.points) {
       plan.points.push_back(&p);
       plan.point_request.push_back(group_request.at(request_covariates(p)));

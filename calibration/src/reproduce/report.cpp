@@ -238,8 +238,13 @@ nlohmann::json reproduction_json(const Reproduction& r) {
                  (top_candidate ? " against " + fmt(top_candidate->test.delta_bic, "%.3g") + " for '" + top + "'" : std::string()) + ")";
     findings.push_back(where + ".");
   }
-  for (const auto& f : r.diagnosis.findings)
-    if (f.find("barely tell") != std::string::npos) findings.push_back("Diagnosis: " + f + ".");
+  // Near-ties with the top-ranked effect (diagnosis.hpp, kBicNearTie), as the diagnosis states them.
+  if (top_candidate && top_candidate->significant)
+    for (const auto& c : r.diagnosis.candidates)
+      if (&c != top_candidate && c.significant && c.test.delta_bic - top_candidate->test.delta_bic < kBicNearTie)
+        findings.push_back("The data barely tell '" + top + "' from '" + c.effect + "' (delta BIC " +
+                           fmt(top_candidate->test.delta_bic, "%.3g") + " and " + fmt(c.test.delta_bic, "%.3g") +
+                           "): data along another covariate (depth, or more speeds) would separate them.");
   if (r.effect_added) {
     double worst_b = 0, worst_a = 0;
     for (const auto& d : draft) {

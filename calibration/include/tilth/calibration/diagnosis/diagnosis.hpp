@@ -37,6 +37,10 @@
 
 namespace tilth::calibration {
 
+// Two significant effects whose delta BIC differ by less than this are a near-tie: "not worth
+// more than a bare mention" (Kass & Raftery 1995); the findings say the data barely tell them apart.
+inline constexpr double kBicNearTie = 2.0;
+
 struct DiagnosisOptions {
   double alpha = 0.01;
   double nu_threshold = 0.01;
