@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 
 #include "tilth/calibration/builtin_simulators.hpp"
 #include "tilth/calibration/simulation.hpp"
@@ -50,12 +51,35 @@ TEST(DemShearSimulators, ShearBoxObservablesAndCommonRandomNumbers) {
   EXPECT_LT(b.observables.at("peak_shear_Pa").value, 0.9 * a.observables.at("peak_shear_Pa").value);
 }
 
+// The registry's ball-ball effects act in the shear box as in the soil bin. Rolling resistance
+// blocks the rolling that lets a dense packing dilate past its neighbours, so the peak rises
+// (Iwashita & Oda 1998; Ai et al. 2011 report the peak friction angle rising with mu_r). There is
+// no tool in a shear box: tool_mu_ratio changes nothing.
+TEST(DemShearSimulators, RollingResistanceRaisesThePeakAndToolFrictionHasNothingToActOn) {
+  register_builtin_simulators();
+  const std::map<std::string, double> base{{"E_c", 2.2e6}, {"mu", 0.6}, {"pb_sigma", 2e4}, {"pb_tau", 1e4}, {"pb_lambda", 0.5}};
+  const SimulationResult a = simulator("dem.shear_box")(shear(30e3, base), 1);
+  ASSERT_TRUE(a.ok) << a.error;
+  auto rolling = base;
+  rolling["rolling_mu_r"] = 0.3;
+  const SimulationResult b = simulator("dem.shear_box")(shear(30e3, rolling), 1);
+  ASSERT_TRUE(b.ok) << b.error;
+  std::cout << "peak " << a.observables.at("peak_shear_Pa").value << " Pa, with mu_r 0.3: " << b.observables.at("peak_shear_Pa").value
+            << " Pa\n";
+  EXPECT_GT(b.observables.at("peak_shear_Pa").value, 1.05 * a.observables.at("peak_shear_Pa").value);
+  auto tool = base;
+  tool["tool_mu_ratio"] = 1.5;
+  const SimulationResult c = simulator("dem.shear_box")(shear(30e3, tool), 1);
+  ASSERT_TRUE(c.ok) << c.error;
+  EXPECT_EQ(c.observables.at("peak_shear_Pa").value, a.observables.at("peak_shear_Pa").value);
+}
+
 TEST(DemShearSimulators, BadRequestsAreReportedWithTheName) {
   register_builtin_simulators();
   SimulationResult r = simulator("dem.shear_box")(shear(30e3, {{"pb_strength", 1.0}}), 1);
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.error.find("pb_strength"), std::string::npos) << r.error;
-  r = simulator("dem.shear_box")(shear(30e3, {{"rolling_mu_r", 0.2}}), 1);
+  r = simulator("dem.shear_box")(shear(30e3, {{"rolling_mu_r", -0.2}}), 1);
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.error.find("rolling_mu_r"), std::string::npos) << r.error;
   SimulationRequest t;

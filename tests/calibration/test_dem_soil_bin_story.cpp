@@ -4,7 +4,8 @@
 // are held at the paper's (the static stage is tested on its own); the undamped baseline fits E_c
 // with four specimens per prediction (seeds 7-10, none of the data's). It must under-predict the
 // low-speed draft, not the high-speed one, and the diagnosis must find damping_line significant
-// among its first two, with a positive one-step c0. About 300 reduced cuts (label slow).
+// among its first two, with a positive one-step c0. Seen beside the committed shear-box data (as
+// `tilth reproduce` diagnoses), the damping line must rank first. About 400 reduced cuts (slow).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -71,5 +72,28 @@ TEST(DemSoilBinStory, UndampedBaselineUnderPredictsLowSpeedAndDampingLineIsSigni
   EXPECT_LT(damping->p_bonferroni, 0.01);
   EXPECT_GT(damping->parameters.at(0).one_step, 0.0) << "the one-step c0 switches damping on";
   EXPECT_TRUE(top->significant);
+
+  // The same baseline beside the shear box it must also match, as `tilth reproduce` diagnoses it:
+  // rolling resistance also raises the shear strength, which the static values already match, and
+  // the score test charges it for that; the damping line (a function of tool speed) does not act
+  // in the shear box. E_c is re-tunable, at the baseline's value; the static values stay held.
+  nlohmann::json joint_doc = job_doc;
+  joint_doc["name"] = "the undamped baseline beside the reduced shear box";
+  joint_doc["datasets"].push_back({{"file", std::string(TILTH_SOURCE_DIR) + "/experiments_data/reference/shear_box_reduced.json"},
+                                   {"id", "shear_box"},
+                                   {"simulator", "dem.shear_box"}});
+  joint_doc["parameters"]["E_c"] = {{"bounds", {2e5, 4e6}}, {"scale", "log"}, {"start", fit.values().at("E_c")}};
+  std::ofstream(dir / "joint.json") << joint_doc.dump(2);
+  const Job joint = load_job((dir / "joint.json").string());
+  const FitResult jf = evaluate_fit(joint, *exec);
+  const Diagnosis dj = diagnose(joint, jf, *exec);
+  for (const auto& c : dj.candidates)
+    std::cout << "joint: " << c.effect << ": rank " << c.rank << ", p " << c.test.p_value << ", Bonferroni " << c.p_bonferroni
+              << ", " << c.status << ", delta BIC " << c.test.delta_bic << "\n";
+  const auto jtop = std::find_if(dj.candidates.begin(), dj.candidates.end(), [](const Candidate& c) { return c.rank == 1; });
+  ASSERT_NE(jtop, dj.candidates.end());
+  EXPECT_EQ(jtop->effect, "damping_line");
+  EXPECT_TRUE(jtop->significant);
+  EXPECT_LT(jtop->p_bonferroni, 0.01);
   fs::remove_all(dir);
 }

@@ -3,9 +3,13 @@
 // optimiser; over 50 noisy replicates the intervals cover the truth 88–99% of the time.
 #include <gtest/gtest.h>
 
+#include <functional>
+#include <random>
+
 #include "test_fit_support.hpp"
 #include "tilth/calibration/fit/fit.hpp"
 #include "tilth/calibration/fit/job.hpp"
+#include "tilth/calibration/simulation.hpp"
 
 using namespace tilth::calibration;
 using namespace tilth::calibration::testing;
@@ -91,6 +95,37 @@ TEST(TwinAnalytic, LevenbergMarquardtRespectsTheEvaluationBudget) {
   std::cout << "LM evaluations with a budget of " << budget << ": " << r.history.size() << "\n";
   EXPECT_GE(static_cast<int>(r.history.size()), 2 * p + 1);
   EXPECT_LE(static_cast<int>(r.history.size()), budget + 2 * (2 * p + 1));
+}
+
+// On a rough objective (a DEM cut is one chaotic draw: every parameter change is a new draw) Ceres
+// keeps rejecting steps, and its iteration limit and callbacks did not bound the evaluations: a
+// reduced soil-bin refit ran 49 for a budget of 16. The cost function itself now refuses to run
+// past the budget, so at most one Jacobian (2p points) can start just under it.
+namespace {
+SimulationResult rough_draft(const SimulationRequest& r, int threads) {
+  SimulationRequest q = r;
+  q.simulator = "analytic.draft";
+  SimulationResult res = simulator("analytic.draft")(q, threads);
+  std::seed_seq seq{static_cast<std::uint64_t>(std::hash<std::string>{}(r.to_json().dump())), r.seed};
+  std::mt19937_64 rng(seq);
+  std::normal_distribution<double> N(0.0, 1.0);
+  for (auto& [name, o] : res.observables) o.value *= 1.0 + 0.05 * N(rng);
+  return res;
+}
+}  // namespace
+
+TEST(TwinAnalytic, LevenbergMarquardtBudgetHoldsOnARoughObjective) {
+  register_simulator("test.rough_draft", rough_draft);
+  auto ex = executor();
+  const int budget = 16, p = 3;
+  Job job = twin_job("lm_rough", {{"method", "lm"}, {"diff_step", 0.02}, {"max_evaluations", budget}}, 11);
+  for (auto& ds : job.datasets) ds.simulator = "test.rough_draft";
+  const auto r = run_fit(job, *ex);
+  int lm = 0;
+  for (const auto& h : r.history) lm += h.stage != "final";
+  std::cout << "LM evaluations on a rough objective with a budget of " << budget << ": " << lm << " (" << r.message << ")\n";
+  EXPECT_GE(lm, 2 * p + 1);
+  EXPECT_LE(lm, budget + 2 * p);
 }
 
 TEST(TwinAnalytic, SameSeedSameResult) {

@@ -103,7 +103,7 @@ TEST(ReproduceStandin, DraftErrorFallsToTheNoiseLevel) {
 TEST(ReproduceStandin, ReportFilesAreWritten) {
   const auto out = shared().dir / "out";
   for (const char* f : {"report.json", "report.md", "report.html", "static/fit.json", "dynamic/fit.json",
-                        "dynamic/diagnosis.json", "dynamic/add_damping_line/fit.json"})
+                        "diagnosis/fit.json", "diagnosis/diagnosis.json", "dynamic/add_damping_line/fit.json"})
     EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
   const auto j = read_json_file((out / "report.json").string());
   EXPECT_EQ(j["format"], "tilth.reproduction/1");

@@ -53,7 +53,7 @@ void register_capillary_effect() {
   p.meaning = "volumetric water content (fraction of the bulk volume)";
   e.parameters = {p};
   e.constants = {{"capillary_surface_tension", 0.072}};
-  e.covariates = {"depth_m", "normal_stress_Pa"};
+  e.covariates = {"depth_m", "normal_stress_Pa", "confining_Pa"};
   e.analytic_surrogate = capillary_surrogate;
   register_effect(std::move(e));
 }

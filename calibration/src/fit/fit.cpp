@@ -150,72 +150,10 @@ StageResult run_per_point_then_line(const Job& job, const Stage& stage, const Pa
   return sr;
 }
 
-}  // namespace
-
-FitResult run_fit(const Job& job, Executor& executor, const FitOptions& options) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const std::size_t sims0 = executor.simulations_run();
-  FitResult res;
-  res.job_file = job.path;
-  res.job_name = job.name;
-  res.seed = job.seed;
-  res.loss = job.loss;
-
-  std::vector<Stage> stages = job.stages;
-  if (stages.empty()) {
-    Stage s;
-    s.name = "fit";
-    s.free = job.parameters.free_names();
-    s.optimiser = job.optimiser;
-    stages.push_back(s);
-  }
-  ParameterMap current = job.parameters.start_values();
-  std::vector<std::string> ever_free;
-  auto note_free = [&](const std::string& n) {
-    if (std::find(ever_free.begin(), ever_free.end(), n) == ever_free.end()) ever_free.push_back(n);
-  };
-  Tally tally;
-  bool converged = true;
-  std::vector<std::string> methods;
-  for (const auto& stage : stages) {
-    if (std::find(methods.begin(), methods.end(), stage.optimiser.method) == methods.end()) methods.push_back(stage.optimiser.method);
-    if (stage.type == StageType::per_point_then_line) {
-      res.stages.push_back(run_per_point_then_line(job, stage, job.parameters, current, executor, options, tally));
-      note_free(stage.intercept);
-      note_free(stage.slope);
-      if (!res.message.empty()) res.message += "; ";
-      res.message += stage.name + ": 1-D fits then weighted line";
-      continue;
-    }
-    const ParameterSpace ss = stage_space(job.parameters, stage.free, current);
-    const DataSelection sel = stage.datasets.empty() ? DataSelection{} : select_datasets(job, stage.datasets);
-    StageObjective obj(job, ss, sel, executor, stage.name);
-    hook_progress(obj, options, stage.name, default_max_evaluations(stage.optimiser, ss.n_free()));
-    const auto out = optimise(obj, ss.to_unit(current), stage.optimiser, job.seed, job.loss);
-    current = ss.expand(out.u);
-    StageResult sr;
-    sr.name = stage.name;
-    sr.type = "fit";
-    sr.datasets = stage.datasets;
-    sr.free = ss.free_names();
-    for (const auto& n : sr.free) {
-      sr.values[n] = current.at(n);
-      note_free(n);
-    }
-    if (stages.size() > 1) sr.se = stage_errors(obj, out.u, job, stage.optimiser);
-    sr.objective = out.objective;
-    sr.evaluations = obj.evaluations();
-    tally.absorb(obj);
-    converged = converged && out.converged;
-    if (!res.message.empty()) res.message += "; ";
-    res.message += stage.name + ": " + out.message;
-    res.stages.push_back(sr);
-  }
-  res.optimiser = methods.size() == 1 ? methods.front() : nlohmann::json(methods).dump();
-  res.converged = converged;
-
-  // Final evaluation and Jacobian over all data and every parameter free in some stage.
-  // Keep the job's parameter order for the columns.
+// The final evaluation at `current` and the Jacobian over all data and the parameters in
+// `ever_free` (kept in the job's order): χ², covariance, intervals and per-point results.
+void final_evaluation(const Job& job, const ParameterMap& current, const std::vector<std::string>& ever_free,
+                      Executor& executor, Tally& tally, FitResult& res) {
   std::vector<std::string> cols;
   for (const auto& s : job.parameters.specs())
     if (std::find(ever_free.begin(), ever_free.end(), s.name) != ever_free.end()) cols.push_back(s.name);
@@ -311,6 +249,73 @@ FitResult run_fit(const Job& job, Executor& executor, const FitOptions& options)
       ++i;
     }
   tally.absorb(fobj);
+}
+
+}  // namespace
+
+FitResult run_fit(const Job& job, Executor& executor, const FitOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::size_t sims0 = executor.simulations_run();
+  FitResult res;
+  res.job_file = job.path;
+  res.job_name = job.name;
+  res.seed = job.seed;
+  res.loss = job.loss;
+
+  std::vector<Stage> stages = job.stages;
+  if (stages.empty()) {
+    Stage s;
+    s.name = "fit";
+    s.free = job.parameters.free_names();
+    s.optimiser = job.optimiser;
+    stages.push_back(s);
+  }
+  ParameterMap current = job.parameters.start_values();
+  std::vector<std::string> ever_free;
+  auto note_free = [&](const std::string& n) {
+    if (std::find(ever_free.begin(), ever_free.end(), n) == ever_free.end()) ever_free.push_back(n);
+  };
+  Tally tally;
+  bool converged = true;
+  std::vector<std::string> methods;
+  for (const auto& stage : stages) {
+    if (std::find(methods.begin(), methods.end(), stage.optimiser.method) == methods.end()) methods.push_back(stage.optimiser.method);
+    if (stage.type == StageType::per_point_then_line) {
+      res.stages.push_back(run_per_point_then_line(job, stage, job.parameters, current, executor, options, tally));
+      note_free(stage.intercept);
+      note_free(stage.slope);
+      if (!res.message.empty()) res.message += "; ";
+      res.message += stage.name + ": 1-D fits then weighted line";
+      continue;
+    }
+    const ParameterSpace ss = stage_space(job.parameters, stage.free, current);
+    const DataSelection sel = stage.datasets.empty() ? DataSelection{} : select_datasets(job, stage.datasets);
+    StageObjective obj(job, ss, sel, executor, stage.name);
+    hook_progress(obj, options, stage.name, default_max_evaluations(stage.optimiser, ss.n_free()));
+    const auto out = optimise(obj, ss.to_unit(current), stage.optimiser, job.seed, job.loss);
+    current = ss.expand(out.u);
+    StageResult sr;
+    sr.name = stage.name;
+    sr.type = "fit";
+    sr.datasets = stage.datasets;
+    sr.free = ss.free_names();
+    for (const auto& n : sr.free) {
+      sr.values[n] = current.at(n);
+      note_free(n);
+    }
+    if (stages.size() > 1) sr.se = stage_errors(obj, out.u, job, stage.optimiser);
+    sr.objective = out.objective;
+    sr.evaluations = obj.evaluations();
+    tally.absorb(obj);
+    converged = converged && out.converged;
+    if (!res.message.empty()) res.message += "; ";
+    res.message += stage.name + ": " + out.message;
+    res.stages.push_back(sr);
+  }
+  res.optimiser = methods.size() == 1 ? methods.front() : nlohmann::json(methods).dump();
+  res.converged = converged;
+
+  final_evaluation(job, current, ever_free, executor, tally, res);
   res.history = tally.history;
   res.requests = tally.requests;
   res.failed_simulations = tally.failed;
@@ -318,6 +323,27 @@ FitResult run_fit(const Job& job, Executor& executor, const FitOptions& options)
   // Single-stage jobs: the stage's errors are the final ones.
   if (stages.size() == 1 && res.stages.front().type == "fit")
     for (const auto& name : res.stages.front().free) res.stages.front().se[name] = res.parameter(name).se;
+  res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+FitResult evaluate_fit(const Job& job, Executor& executor) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::size_t sims0 = executor.simulations_run();
+  FitResult res;
+  res.job_file = job.path;
+  res.job_name = job.name;
+  res.seed = job.seed;
+  res.loss = job.loss;
+  res.optimiser = "none (evaluated at the start values)";
+  res.message = "evaluated at the start values, no optimisation";
+  res.converged = true;
+  Tally tally;
+  final_evaluation(job, job.parameters.start_values(), job.parameters.free_names(), executor, tally, res);
+  res.history = tally.history;
+  res.requests = tally.requests;
+  res.failed_simulations = tally.failed;
+  res.simulations = executor.simulations_run() - sims0;
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }

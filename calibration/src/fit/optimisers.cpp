@@ -92,42 +92,50 @@ namespace {
 // one batch with the job's seed (common random numbers). Never Ceres' 1e-6 numeric step.
 class CentralDifferenceCost : public ceres::CostFunction {
  public:
-  CentralDifferenceCost(StageObjective& obj, double step) : obj_(obj), step_(step) {
+  // budget: model evaluations this optimiser may still add (<= 0: unlimited).
+  CentralDifferenceCost(StageObjective& obj, double step, int budget)
+      : obj_(obj), step_(step), start_(obj.evaluations()), budget_(budget) {
     set_num_residuals(static_cast<int>(obj.n_residuals()));
     mutable_parameter_block_sizes()->push_back(static_cast<int>(obj.n_free()));
   }
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    // A spent budget makes every further evaluation "fail": Ceres rejects the step, and after a
+    // few rejections it stops, with no simulation run. Ceres' own iteration limit and callbacks
+    // do not bound evaluations on a rough objective (a reduced DEM refit ran 49 for a budget of 16).
+    if (exhausted()) return false;
     const std::size_t p = obj_.n_free();
     std::vector<double> u(parameters[0], parameters[0] + p);
     const auto e = obj_.evaluate_one(u);
     std::copy(e.residuals.begin(), e.residuals.end(), residuals);
     if (jacobians && jacobians[0]) {
+      if (exhausted()) return false;
       const auto J = unit_jacobian(obj_, u, step_);
       for (std::size_t i = 0; i < J.size(); ++i)
         for (std::size_t j = 0; j < p; ++j) jacobians[0][i * p + j] = J[i][j];
     }
     return true;
   }
+  bool exhausted() const { return budget_ > 0 && obj_.evaluations() - start_ >= budget_; }
 
  private:
   StageObjective& obj_;
   double step_;
+  int start_, budget_;
 };
 }  // namespace
 
 // Ceres limits iterations, not model evaluations, and one LM iteration costs 2p + 1 or more (the
-// trial point, then residuals and central differences at an accepted one): without this the
-// job's max_evaluations was overrun by up to ~2.5x (measured on the DEM twin job: 105 for 60).
+// trial point, then residuals and central differences at an accepted one). The cost function
+// refuses to evaluate past the budget; this callback ends the solve at the next iteration.
 class EvaluationBudget : public ceres::IterationCallback {
  public:
-  EvaluationBudget(const StageObjective& objective, int budget) : objective_(objective), budget_(budget) {}
+  explicit EvaluationBudget(const CentralDifferenceCost& cost) : cost_(cost) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
-    return objective_.evaluations() >= budget_ ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
+    return cost_.exhausted() ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
   }
 
  private:
-  const StageObjective& objective_;
-  int budget_;
+  const CentralDifferenceCost& cost_;
 };
 
 OptimiserOutcome optimise_lm(StageObjective& objective, const std::vector<double>& u0, const OptimiserOptions& options,
@@ -139,7 +147,9 @@ OptimiserOutcome optimise_lm(StageObjective& objective, const std::vector<double
   ceres::LossFunction* lf = nullptr;
   if (loss.type == LossType::huber) lf = new ceres::HuberLoss(loss.scale);
   if (loss.type == LossType::cauchy) lf = new ceres::CauchyLoss(loss.scale);
-  problem.AddResidualBlock(new CentralDifferenceCost(objective, options.diff_step), lf, u.data());
+  const int budget_evals = default_max_evaluations(options, p);
+  auto* cost = new CentralDifferenceCost(objective, options.diff_step, budget_evals);  // owned by the problem
+  problem.AddResidualBlock(cost, lf, u.data());
   for (std::size_t j = 0; j < p; ++j) {
     problem.SetParameterLowerBound(u.data(), static_cast<int>(j), 0.0);
     problem.SetParameterUpperBound(u.data(), static_cast<int>(j), 1.0);
@@ -151,17 +161,19 @@ OptimiserOutcome optimise_lm(StageObjective& objective, const std::vector<double
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
   so.num_threads = 1;
-  so.max_num_iterations = std::max(3, default_max_evaluations(options, p) / static_cast<int>(2 * p + 2));
+  // Rejected steps are iterations too; the evaluation budget is the real limit.
+  so.max_num_iterations = std::max(3, budget_evals);
   so.function_tolerance = options.ftol;
   so.parameter_tolerance = options.xtol;
   so.gradient_tolerance = 1e-12;
-  EvaluationBudget budget(objective, default_max_evaluations(options, p));
+  EvaluationBudget budget(*cost);
   so.callbacks.push_back(&budget);
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
   OptimiserOutcome out;
   out.converged = summary.termination_type == ceres::CONVERGENCE;
-  out.message = "lm: " + summary.message;
+  out.message = cost->exhausted() ? "lm: evaluation budget (" + std::to_string(budget_evals) + ") reached"
+                                   : "lm: " + summary.message;
   out.u = objective.best_u();
   out.objective = objective.best_objective();
   return out;

@@ -33,6 +33,9 @@ SimulationResult run_static_simulation(const SimulationRequest& r, const std::st
     spec.density = param(r, "density", spec.density);
     spec.damping_c0 = param(r, "damping_c0", 0.0);
     spec.damping_c1 = param(r, "damping_c1", 0.0);
+    spec.rolling_mu_r = param(r, "rolling_mu_r", 0.0);
+    spec.capillary_water = param(r, "capillary_water", 0.0);
+    spec.capillary_surface_tension = param(r, "capillary_surface_tension", spec.capillary_surface_tension);
     read_bond(r, spec.bond);
     spec.seed = r.seed;
     spec.threads = threads < 1 ? 1 : threads;

@@ -2,7 +2,6 @@
 // Reading NAMES.md parameters and scenario fields for the DEM static simulators.
 #include <cstdlib>
 #include <filesystem>
-#include <map>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -14,21 +13,15 @@
 
 namespace tilth::calibration::detail {
 
+// The registry's effects act here as in the soil bin (rolling resistance, liquid bridges between
+// balls); tool_mu_ratio is accepted and has nothing to act on: the static tests have no tool.
 inline void check_parameter_names(const SimulationRequest& r, const std::string& sim) {
-  static const std::set<std::string> known{"E_c", "kappa", "mu", "pb_sigma", "pb_tau", "pb_lambda", "pb_kn", "pb_ks",
-                                           "porosity", "density", "damping_c0", "damping_c1"};
-  static const std::map<std::string, double> neutral{{"rolling_mu_r", 0.0}, {"capillary_water", 0.0}, {"tool_mu_ratio", 1.0},
-                                                     {"capillary_surface_tension", -1.0}};
-  for (const auto& [name, value] : r.parameters) {
-    if (known.count(name)) continue;
-    auto it = neutral.find(name);
-    if (it != neutral.end() && (it->second < 0.0 || value == it->second)) continue;
-    if (it != neutral.end())
-      throw std::invalid_argument(sim + ": parameter '" + name + "' = " + std::to_string(value) +
-                                  ": this effect is not modelled in the static tests (only its neutral value " +
-                                  std::to_string(it->second) + " is accepted)");
-    throw std::invalid_argument(sim + ": unknown parameter '" + name + "'");
-  }
+  static const std::set<std::string> known{"E_c",        "kappa",      "mu",           "pb_sigma",        "pb_tau",
+                                           "pb_lambda",  "pb_kn",      "pb_ks",        "porosity",        "density",
+                                           "damping_c0", "damping_c1", "rolling_mu_r", "capillary_water", "capillary_surface_tension",
+                                           "tool_mu_ratio"};
+  for (const auto& [name, value] : r.parameters)
+    if (!known.count(name)) throw std::invalid_argument(sim + ": unknown parameter '" + name + "'");
 }
 
 inline double param(const SimulationRequest& r, const std::string& name, double fallback) {

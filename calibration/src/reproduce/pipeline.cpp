@@ -146,6 +146,19 @@ nlohmann::json dynamic_job_document(const ReproducePlan& plan, const FitResult& 
   return job_document(plan, "dynamic baseline", plan.dynamic_stage, static_fit.values(), priors);
 }
 
+nlohmann::json diagnosis_job_document(const ReproducePlan& plan, const FitResult& baseline) {
+  std::vector<std::string> ids = plan.static_stage.datasets;
+  for (const auto& id : plan.dynamic_stage.datasets)
+    if (!contains(ids, id)) ids.push_back(id);
+  // Re-tunable: the dynamic stage's free parameters, as in the baseline. The static values stay
+  // held as the dynamic stage holds them. Freeing them too was tried on the reduced DEM: their
+  // soil-bin sensitivities are differences of chaotic cuts, mostly scatter, and that scatter
+  // absorbed the damping line's signature (LM 21 -> 1).
+  PlanStage joint = plan.dynamic_stage;  // its optimiser's difference step: the soil-bin columns are cache hits
+  joint.datasets = ids;
+  return job_document(plan, "diagnosis (every data set)", joint, baseline.values());
+}
+
 Reproduction run_reproduction(const ReproducePlan& plan, Executor& executor, const ReproduceOptions& options) {
   if (options.out_dir.empty()) throw std::invalid_argument("run_reproduction: no output directory");
   const auto t0 = std::chrono::steady_clock::now();
@@ -181,12 +194,26 @@ Reproduction run_reproduction(const ReproducePlan& plan, Executor& executor, con
   r.dynamic_job = job_from_json(ddoc, (out / "dynamic" / "job_input.json").string());
   r.baseline = fit_stage(r.dynamic_job, exec, (out / "dynamic").string(), options, "dynamic baseline");
 
-  // 3. Diagnosis.
-  say(options, "diagnosis: testing the registered effects against the baseline's residuals");
+  // 3. Diagnosis. With every data set in view an effect is tested where it acts: rolling
+  // resistance also raises the shear-box strength the static stage matched, and the score test
+  // charges it for that; the damping line (tool speed) leaves the shear box alone.
+  say(options, "diagnosis: testing the registered effects against the baseline's residuals" +
+                   std::string(plan.diagnosis_all_datasets ? " on every data set" : " on the dynamic data"));
+  if (plan.diagnosis_all_datasets) {
+    fs::create_directories(out / "diagnosis");
+    const nlohmann::json jdoc = diagnosis_job_document(plan, r.baseline);
+    write_file_atomically((out / "diagnosis" / "job_input.json").string(), jdoc.dump(2) + "\n");
+    r.diagnosis_job = job_from_json(jdoc, (out / "diagnosis" / "job_input.json").string());
+    r.diagnosis_fit = evaluate_fit(r.diagnosis_job, exec);
+    write_fit_directory((out / "diagnosis").string(), r.diagnosis_job, r.diagnosis_fit);
+  } else {
+    r.diagnosis_job = r.dynamic_job;
+    r.diagnosis_fit = r.baseline;
+  }
   DiagnosisOptions dopt;
   dopt.effects = plan.diagnosis_effects;
-  r.diagnosis = diagnose(r.dynamic_job, r.baseline, exec, dopt);
-  write_diagnosis((out / "dynamic").string(), r.diagnosis);
+  r.diagnosis = diagnose(r.diagnosis_job, r.diagnosis_fit, exec, dopt);
+  write_diagnosis((out / (plan.diagnosis_all_datasets ? "diagnosis" : "dynamic")).string(), r.diagnosis);
 
   // 4. Add the effect and refit.
   if (plan.add_effect == "top") {

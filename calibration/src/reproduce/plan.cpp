@@ -167,7 +167,13 @@ ReproducePlan load_plan(const std::string& path) {
     if (!d.is_object()) fault("diagnosis", "expected {\"effects\": [...], \"add\": \"top\" | effect}");
     else {
       for (const auto& [k, v] : d.items())
-        if (k != "effects" && k != "add") fault("diagnosis." + k, "unknown field; expected effects, add");
+        if (k != "effects" && k != "add" && k != "datasets")
+          fault("diagnosis." + k, "unknown field; expected effects, add, datasets");
+      if (d.contains("datasets")) {
+        const auto& v = d.at("datasets");
+        if (!v.is_string() || (v != "all" && v != "dynamic")) fault("diagnosis.datasets", "expected \"all\" or \"dynamic\"");
+        else p.diagnosis_all_datasets = v == "all";
+      }
       if (d.contains("effects")) p.diagnosis_effects = string_list(d.at("effects"), "diagnosis.effects", path, faults);
       if (d.contains("add")) {
         if (!d.at("add").is_string()) fault("diagnosis.add", "expected \"top\" or an effect name");

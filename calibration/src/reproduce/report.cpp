@@ -218,6 +218,17 @@ nlohmann::json reproduction_json(const Reproduction& r) {
                  {"paper_hours_per_run", {plan.paper_hours_lo, plan.paper_hours_hi}}};
 
   nlohmann::json findings = nlohmann::json::array();
+  {
+    std::string ids;
+    for (const auto& ds : r.diagnosis_job.datasets) ids += (ids.empty() ? "" : ", ") + ds.id;
+    std::string free;
+    for (const auto& n : r.diagnosis_fit.free_parameters) free += (free.empty() ? "" : ", ") + n;
+    findings.push_back("The diagnosis tests every registered effect against the data sets " + ids +
+                       " at the baseline's values, with " + free + " re-tunable" +
+                       (plan.diagnosis_all_datasets
+                            ? std::string(": an effect that would also change data the model already matches pays for it there.")
+                            : std::string(" (the plan restricts it to the dynamic data).")));
+  }
   // Say whether the top-ranked effect is significant: a first rank at p = 0.3 is no finding.
   if (top_candidate && top_candidate->significant)
     findings.push_back("The diagnosis of the undamped baseline ranks '" + top + "' first (p = " +

@@ -69,6 +69,7 @@ ShearBoxResult run_shear_box(const ShearBoxSpec& sp) {
   res.balls = s.balls.size();
   const double c = detail::test_damping(sp, sp.shear_velocity);
   const ContactModel wall = detail::set_test_contact_law(s, sp, c);
+  detail::add_contact_effects(s, sp);
 
   // Walls: the lower half (bottom plane + four quads) moves; the upper half and the plate do not
   // (the plate only along z, by its servo).

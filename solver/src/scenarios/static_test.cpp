@@ -3,9 +3,12 @@
 #include "tilth/solver/scenarios/static_test.hpp"
 
 #include <algorithm>
+#include <memory>
 #include <stdexcept>
 
 #include "../specimen/static_test_setup.hpp"
+#include "tilth/solver/effects/capillary.hpp"
+#include "tilth/solver/effects/rolling_resistance.hpp"
 
 namespace tilth::solver {
 
@@ -34,6 +37,9 @@ void StaticTestSpec::validate_common(const std::string& prefix) const {
   if (consolidation_steps <= 0) bad("consolidation_steps", "must be > 0");
   if (sample_every <= 0) bad("sample_every", "must be > 0");
   if (bonded) bond.validate(prefix + ".bond");
+  if (!(rolling_mu_r >= 0.0)) bad("rolling_mu_r", "must be >= 0");
+  if (!(capillary_water >= 0.0 && capillary_water < 0.5)) bad("capillary_water", "must be in [0, 0.5)");
+  if (!(capillary_surface_tension > 0.0)) bad("capillary_surface_tension", "must be > 0 N/m");
 }
 
 namespace detail {
@@ -70,6 +76,18 @@ ContactModel set_test_contact_law(System& s, const StaticTestSpec& sp, double c)
   wall.mu = 0.0;  // smooth walls (steel box, platens, membranes)
   wall.damping = DampingMode::None;
   return wall;
+}
+
+void add_contact_effects(System& s, const StaticTestSpec& sp) {
+  // 0.3: the rolling-stiffness factor the soil bin uses (soil_bin_run.cpp).
+  if (sp.rolling_mu_r > 0.0) s.add_part(std::make_unique<RollingResistance>(RollingResistanceParams{sp.rolling_mu_r, 0.3}));
+  if (sp.capillary_water > 0.0) {
+    CapillaryParams cp;
+    cp.water = sp.capillary_water;
+    cp.surface_tension = sp.capillary_surface_tension;
+    cp.porosity = sp.porosity;  // the specimen is made at this porosity
+    s.add_part(std::make_unique<CapillaryBridge>(cp));
+  }
 }
 
 BondPart* start_loading(System& s, const StaticTestSpec& sp, double c, std::size_t& bonds_installed) {

@@ -25,4 +25,9 @@ struct FitOptions {
 
 FitResult run_fit(const Job& job, Executor& executor, const FitOptions& options = {});
 
+// The fit result at the job's start values without optimising: predictions, residuals, χ² and
+// the Jacobian over its free parameters. For a joint view of data sets fitted in separate stages
+// (the reproduction's diagnosis tests each effect against every data set).
+FitResult evaluate_fit(const Job& job, Executor& executor);
+
 }  // namespace tilth::calibration

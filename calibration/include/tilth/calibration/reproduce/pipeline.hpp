@@ -40,6 +40,10 @@ struct Reproduction {
   ReproducePlan plan;
   Job static_job, dynamic_job;
   FitResult static_fit, baseline;
+  // The diagnosis's own view: every data set at the baseline's values (plan diagnosis.datasets
+  // "all"), or the dynamic job and baseline themselves ("dynamic").
+  Job diagnosis_job;
+  FitResult diagnosis_fit;
   Diagnosis diagnosis;
   bool effect_added = false;
   std::string effect;               // the effect added ("" if none was significant)
@@ -50,6 +54,11 @@ struct Reproduction {
   double wall_s = 0.0;              // of the whole call
   nlohmann::json report;            // report.json ("format": "tilth.reproduction/1")
 };
+
+// The diagnosis job for plan diagnosis.datasets "all": every data set of the plan, the dynamic
+// stage's free parameters, evaluated at the baseline's values (the static ones held), no priors:
+// an effect that would change the static data as well is charged for it there.
+nlohmann::json diagnosis_job_document(const ReproducePlan& plan, const FitResult& baseline);
 
 // Runs the plan on `executor` (its store gives the cache and resume). Throws std::runtime_error
 // (missing/modified file, failed stage) naming the file or stage.

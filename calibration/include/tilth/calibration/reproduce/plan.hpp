@@ -13,7 +13,9 @@
 //   "optimiser": {...}, "uncertainty": {...},               // job defaults for every stage
 //   "static":  {"datasets": ["shear_box", "triaxial"], "free": ["E_c", "pb_tau", "mu"], "optimiser": {...}},
 //   "dynamic": {"datasets": ["soil_bin"], "free": ["E_c"], "optimiser": {...}},
-//   "diagnosis": {"effects": [...] (optional restriction), "add": "top" | "<effect name>"},
+//   "diagnosis": {"effects": [...] (optional restriction), "add": "top" | "<effect name>",
+//                 "datasets": "all" (default: every effect tested against every data set, the
+//                 static and dynamic parameters re-tunable) | "dynamic" (the dynamic stage's only)},
 //   "compare": [ {"parameter": "E_c", "paper": "parameter_sets.final_fitted.values.E_c_Pa"} ...],
 //   "draft": {"dataset": "soil_bin", "observable": "draft_N", "covariate": "speed_m_s"},
 //   "paper_wall_hours_per_run": [1, 28]
@@ -58,6 +60,9 @@ struct ReproducePlan {
   PlanStage static_stage, dynamic_stage;
   std::vector<std::string> diagnosis_effects;
   std::string add_effect = "top";
+  // Whether the diagnosis sees every data set (an effect that also changes the shear box, which
+  // the static stage already matches, pays for it there) or the dynamic stage's only.
+  bool diagnosis_all_datasets = true;
   std::vector<PlanComparison> compare;
   std::string draft_dataset, draft_observable = "draft_N", draft_covariate = "speed_m_s";
   double paper_hours_lo = 1.0, paper_hours_hi = 28.0;

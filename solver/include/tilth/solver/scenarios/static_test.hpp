@@ -22,6 +22,10 @@ struct StaticTestSpec {
   bool bonded = true;
   BondModel bond;
   double damping_c0 = 0.0, damping_c1 = 0.0;  // damping_line effect at the test speed (contacts + bonds)
+  // Ball–ball effects of the registry (as in the soil bin, NAMES.md): rolling_resistance and
+  // capillary. There is no tool here, so tool_friction has nothing to act on.
+  double rolling_mu_r = 0.0;
+  double capillary_water = 0.0, capillary_surface_tension = 0.072;
   // Specimen: "grow" (radius growth to the target porosity) or "pour" (poured and settled under
   // gravity, then closed by the lid): see specimen.hpp.
   std::string specimen_method = "grow";
