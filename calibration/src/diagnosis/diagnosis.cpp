@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <map>
 #include <set>
 #include <stdexcept>
 
@@ -192,19 +191,6 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
       if (!preds.back().points[i].ok)
         d.reference_fallbacks.push_back(fmt::format("{} ({}): {}", fit.points[i].label, fit.points[i].dataset, preds.back().points[i].error));
 
-  // The covariates each data set carries: an effect acts on a data set that carries one of its
-  // own covariates (or carries none at all, when nothing can be said).
-  std::map<std::string, std::set<std::string>> dataset_covariates;
-  for (const auto& p : fit.points) {
-    auto& cov = dataset_covariates[p.dataset];
-    for (const auto& [name, v] : p.covariates) cov.insert(name);
-  }
-  auto acts_on = [&](const Candidate& c, const std::string& dataset) {
-    const auto& cov = dataset_covariates[dataset];
-    if (cov.empty() || c.covariates.empty()) return true;
-    return std::any_of(c.covariates.begin(), c.covariates.end(), [&](const std::string& x) { return cov.count(x) > 0; });
-  };
-
   const Eigen::Index np = static_cast<Eigen::Index>(fit.points.size());
   for (std::size_t ci = 0; ci < d.candidates.size(); ++ci) {
     Candidate& c = d.candidates[ci];
@@ -215,18 +201,12 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
       continue;
     }
     const Effect& e = find_effect(c.effect);
-    for (const auto& [ds, cov] : dataset_covariates)
-      if (!acts_on(c, ds)) c.out_of_scope.push_back(ds);
-    auto in_scope = [&](std::size_t i) {
-      return std::find(c.out_of_scope.begin(), c.out_of_scope.end(), fit.points[i].dataset) == c.out_of_scope.end();
-    };
     Eigen::MatrixXd plus = Eigen::MatrixXd::Constant(np, static_cast<Eigen::Index>(c.parameters.size()), NAN);
     Eigen::MatrixXd minus = plus;
     for (std::size_t k = 0; k < runs.size(); ++k) {
       if (runs[k].candidate != ci) continue;
       const auto& pts = preds[k].points;
       for (std::size_t i : tested) {
-        if (!in_scope(i)) continue;
         if (!pts[i].ok && c.reason.empty())
           c.reason = fmt::format("sensitivity run {} = {:.6g} failed at {} ({}): {}", c.parameters[runs[k].parameter].name,
                                  maps[k].at(c.parameters[runs[k].parameter].name), fit.points[i].label,
@@ -245,7 +225,6 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
       const double h = p.step();
       const StepRule rule = p.resolved_step_rule();
       for (std::size_t i : tested) {
-        if (!in_scope(i)) continue;  // D stays 0: the effect does not act there
         const Eigen::Index ii = static_cast<Eigen::Index>(i);
         // A reference point that failed (a DEM cut with no steady state) falls back to the fit's
         // own prediction there, so one failed run does not leave every effect untested.
@@ -324,10 +303,6 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
     F.push_back(fmt::format("no registered effect is significant at Bonferroni p < {} ({} tested)", opt.alpha,
                             d.family_size));
   }
-  for (const auto& c : d.candidates)
-    if (!c.out_of_scope.empty() && (c.status == "ranked" || c.status == "confounded"))
-      F.push_back(fmt::format("{} acts along {}: not on {} (none of its covariates there)", c.effect, join(c.covariates),
-                              join(c.out_of_scope)));
   for (const auto& f : d.reference_fallbacks)
     F.push_back("the sensitivity run at the fitted parameters failed at " + f +
                 "; one-sided differences there use the fit's own prediction");

@@ -99,8 +99,7 @@ nlohmann::json diagnosis_to_json(const Diagnosis& d) {
                          {"rank", c.rank},           {"significant", c.significant},
                          {"p_bonferroni", num(c.p_bonferroni)},                {"evaluations", c.evaluations},
                          {"description", c.description}, {"citation", c.citation}, {"covariates", c.covariates},
-                         {"parameters", ps},         {"mimicked_by", c.mimicked_by},
-                         {"out_of_scope", c.out_of_scope}};
+                         {"parameters", ps},         {"mimicked_by", c.mimicked_by}};
     if (c.status == "ranked" || c.status == "confounded") {
       cj["test"] = test_json(c.test);
       // Flat copies of the main numbers, for table renderers (report_writer.hpp).

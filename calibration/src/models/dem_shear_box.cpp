@@ -31,8 +31,10 @@ SimulationResult run_static_simulation(const SimulationRequest& r, const std::st
     spec.mu = param(r, "mu", spec.mu);
     spec.porosity = param(r, "porosity", spec.porosity);
     spec.density = param(r, "density", spec.density);
-    spec.damping_c0 = param(r, "damping_c0", 0.0);
-    spec.damping_c1 = param(r, "damping_c1", 0.0);
+    // The damping line c(v) is a function of the tool's speed (the paper's eq. 6, fitted per
+    // tillage speed); a quasi-static test has no tool, and the paper calibrated both tests without
+    // it. damping_c0/c1 are accepted and leave these tests undamped, like tool_mu_ratio.
+    spec.damping_c0 = spec.damping_c1 = 0.0;
     spec.rolling_mu_r = param(r, "rolling_mu_r", 0.0);
     spec.capillary_water = param(r, "capillary_water", 0.0);
     spec.capillary_surface_tension = param(r, "capillary_surface_tension", spec.capillary_surface_tension);

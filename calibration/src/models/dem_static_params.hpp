@@ -13,8 +13,9 @@
 
 namespace tilth::calibration::detail {
 
-// The registry's effects act here as in the soil bin (rolling resistance, liquid bridges between
-// balls); tool_mu_ratio is accepted and has nothing to act on: the static tests have no tool.
+// The registry's ball-ball effects act here as in the soil bin (rolling resistance, liquid
+// bridges); the tool's (tool_mu_ratio, and the damping line, a function of tool speed) are
+// accepted and have nothing to act on: the static tests have no tool.
 inline void check_parameter_names(const SimulationRequest& r, const std::string& sim) {
   static const std::set<std::string> known{"E_c",        "kappa",      "mu",           "pb_sigma",        "pb_tau",
                                            "pb_lambda",  "pb_kn",      "pb_ks",        "porosity",        "density",

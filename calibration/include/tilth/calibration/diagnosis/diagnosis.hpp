@@ -70,9 +70,6 @@ struct Candidate {
   int rank = 0;                     // 1 = best; 0 = not ranked
   std::size_t evaluations = 0;      // model evaluations (parameter sets) its Z cost
   std::vector<std::string> mimicked_by;  // fitted parameters that absorb most of its signature
-  // Data sets the effect does not act on: they carry covariates, none of them the effect's (the
-  // damping line, a function of tool speed, in a shear box). Their sensitivities count as zero.
-  std::vector<std::string> out_of_scope;
   Eigen::MatrixXd Z;                // whitened sensitivities on the tested rows (not serialised)
 };
 
