@@ -162,9 +162,24 @@ void final_evaluation(const Job& job, const ParameterMap& current, const std::ve
   const auto u_star = fs.to_unit(current);
   const auto centre = fobj.evaluate_one(u_star);
   const auto points = selected_points(job);
+  std::vector<double> spacing;
   const auto Jr = cols.empty() ? std::vector<std::vector<double>>(fobj.n_residuals())
-                               : unit_jacobian(fobj, u_star, job.optimiser.diff_step);
+                               : unit_jacobian(fobj, u_star, job.optimiser.diff_step, &spacing);
   const std::size_t n = points.size(), p = cols.size();
+  // A stochastic prediction (a mean of replicate DEM specimens, se > 0) scatters by its se at
+  // every parameter set, so each difference quotient carries noise of variance
+  // (se₊² + se₋²)/((σ² + se²) h²) ≈ 2 se²/((σ² + se²) h²), which inflates JᵀJ and would make the
+  // intervals far too narrow (a reduced soil-bin baseline gave E_c ± 0.01%). The covariance
+  // subtracts it. A deterministic model (se = 0) is untouched.
+  std::vector<double> jacobian_noise;
+  for (std::size_t i = 0; i < n && !cols.empty(); ++i) {
+    const auto& pred = centre.predictions.points[i];
+    if (!pred.ok || !(pred.std_error > 0.0)) continue;
+    const double sigma = points[i]->sigma, se = pred.std_error;
+    const double v = 2.0 * se * se / (sigma * sigma + se * se);
+    if (jacobian_noise.empty()) jacobian_noise.assign(p, 0.0);
+    for (std::size_t j = 0; j < p; ++j) jacobian_noise[j] += v / (spacing[j] * spacing[j]);
+  }
   double chi2 = 0;
   for (std::size_t i = 0; i < n; ++i) chi2 += centre.residuals[i] * centre.residuals[i];
   res.chi2 = chi2;
@@ -176,7 +191,7 @@ void final_evaluation(const Job& job, const ParameterMap& current, const std::ve
   const auto specs = free_specs(fs);
   std::vector<double> theta;
   for (const auto* s : specs) theta.push_back(current.at(s->name));
-  const auto cov = covariance_from_jacobian(Jr, specs, theta, job.uncertainty.rank_tolerance, var_scale);
+  const auto cov = covariance_from_jacobian(Jr, specs, theta, job.uncertainty.rank_tolerance, var_scale, jacobian_noise);
   res.free_parameters = cols;
   res.covariance = cov.covariance;
   res.correlation = cov.correlation;

@@ -76,7 +76,8 @@ std::vector<StageObjective::Evaluation> StageObjective::evaluate(const std::vect
   return out;
 }
 
-std::vector<std::vector<double>> unit_jacobian(StageObjective& objective, const std::vector<double>& u, double step) {
+std::vector<std::vector<double>> unit_jacobian(StageObjective& objective, const std::vector<double>& u, double step,
+                                               std::vector<double>* spacing) {
   const std::size_t p = u.size();
   std::vector<std::vector<double>> pts;
   std::vector<double> h(p);
@@ -94,6 +95,7 @@ std::vector<std::vector<double>> unit_jacobian(StageObjective& objective, const 
     pts.push_back(b);
     h[j] = up - dn;
   }
+  if (spacing) *spacing = h;
   auto ev = objective.evaluate(pts);
   const std::size_t n = ev.front().residuals.size();
   std::vector<std::vector<double>> J(n, std::vector<double>(p, 0.0));

@@ -70,7 +70,8 @@ NullDirection name_null_direction(const std::vector<std::string>& names, const s
 
 CovarianceResult covariance_from_jacobian(const std::vector<std::vector<double>>& J_unit,
                                           const std::vector<const ParameterSpec*>& free_specs,
-                                          const std::vector<double>& theta, double rank_tolerance, double variance_scale) {
+                                          const std::vector<double>& theta, double rank_tolerance, double variance_scale,
+                                          const std::vector<double>& jacobian_noise) {
   const std::size_t p = free_specs.size();
   const std::size_t n = J_unit.size();
   CovarianceResult out;
@@ -85,11 +86,26 @@ CovarianceResult covariance_from_jacobian(const std::vector<std::vector<double>>
   Eigen::MatrixXd J = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(std::max<std::size_t>(n, 1)), static_cast<Eigen::Index>(p));
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = 0; j < p; ++j) J(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = J_unit[i][j];
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeFullV);
-  const Eigen::VectorXd s_min = svd.singularValues();
-  const Eigen::MatrixXd& V = svd.matrixV();
   Eigen::VectorXd s = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(p));
-  s.head(s_min.size()) = s_min;
+  Eigen::MatrixXd V;
+  if (jacobian_noise.empty()) {
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeFullV);
+    const Eigen::VectorXd s_min = svd.singularValues();
+    V = svd.matrixV();
+    s.head(s_min.size()) = s_min;
+  } else {
+    // Singular values of J are the square roots of the eigenvalues of JᵀJ; here of the corrected
+    // information JᵀJ − diag(noise), in descending order like the SVD's.
+    Eigen::MatrixXd F = J.transpose() * J;
+    for (std::size_t j = 0; j < p; ++j) F(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(j)) -= jacobian_noise.at(j);
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(F);
+    const Eigen::Index np = static_cast<Eigen::Index>(p);
+    V = Eigen::MatrixXd(np, np);
+    for (Eigen::Index k = 0; k < np; ++k) {
+      s(k) = std::sqrt(std::max(0.0, eig.eigenvalues()(np - 1 - k)));
+      V.col(k) = eig.eigenvectors().col(np - 1 - k);
+    }
+  }
   const double smax = s.size() ? s(0) : 0.0;
 
   std::vector<std::string> names;

@@ -62,7 +62,8 @@ class StageObjective {
 // Central differences of the residual vector in the unit box, all 2p (+1 centre) points in ONE
 // batch. The step is clipped at the box edges (the difference quotient uses the actual step).
 // Returns n_residuals × p, column j = ∂r/∂u_j.
+// spacing (optional): receives u_up − u_down per column, the quotient's denominator.
 std::vector<std::vector<double>> unit_jacobian(StageObjective& objective, const std::vector<double>& u,
-                                               double step);
+                                               double step, std::vector<double>* spacing = nullptr);
 
 }  // namespace tilth::calibration

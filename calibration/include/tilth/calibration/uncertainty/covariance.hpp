@@ -24,10 +24,14 @@ struct CovarianceResult {
 };
 
 // J_unit: rows = whitened residual (or prediction) derivatives, cols = ∂/∂u_j of the free params.
+// jacobian_noise (optional, one entry per column): the expected Σ_i ε_ij² that scatter in the
+// model's own predictions adds to column j of JᵀJ when J comes from differences of a chaotic
+// simulator (each run a fresh draw). It is subtracted from the information's diagonal (the usual
+// errors-in-variables bias correction); a direction left with no information is unidentified.
 CovarianceResult covariance_from_jacobian(const std::vector<std::vector<double>>& J_unit,
                                           const std::vector<const ParameterSpec*>& free_specs,
                                           const std::vector<double>& theta, double rank_tolerance,
-                                          double variance_scale);
+                                          double variance_scale, const std::vector<double>& jacobian_noise = {});
 
 // "E_c·mu", "pb_sigma/pb_tau", "E_c^0.50·mu^-0.25·..." from a direction in ln θ space.
 NullDirection name_null_direction(const std::vector<std::string>& names, const std::vector<double>& log_vector);
