@@ -92,3 +92,26 @@ TEST(Covariance, LinearModelMatchesClosedForm) {
   EXPECT_EQ(c.identifiability.rank, 2);
   EXPECT_TRUE(c.identified[0] && c.identified[1]);
 }
+
+// The errors-in-variables correction for a chaotic simulator: Cov = (JᵀJ − diag(noise))⁻¹.
+// Zero noise is the plain result; noise that eats three quarters of a column's information
+// doubles its standard error; noise that eats all of it leaves the parameter unidentified.
+TEST(Covariance, JacobianNoiseIsSubtractedFromTheInformation) {
+  const ParameterSpec a = make_spec("cohesion_Pa", 0, 1, Scale::linear, 0.5), b = make_spec("phi_deg", 0, 1, Scale::linear, 0.5);
+  std::vector<std::vector<double>> J;
+  for (double x : {0.0, 1.0, 2.0, 3.0}) J.push_back({10.0, 10.0 * x});
+  const auto plain = covariance_from_jacobian(J, {&a, &b}, {0.5, 0.5}, 1e-9, 1.0);
+  const auto zero = covariance_from_jacobian(J, {&a, &b}, {0.5, 0.5}, 1e-9, 1.0, {0.0, 0.0});
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j) EXPECT_NEAR(zero.covariance[i][j], plain.covariance[i][j], 1e-12);
+  // One parameter: JᵀJ = 400; noise 300 leaves 100, so the variance is 4× (se 2×).
+  std::vector<std::vector<double>> J1 = {{10.0}, {10.0}, {10.0}, {10.0}};
+  const auto one = covariance_from_jacobian(J1, {&a}, {0.5}, 1e-9, 1.0);
+  const auto noisy = covariance_from_jacobian(J1, {&a}, {0.5}, 1e-9, 1.0, {300.0});
+  EXPECT_NEAR(one.covariance[0][0], 1.0 / 400.0, 1e-12);
+  EXPECT_NEAR(noisy.covariance[0][0], 1.0 / 100.0, 1e-12);
+  EXPECT_TRUE(noisy.identified[0]);
+  const auto lost = covariance_from_jacobian(J1, {&a}, {0.5}, 1e-9, 1.0, {400.0});
+  EXPECT_FALSE(lost.identified[0]);
+  EXPECT_EQ(lost.identifiability.rank, 0);
+}

@@ -3,12 +3,15 @@
 // optimiser; over 50 noisy replicates the intervals cover the truth 88–99% of the time.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <functional>
 #include <random>
 
 #include "test_fit_support.hpp"
 #include "tilth/calibration/fit/fit.hpp"
 #include "tilth/calibration/fit/job.hpp"
+#include "tilth/calibration/fit/objective.hpp"
 #include "tilth/calibration/simulation.hpp"
 
 using namespace tilth::calibration;
@@ -126,6 +129,42 @@ TEST(TwinAnalytic, LevenbergMarquardtBudgetHoldsOnARoughObjective) {
   std::cout << "LM evaluations on a rough objective with a budget of " << budget << ": " << lm << " (" << r.message << ")\n";
   EXPECT_GE(lm, 2 * p + 1);
   EXPECT_LE(lm, budget + 2 * p);
+}
+
+// A failed run on one side of a difference (a DEM cut with no steady state) must not become a
+// slope: its residual is a marker, and the row falls back to the other side against the centre.
+namespace {
+SimulationResult fails_at_low_cohesion(const SimulationRequest& r, int threads) {
+  if (r.parameters.at("cohesion_Pa") < 1900.0) {
+    SimulationResult bad;
+    bad.ok = false;
+    bad.error = "no steady state (test)";
+    return bad;
+  }
+  SimulationRequest q = r;
+  q.simulator = "analytic.draft";
+  return simulator("analytic.draft")(q, threads);
+}
+}  // namespace
+
+TEST(TwinAnalytic, JacobianStepsAroundAFailedRun) {
+  register_simulator("test.fails_at_low_cohesion", fails_at_low_cohesion);
+  auto ex = executor();
+  Job plain = twin_job("jac_plain", {{"method", "lm"}}, 11);  // cohesion starts at 2000 Pa
+  Job failing = plain;
+  for (auto& ds : failing.datasets) ds.simulator = "test.fails_at_low_cohesion";
+  const auto u = plain.parameters.to_unit(plain.parameters.start_values());
+  StageObjective a(plain, plain.parameters, {}, *ex, "plain"), b(failing, failing.parameters, {}, *ex, "failing");
+  const auto Ja = unit_jacobian(a, u, 0.02), Jb = unit_jacobian(b, u, 0.02);
+  const auto names = plain.parameters.free_names();
+  const std::size_t jc = static_cast<std::size_t>(std::find(names.begin(), names.end(), "cohesion_Pa") - names.begin());
+  ASSERT_LT(jc, names.size());
+  for (std::size_t i = 0; i < Ja.size(); ++i)
+    for (std::size_t j = 0; j < names.size(); ++j) {
+      ASSERT_TRUE(std::isfinite(Jb[i][j]));
+      // The one-sided slope is within the curvature of the central one; nothing like 1000/h.
+      EXPECT_NEAR(Jb[i][j], Ja[i][j], 0.15 * std::fabs(Ja[i][j]) + 1e-9) << names[j] << " row " << i;
+    }
 }
 
 TEST(TwinAnalytic, SameSeedSameResult) {

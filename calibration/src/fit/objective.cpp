@@ -80,7 +80,7 @@ std::vector<std::vector<double>> unit_jacobian(StageObjective& objective, const 
                                                std::vector<double>* spacing) {
   const std::size_t p = u.size();
   std::vector<std::vector<double>> pts;
-  std::vector<double> h(p);
+  std::vector<double> h(p), up_of(p), dn_of(p);
   for (std::size_t j = 0; j < p; ++j) {
     // Shift the stencil inside the box at an edge; the quotient uses the actual spacing.
     double up = std::min(1.0, u[j] + step), dn = std::max(0.0, u[j] - step);
@@ -94,13 +94,30 @@ std::vector<std::vector<double>> unit_jacobian(StageObjective& objective, const 
     pts.push_back(a);
     pts.push_back(b);
     h[j] = up - dn;
+    up_of[j] = up;
+    dn_of[j] = dn;
   }
   if (spacing) *spacing = h;
+  pts.push_back(u);  // the centre (usually a memo hit), for rows where one side failed
   auto ev = objective.evaluate(pts);
-  const std::size_t n = ev.front().residuals.size();
+  const auto& centre = ev.back().residuals;
+  const std::size_t n = centre.size();
+  // A failed simulation's residual is the kFailedResidual marker, not a value: a difference
+  // across it would be a huge fake slope (a DEM cut without a steady state at E_c − h made a
+  // soil-bin interval 100× too narrow). Such a row uses the other side against the centre; with
+  // no usable pair its slope is 0 (the point carries no information on that parameter here).
+  auto failed = [](double r) { return r == kFailedResidual; };
   std::vector<std::vector<double>> J(n, std::vector<double>(p, 0.0));
-  for (std::size_t j = 0; j < p; ++j)
-    for (std::size_t i = 0; i < n; ++i) J[i][j] = (ev[2 * j].residuals[i] - ev[2 * j + 1].residuals[i]) / h[j];
+  for (std::size_t j = 0; j < p; ++j) {
+    const double du_up = up_of[j] - u[j], du_dn = u[j] - dn_of[j];
+    for (std::size_t i = 0; i < n; ++i) {
+      const double a = ev[2 * j].residuals[i], b = ev[2 * j + 1].residuals[i], c = centre[i];
+      if (!failed(a) && !failed(b)) J[i][j] = (a - b) / h[j];
+      else if (failed(c)) J[i][j] = 0.0;
+      else if (!failed(a) && du_up > 0.0) J[i][j] = (a - c) / du_up;
+      else if (!failed(b) && du_dn > 0.0) J[i][j] = (c - b) / du_dn;
+    }
+  }
   return J;
 }
 
