@@ -5,7 +5,8 @@
 // with four specimens per prediction (seeds 7-10, none of the data's). It must under-predict the
 // low-speed draft, not the high-speed one, and the diagnosis must find damping_line significant
 // among its first two, with a positive one-step c0. Seen beside the committed shear-box data (as
-// `tilth reproduce` diagnoses), the damping line must rank first. About 400 reduced cuts (slow).
+// `tilth reproduce` diagnoses, at the static values), the damping line must rank first. About 570
+// reduced cuts (label slow).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -76,13 +77,17 @@ TEST(DemSoilBinStory, UndampedBaselineUnderPredictsLowSpeedAndDampingLineIsSigni
   // The same baseline beside the shear box it must also match, as `tilth reproduce` diagnoses it:
   // rolling resistance also raises the shear strength, which the static values already match, and
   // the score test charges it for that; the damping line (a function of tool speed) does not act
-  // in the shear box. E_c is re-tunable, at the baseline's value; the static values stay held.
+  // in the shear box. E_c is re-tunable; the static values stay held.
   nlohmann::json joint_doc = job_doc;
   joint_doc["name"] = "the undamped baseline beside the reduced shear box";
   joint_doc["datasets"].push_back({{"file", std::string(TILTH_SOURCE_DIR) + "/experiments_data/reference/shear_box_reduced.json"},
                                    {"id", "shear_box"},
                                    {"simulator", "dem.shear_box"}});
-  joint_doc["parameters"]["E_c"] = {{"bounds", {2e5, 4e6}}, {"scale", "log"}, {"start", fit.values().at("E_c")}};
+  // At the static values, as `tilth reproduce` diagnoses (its baseline hardly moves E_c off the
+  // static fit): this soil-bin-only baseline's E_c is the best of three chaotic draws, 6% off.
+  // The difference step of the reduced plan (0.05), which rises above the four-specimen scatter.
+  joint_doc["parameters"]["E_c"] = {{"bounds", {2e5, 4e6}}, {"scale", "log"}, {"start", 5.5e5}};
+  joint_doc["optimiser"] = {{"method", "lm"}, {"max_evaluations", 2}, {"diff_step", 0.05}};
   std::ofstream(dir / "joint.json") << joint_doc.dump(2);
   const Job joint = load_job((dir / "joint.json").string());
   const FitResult jf = evaluate_fit(joint, *exec);

@@ -151,7 +151,8 @@ StageResult run_per_point_then_line(const Job& job, const Stage& stage, const Pa
 }
 
 // The final evaluation at `current` and the Jacobian over all data and the parameters in
-// `ever_free` (kept in the job's order): χ², covariance, intervals and per-point results.
+// `ever_free` (kept in the job's order): χ², covariance, intervals, per-point results, and the
+// tally's history, requests and failures.
 void final_evaluation(const Job& job, const ParameterMap& current, const std::vector<std::string>& ever_free,
                       Executor& executor, Tally& tally, FitResult& res) {
   std::vector<std::string> cols;
@@ -264,6 +265,19 @@ void final_evaluation(const Job& job, const ParameterMap& current, const std::ve
       ++i;
     }
   tally.absorb(fobj);
+  res.history = tally.history;
+  res.requests = tally.requests;
+  res.failed_simulations = tally.failed;
+}
+
+// A result's identity: which job, seed and loss it belongs to.
+FitResult result_for(const Job& job) {
+  FitResult res;
+  res.job_file = job.path;
+  res.job_name = job.name;
+  res.seed = job.seed;
+  res.loss = job.loss;
+  return res;
 }
 
 }  // namespace
@@ -271,11 +285,7 @@ void final_evaluation(const Job& job, const ParameterMap& current, const std::ve
 FitResult run_fit(const Job& job, Executor& executor, const FitOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::size_t sims0 = executor.simulations_run();
-  FitResult res;
-  res.job_file = job.path;
-  res.job_name = job.name;
-  res.seed = job.seed;
-  res.loss = job.loss;
+  FitResult res = result_for(job);
 
   std::vector<Stage> stages = job.stages;
   if (stages.empty()) {
@@ -331,9 +341,6 @@ FitResult run_fit(const Job& job, Executor& executor, const FitOptions& options)
   res.converged = converged;
 
   final_evaluation(job, current, ever_free, executor, tally, res);
-  res.history = tally.history;
-  res.requests = tally.requests;
-  res.failed_simulations = tally.failed;
   res.simulations = executor.simulations_run() - sims0;
   // Single-stage jobs: the stage's errors are the final ones.
   if (stages.size() == 1 && res.stages.front().type == "fit")
@@ -345,19 +352,12 @@ FitResult run_fit(const Job& job, Executor& executor, const FitOptions& options)
 FitResult evaluate_fit(const Job& job, Executor& executor) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::size_t sims0 = executor.simulations_run();
-  FitResult res;
-  res.job_file = job.path;
-  res.job_name = job.name;
-  res.seed = job.seed;
-  res.loss = job.loss;
+  FitResult res = result_for(job);
   res.optimiser = "none (evaluated at the start values)";
   res.message = "evaluated at the start values, no optimisation";
   res.converged = true;
   Tally tally;
   final_evaluation(job, job.parameters.start_values(), job.parameters.free_names(), executor, tally, res);
-  res.history = tally.history;
-  res.requests = tally.requests;
-  res.failed_simulations = tally.failed;
   res.simulations = executor.simulations_run() - sims0;
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
