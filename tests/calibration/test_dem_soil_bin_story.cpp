@@ -94,7 +94,7 @@ TEST(DemSoilBinStory, UndampedBaselineUnderPredictsLowSpeedAndDampingLineIsSigni
   const Diagnosis dj = diagnose(joint, jf, *exec);
   for (const auto& c : dj.candidates)
     std::cout << "joint: " << c.effect << ": rank " << c.rank << ", p " << c.test.p_value << ", Bonferroni " << c.p_bonferroni
-              << ", " << c.status << ", delta BIC " << c.test.delta_bic << "\n";
+              << ", " << c.status << ", delta BIC " << c.test.delta_bic << (c.reason.empty() ? "" : "; " + c.reason) << "\n";
   const auto jtop = std::find_if(dj.candidates.begin(), dj.candidates.end(), [](const Candidate& c) { return c.rank == 1; });
   ASSERT_NE(jtop, dj.candidates.end());
   EXPECT_EQ(jtop->effect, "damping_line");

@@ -108,3 +108,41 @@ TEST(DiagnosisBadInput, FailingSensitivityRunsLeaveTheCandidateUntested) {
   EXPECT_NE(m.find("cannot add effect 'test_no_surrogate'"), std::string::npos) << m;
   std::filesystem::remove_all(s.dir);
 }
+
+// A DEM cut now and then finds no steady state. When one sensitivity run of a candidate fails at
+// one point, that point carries no sensitivity for it (stated in its reason), and the candidate
+// is still tested on the others: here the true effect keeps its first rank.
+namespace {
+SimulationResult fails_once_when_damped(const SimulationRequest& r, int threads) {
+  const auto c0 = r.parameters.find("damping_c0");
+  if (c0 != r.parameters.end() && c0->second > 0.0 && r.scenario.value("speed_m_s", 0.0) == 4.1 &&
+      r.scenario.value("depth_m", 0.0) > 0.2) {
+    SimulationResult bad;
+    bad.ok = false;
+    bad.error = "no steady state (test)";
+    return bad;
+  }
+  SimulationRequest q = r;
+  q.simulator = "analytic.draft_effects";
+  return simulator("analytic.draft_effects")(q, threads);
+}
+}  // namespace
+
+TEST(DiagnosisBadInput, OneFailedSensitivityRunLeavesOnlyItsPointUntested) {
+  diagtest::register_all();
+  register_simulator("test.fails_once_when_damped", fails_once_when_damped);
+  const auto dir = diagtest::temp_dir("one_failed");
+  auto truth = diagtest::soil();
+  truth["damping_c0"] = 30.0;
+  const auto data = diagtest::write_draft_data(dir, truth, 9);
+  auto exec = diagtest::executor();
+  const auto f = diagtest::fit_job(diagtest::write_job(dir, data, {"gamma_kg_m3"}, "test.fails_once_when_damped"), *exec);
+  const Diagnosis d = diagnose(f.job, f.fit, *exec);
+  const Candidate& damping = candidate(d, "damping_line");
+  EXPECT_EQ(damping.status, "ranked") << damping.reason;
+  EXPECT_EQ(damping.rank, 1);
+  EXPECT_TRUE(damping.significant);
+  EXPECT_NE(damping.reason.find("points without a sensitivity"), std::string::npos) << damping.reason;
+  EXPECT_NE(damping.reason.find("no steady state (test)"), std::string::npos) << damping.reason;
+  std::filesystem::remove_all(dir);
+}

@@ -203,28 +203,40 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
     const Effect& e = find_effect(c.effect);
     Eigen::MatrixXd plus = Eigen::MatrixXd::Constant(np, static_cast<Eigen::Index>(c.parameters.size()), NAN);
     Eigen::MatrixXd minus = plus;
+    std::set<std::size_t> without;  // tested points where one of this candidate's runs failed
+    std::string first_failure;
     for (std::size_t k = 0; k < runs.size(); ++k) {
       if (runs[k].candidate != ci) continue;
       const auto& pts = preds[k].points;
       for (std::size_t i : tested) {
-        if (!pts[i].ok && c.reason.empty())
-          c.reason = fmt::format("sensitivity run {} = {:.6g} failed at {} ({}): {}", c.parameters[runs[k].parameter].name,
-                                 maps[k].at(c.parameters[runs[k].parameter].name), fit.points[i].label,
-                                 fit.points[i].dataset, pts[i].error);
+        if (pts[i].ok) continue;
+        without.insert(i);
+        if (first_failure.empty())
+          first_failure = fmt::format("sensitivity run {} = {:.6g} failed at {} ({}): {}", c.parameters[runs[k].parameter].name,
+                                      maps[k].at(c.parameters[runs[k].parameter].name), fit.points[i].label,
+                                      fit.points[i].dataset, pts[i].error);
       }
       for (Eigen::Index i = 0; i < np; ++i)
         (runs[k].sign > 0 ? plus : minus)(i, static_cast<Eigen::Index>(runs[k].parameter)) = preds[k].points[i].value;
     }
-    if (!c.reason.empty()) {
+    // A DEM cut now and then finds no steady state. One such run leaves its point without a
+    // sensitivity (its row of Z is 0: no evidence either way), not the whole candidate untested;
+    // with more than half of the points lost the candidate is untested.
+    if (2 * without.size() > tested.size()) {
       c.status = "untested";
+      c.reason = first_failure + fmt::format(" ({} of {} points without a sensitivity)", without.size(), tested.size());
       continue;
     }
+    if (!without.empty())
+      c.reason = fmt::format("{} of {} points without a sensitivity, tested on the rest; first: {}", without.size(),
+                             tested.size(), first_failure);
     Eigen::MatrixXd D = Eigen::MatrixXd::Zero(np, plus.cols());
     for (Eigen::Index j = 0; j < plus.cols(); ++j) {
       const EffectParameter& p = e.parameters[static_cast<std::size_t>(j)];
       const double h = p.step();
       const StepRule rule = p.resolved_step_rule();
       for (std::size_t i : tested) {
+        if (without.count(i)) continue;
         const Eigen::Index ii = static_cast<Eigen::Index>(i);
         // A reference point that failed (a DEM cut with no steady state) falls back to the fit's
         // own prediction there, so one failed run does not leave every effect untested.
@@ -321,6 +333,8 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
                               c.effect, c.test.nu, opt.nu_threshold,
                               c.mimicked_by.empty() ? std::string("the fitted parameters") : join(c.mimicked_by)));
     if (c.status == "untested") F.push_back(fmt::format("{} is untested: {}", c.effect, c.reason));
+    if ((c.status == "ranked" || c.status == "confounded") && !c.reason.empty())
+      F.push_back(fmt::format("{}: {}", c.effect, c.reason));
     if (c.status == "no_signature") F.push_back(fmt::format("{} cannot be tested here: {}", c.effect, c.reason));
   }
   if (d.n_series > 0)

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
+#include <thread>
 #include <sstream>
 #include <stdexcept>
 
@@ -290,8 +292,11 @@ Specimen make_specimen(const SpecimenSpec& spec) {
   check_reachable(spec, sp);
   if (!sp.cache_file.empty()) {
     std::filesystem::create_directories(spec.cache_dir);
-    // Write to a temporary name and rename: a reader never sees a half-written specimen.
-    const std::string tmp = sp.cache_file + ".tmp" + std::to_string(::getpid());
+    // Write to a temporary name and rename: a reader never sees a half-written specimen. The name
+    // is per process AND thread: the requests of one batch that share a seed make the same
+    // specimen at once in different threads of one process.
+    const std::string tmp = sp.cache_file + ".tmp" + std::to_string(::getpid()) + "-" +
+                            std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id()));
     save_checkpoint(sp.system, tmp);
     std::filesystem::rename(tmp, sp.cache_file);
   }
