@@ -21,7 +21,7 @@ namespace {
 using namespace tilth::calibration;
 
 struct DiagnoseArgs {
-  std::string dir, add;
+  std::string dir, add, store;
   std::vector<std::string> effects;
   int threads = 0;
   bool no_store = false, no_report = false, quiet = false;
@@ -46,8 +46,10 @@ int run(const DiagnoseArgs& a) {
   const FitDirectory fd = read_fit_directory(a.dir);  // no finished fit → clear error
   ExecutorOptions eo = tilth::app::executor_options(a.threads, a.quiet);
   if (!a.no_store) {
-    eo.store_path = (std::filesystem::path(a.dir) / "store").string();
-    eo.resume = true;  // the fit's own runs answer repeated requests
+    // The fit's own runs answer repeated requests: DIR/store, or the store that holds them
+    // elsewhere (a reproduction's OUT/diagnosis ran on OUT/store).
+    eo.store_path = tilth::app::store_option_path(a.store, a.dir);
+    eo.resume = !eo.store_path.empty();
   }
   auto exec = make_executor(eo);
   DiagnosisOptions opt;
@@ -75,6 +77,7 @@ tilth::app::Registration reg{
        sub.add_option("--add", a->add, "refit with this effect's parameters freed and compare before/after");
        sub.add_option("--effects", a->effects, "test only these registered effects (default: all)");
        sub.add_option("--threads", a->threads, "threads of the local pool (0 = all cores)");
+       sub.add_option("--store", a->store, "run-store directory (default DIR/store; 'none' = no store)");
        sub.add_flag("--no-store", a->no_store, "do not use or extend DIR/store (no cache)");
        sub.add_flag("--no-report", a->no_report, "do not rewrite DIR/report.md and report.html");
        sub.add_flag("--quiet", a->quiet, "no executor messages");

@@ -67,3 +67,29 @@ TEST(DiagnoseCli, FitDiagnoseAddDampingLine) {
   EXPECT_NE(r.out.find("no finished fit"), std::string::npos) << r.out;
   fs::remove_all(dir);
 }
+
+// `--store PATH`: the diagnosis reads and extends the store the fit ran on, wherever it is (a
+// reproduction's OUT/diagnosis ran on OUT/store), and makes no DIR/store of its own.
+TEST(DiagnoseCli, StoreOptionUsesTheGivenRunStore) {
+  diagtest::register_all();
+  const fs::path dir = diagtest::temp_dir("cli_store");
+  auto truth = diagtest::soil();
+  truth["damping_c0"] = 30.0;
+  const std::string data = diagtest::write_draft_data(dir, truth, 302);
+  const std::string job = diagtest::write_job(dir, data, {"gamma_kg_m3"});
+  const fs::path out = dir / "fit", store = dir / "elsewhere";
+  CliRun r = run("fit " + job + " --out " + out.string() + " --threads 2 --store " + store.string() + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto entries = [&] {
+    std::size_t n = 0;
+    for (const auto& e : fs::recursive_directory_iterator(store)) n += e.is_regular_file();
+    return n;
+  };
+  const std::size_t before = entries();
+  r = run("diagnose " + out.string() + " --threads 2 --store " + store.string() + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_FALSE(fs::exists(out / "store"));
+  EXPECT_GT(entries(), before) << "the sensitivity runs are stored beside the fit's";
+  EXPECT_EQ(read_json(out / "diagnosis.json").at("candidates").at(0).at("effect"), "damping_line");
+  fs::remove_all(dir);
+}

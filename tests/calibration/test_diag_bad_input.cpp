@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "test_diag_support.hpp"
+#include "test_simulator_wrappers.hpp"
 #include "tilth/calibration/diagnosis/add_effect.hpp"
 #include "tilth/calibration/diagnosis/diagnosis.hpp"
 
@@ -116,15 +117,9 @@ namespace {
 SimulationResult fails_once_when_damped(const SimulationRequest& r, int threads) {
   const auto c0 = r.parameters.find("damping_c0");
   if (c0 != r.parameters.end() && c0->second > 0.0 && r.scenario.value("speed_m_s", 0.0) == 4.1 &&
-      r.scenario.value("depth_m", 0.0) > 0.2) {
-    SimulationResult bad;
-    bad.ok = false;
-    bad.error = "no steady state (test)";
-    return bad;
-  }
-  SimulationRequest q = r;
-  q.simulator = "analytic.draft_effects";
-  return simulator("analytic.draft_effects")(q, threads);
+      r.scenario.value("depth_m", 0.0) > 0.2)
+    return tilth::calibration::testing::failed_run("no steady state (test)");
+  return tilth::calibration::testing::run_as("analytic.draft_effects", r, threads);
 }
 }  // namespace
 

@@ -8,6 +8,7 @@
 #include <functional>
 
 #include "test_diag_support.hpp"
+#include "test_simulator_wrappers.hpp"
 #include "tilth/calibration/diagnosis/diagnosis.hpp"
 #include "tilth/calibration/simulation.hpp"
 
@@ -20,18 +21,7 @@ constexpr double kScatter = 0.04;  // relative sd of one run, like a reduced soi
 // analytic.draft_effects plus a fresh N(0, kScatter) draw per (seed, parameters, covariates): the
 // same request gives the same answer (a deterministic simulator), any change gives a new draw.
 SimulationResult chaotic_draft(const SimulationRequest& r, int threads) {
-  SimulationRequest q = r;
-  q.simulator = "analytic.draft_effects";
-  SimulationResult res = simulator("analytic.draft_effects")(q, threads);
-  std::seed_seq seq{static_cast<std::uint64_t>(std::hash<std::string>{}(r.to_json().dump())), r.seed};
-  std::mt19937_64 rng(seq);
-  std::normal_distribution<double> N(0.0, 1.0);
-  for (auto& [name, o] : res.observables) {
-    const double f = o.value;
-    o.value = f * (1.0 + kScatter * N(rng));
-    o.std_error = kScatter * std::fabs(f);
-  }
-  return res;
+  return tilth::calibration::testing::chaotic_run("analytic.draft_effects", r, threads, kScatter, true);
 }
 
 }  // namespace

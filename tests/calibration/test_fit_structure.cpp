@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "test_fit_support.hpp"
+#include "test_simulator_wrappers.hpp"
 #include "tilth/calibration/fit/fit.hpp"
 #include "tilth/calibration/models/evaluate.hpp"
 
@@ -35,15 +36,8 @@ SimulationResult bond_model(const SimulationRequest& r, int) {
 
 // Mohr–Coulomb that fails (ok = false) for φ > 38°, to exercise failure handling.
 SimulationResult fragile_shear(const SimulationRequest& r, int t) {
-  if (par(r, "phi_deg") > 38) {
-    SimulationResult s;
-    s.ok = false;
-    s.error = "solver blew up";
-    return s;
-  }
-  SimulationRequest q = r;
-  q.simulator = "analytic.shear";
-  return simulator("analytic.shear")(q, t);
+  if (par(r, "phi_deg") > 38) return failed_run("solver blew up");
+  return run_as("analytic.shear", r, t);
 }
 
 void register_models() {

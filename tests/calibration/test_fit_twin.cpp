@@ -9,6 +9,7 @@
 #include <random>
 
 #include "test_fit_support.hpp"
+#include "test_simulator_wrappers.hpp"
 #include "tilth/calibration/fit/fit.hpp"
 #include "tilth/calibration/fit/job.hpp"
 #include "tilth/calibration/fit/objective.hpp"
@@ -106,14 +107,7 @@ TEST(TwinAnalytic, LevenbergMarquardtRespectsTheEvaluationBudget) {
 // past the budget, so at most one Jacobian (2p points) can start just under it.
 namespace {
 SimulationResult rough_draft(const SimulationRequest& r, int threads) {
-  SimulationRequest q = r;
-  q.simulator = "analytic.draft";
-  SimulationResult res = simulator("analytic.draft")(q, threads);
-  std::seed_seq seq{static_cast<std::uint64_t>(std::hash<std::string>{}(r.to_json().dump())), r.seed};
-  std::mt19937_64 rng(seq);
-  std::normal_distribution<double> N(0.0, 1.0);
-  for (auto& [name, o] : res.observables) o.value *= 1.0 + 0.05 * N(rng);
-  return res;
+  return chaotic_run("analytic.draft", r, threads, 0.05, false);
 }
 }  // namespace
 
@@ -135,15 +129,8 @@ TEST(TwinAnalytic, LevenbergMarquardtBudgetHoldsOnARoughObjective) {
 // slope: its residual is a marker, and the row falls back to the other side against the centre.
 namespace {
 SimulationResult fails_at_low_cohesion(const SimulationRequest& r, int threads) {
-  if (r.parameters.at("cohesion_Pa") < 1900.0) {
-    SimulationResult bad;
-    bad.ok = false;
-    bad.error = "no steady state (test)";
-    return bad;
-  }
-  SimulationRequest q = r;
-  q.simulator = "analytic.draft";
-  return simulator("analytic.draft")(q, threads);
+  if (r.parameters.at("cohesion_Pa") < 1900.0) return failed_run("no steady state (test)");
+  return run_as("analytic.draft", r, threads);
 }
 }  // namespace
 

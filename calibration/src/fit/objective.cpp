@@ -80,7 +80,7 @@ std::vector<std::vector<double>> unit_jacobian(StageObjective& objective, const 
                                                std::vector<double>* spacing) {
   const std::size_t p = u.size();
   std::vector<std::vector<double>> pts;
-  std::vector<double> h(p), up_of(p), dn_of(p);
+  std::vector<double> h(p), up_of(p), dn_of(p);  // h = up − dn, the quotient's spacing
   for (std::size_t j = 0; j < p; ++j) {
     // Shift the stencil inside the box at an edge; the quotient uses the actual spacing.
     double up = std::min(1.0, u[j] + step), dn = std::max(0.0, u[j] - step);
