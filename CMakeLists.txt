@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(tilth VERSION 0.2.0 LANGUAGES C CXX)
+project(tilth VERSION 0.3.0 LANGUAGES C CXX)
 
 # Release by default: the solver is the hot path of every calibration.
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

@@ -132,3 +132,66 @@ TEST(ScoreTest, BadInputIsRejected) {
   EXPECT_TRUE(t.confounded);
   EXPECT_EQ(t.q_effective, 0);
 }
+
+namespace {
+// A model that misses for a reason no candidate is about: a systematic miss δ (‖δ‖² = 60 on 12
+// rows, far beyond χ²(11)), plus unit noise.
+Eigen::VectorXd missing_something(int n, std::mt19937_64& rng) {
+  Eigen::VectorXd d(n);
+  for (int i = 0; i < n; ++i) d(i) = std::sqrt(60.0 / n) * (i < n / 2 ? 1.0 : -1.0);
+  return d + random_matrix(n, 1, rng).col(0);
+}
+}  // namespace
+
+TEST(ScoreTest, NoisySignatureOfAnAbsentEffectIsNotSignificantBesideALargeMiss) {
+  // The candidate does nothing: its measured sensitivity is pure finite-difference noise of known
+  // sd s per row (a chaotic simulator). Without the noise term, that noise correlates with the big
+  // miss by chance and "explains" ‖r‖²/n of it on average: significant far more often than 1%.
+  // With it, the statistic is no larger than χ²(1): at most the 1% level.
+  std::mt19937_64 rng(77);
+  const int n = 12, reps = 4000;
+  const double s = 0.3;
+  const Eigen::MatrixXd J = Eigen::MatrixXd::Ones(n, 1);
+  const ResidualProjector M(J);
+  const SensitivityNoise noise(n, Eigen::MatrixXd::Constant(1, 1, s * s));
+  int naive = 0, corrected = 0;
+  for (int k = 0; k < reps; ++k) {
+    const Eigen::VectorXd r = M.apply(missing_something(n, rng)).col(0);
+    const Eigen::MatrixXd Z = s * random_matrix(n, 1, rng);
+    const ScoreTest t0 = score_test(r, M, Z);
+    const ScoreTest t1 = score_test(r, M, Z, {}, noise);
+    EXPECT_LE(t1.LM, t0.LM + 1e-12);
+    EXPECT_NEAR(t1.LM_exact, t0.LM, 1e-12 * (1 + t0.LM));
+    EXPECT_GT(t1.sensitivity_noise, 1.0);  // the noise dominates this score's variance
+    naive += t0.p_value < 0.01;
+    corrected += t1.p_value < 0.01;
+  }
+  EXPECT_GT(naive, reps / 10) << "the uncorrected test is fooled (check the set-up)";
+  // Binomial(4000, 0.01) + 4 sd = 66: the corrected test is at or below the level.
+  EXPECT_LT(corrected, 66);
+}
+
+TEST(ScoreTest, RealSignatureFarAboveItsNoiseKeepsItsEvidence) {
+  // r = M(Z₀γ + ε) with a signature of unit size per row and noise 0.05 on it: the correction costs
+  // the test little (V = s²‖r‖² against A ≈ ‖MZ₀‖²), and with exact sensitivities nothing.
+  std::mt19937_64 rng(78);
+  const int n = 12;
+  const Eigen::MatrixXd J = random_matrix(n, 2, rng), Z0 = random_matrix(n, 1, rng);
+  const ResidualProjector M(J);
+  const Eigen::VectorXd r = M.apply(Z0 * 2.0 + random_matrix(n, 1, rng)).col(0);
+  const double s = 0.05;
+  const Eigen::MatrixXd Z = Z0 + s * random_matrix(n, 1, rng);
+  const ScoreTest exact = score_test(r, M, Z);
+  const ScoreTest t = score_test(r, M, Z, {}, SensitivityNoise(n, Eigen::MatrixXd::Constant(1, 1, s * s)));
+  const Eigen::MatrixXd MZ = M.apply(Z);
+  const double A = MZ.squaredNorm(), V = s * s * r.squaredNorm();
+  EXPECT_NEAR(t.LM, exact.LM * A / (A + V), 1e-9 * exact.LM);  // q = 1: the closed form
+  EXPECT_GT(t.LM, 0.8 * exact.LM);
+  EXPECT_LT(t.p_value, 1e-4);
+  const ScoreTest zero = score_test(r, M, Z, {}, SensitivityNoise(n, Eigen::MatrixXd::Zero(1, 1)));
+  EXPECT_NEAR(zero.LM, exact.LM, 1e-12 * exact.LM);
+  EXPECT_EQ(zero.sensitivity_noise, 0.0);
+  // Mis-sized noise is refused.
+  EXPECT_THROW(score_test(r, M, Z, {}, SensitivityNoise(n - 1, Eigen::MatrixXd::Zero(1, 1))), std::invalid_argument);
+  EXPECT_THROW(score_test(r, M, Z, {}, SensitivityNoise(n, Eigen::MatrixXd::Zero(2, 2))), std::invalid_argument);
+}

@@ -82,3 +82,26 @@ TEST(Capillary, TwoBallPullOffFollowsTheLawAndRuptures) {
   while (s.balls.x[s.index_of(1)].x() - 2 * R > 0.5 * s_rup) s.step();
   EXPECT_EQ(s.balls.f[s.index_of(1)].x(), 0.0);
 }
+
+TEST(Capillary, CoarseGrainedBridgeKeepsTheTensileStrengthOfTheRealGrains) {
+  // Balls standing for grains of r_g = 0.25 mm: the bridge at contact is α² times the real grains'
+  // 2π r_g γ, α = R/r_g, i.e. α × the law at the balls' own R.
+  CapillaryParams p = wet(0.05);
+  p.grain_radius = 2.5e-4;
+  const CapillaryBridge cg(p);
+  const CapillaryBridge plain(wet(0.05));
+  const double R = 0.02, alpha = R / 2.5e-4;
+  EXPECT_NEAR(cg.coarse_grain_factor(R), alpha, 1e-12);
+  EXPECT_NEAR(cg.force(R, R, 0.0), alpha * alpha * 2.0 * kPi * 2.5e-4 * 0.072, 1e-12);
+  for (double gap : {0.0, 1e-3, 4e-3}) EXPECT_NEAR(cg.force(R, R, gap), alpha * plain.force(R, R, gap), 1e-12) << gap;
+  EXPECT_EQ(cg.rupture_distance(cg.bridge_volume(R, R)), plain.rupture_distance(plain.bridge_volume(R, R)));
+  // Size independence of the bulk: doubling every length (balls, gaps; the water per ball scales
+  // with the ball volume) multiplies the force by 4, so F/(2R)², the tensile stress a bridge
+  // carries across its share of a plane, is the same at any coarse-graining.
+  for (double gap : {0.0, 2e-3, 5e-3}) EXPECT_NEAR(cg.force(2 * R, 2 * R, 2 * gap) / cg.force(R, R, gap), 4.0, 1e-9) << gap;
+  // Balls no bigger than the grains are the grains themselves.
+  EXPECT_EQ(cg.coarse_grain_factor(1e-4), 1.0);
+  CapillaryParams bad = wet(0.05);
+  bad.grain_radius = -1.0;
+  EXPECT_THROW(CapillaryBridge{bad}, std::invalid_argument);
+}

@@ -36,7 +36,7 @@ struct ParameterTable {
       {"cohesion_Pa", "Pa"},  {"adhesion_Pa", "Pa"},   {"gamma_kg_m3", "kg/m3"},
       {"surcharge_Pa", "Pa"}, {"damping_c0", "Ns/m"},  {"damping_c1", "Ns2/m2"},
       {"damping_c", "Ns/m"},  {"rolling_mu_r", "-"},   {"capillary_water", "-"},
-      {"capillary_surface_tension", "N/m"},            {"tool_mu_ratio", "-"}};
+      {"capillary_surface_tension", "N/m"}, {"capillary_grain_radius_m", "m"},            {"tool_mu_ratio", "-"}};
 };
 ParameterTable& parameter_table() {
   static ParameterTable t;

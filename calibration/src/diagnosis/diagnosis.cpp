@@ -231,6 +231,40 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
       c.reason = fmt::format("{} of {} points without a sensitivity, tested on the rest; first: {}", without.size(),
                              tested.size(), first_failure);
     Eigen::MatrixXd D = Eigen::MatrixXd::Zero(np, plus.cols());
+    // The noise of each difference, from the runs' own standard errors (the mean over replicate
+    // specimens on the DEM; 0 for a deterministic model): row i of D has covariance C_i, with the
+    // one-sided columns sharing the reference run's error (score_test.hpp, SensitivityNoise).
+    std::vector<Eigen::MatrixXd> noise(static_cast<std::size_t>(np), Eigen::MatrixXd::Zero(plus.cols(), plus.cols()));
+    Eigen::MatrixXd se_plus = Eigen::MatrixXd::Zero(np, plus.cols()), se_minus = se_plus;
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      if (runs[k].candidate != ci) continue;
+      for (Eigen::Index i = 0; i < np; ++i)
+        (runs[k].sign > 0 ? se_plus : se_minus)(i, static_cast<Eigen::Index>(runs[k].parameter)) = preds[k].points[i].std_error;
+    }
+    bool any_noise = false;
+    for (std::size_t i : tested) {
+      if (without.count(i)) continue;
+      const Eigen::Index ii = static_cast<Eigen::Index>(i);
+      const bool reference_ok = one_sided && preds.back().points[i].ok;
+      const double se0 = reference_ok ? preds.back().points[i].std_error : fit.points[i].prediction_se;
+      Eigen::VectorXd ref_coef = Eigen::VectorXd::Zero(plus.cols());  // ∂D(i, j)/∂(reference error)
+      Eigen::MatrixXd& C = noise[i];
+      for (Eigen::Index j = 0; j < plus.cols(); ++j) {
+        const EffectParameter& p = e.parameters[static_cast<std::size_t>(j)];
+        const double h = p.step();
+        const StepRule rule = p.resolved_step_rule();
+        const double sp = se_plus(ii, j), sm = se_minus(ii, j);
+        if (rule == StepRule::Central) {
+          C(j, j) = (sp * sp + sm * sm) / (4 * h * h);
+        } else {
+          const double s_run = rule == StepRule::Forward ? sp : sm;
+          C(j, j) = s_run * s_run / (h * h);
+          ref_coef(j) = rule == StepRule::Forward ? -1.0 / h : 1.0 / h;
+        }
+      }
+      C += se0 * se0 * ref_coef * ref_coef.transpose();
+      any_noise = any_noise || C.squaredNorm() > 0.0;
+    }
     for (Eigen::Index j = 0; j < plus.cols(); ++j) {
       const EffectParameter& p = e.parameters[static_cast<std::size_t>(j)];
       const double h = p.step();
@@ -258,7 +292,7 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
       c.reason = "switching the effect on does not change any prediction at the fitted parameters";
       continue;
     }
-    c.test = score_test(rows.r, M, c.Z, so);
+    c.test = score_test(rows.r, M, c.Z, so, any_noise ? rows.whiten_noise(noise) : SensitivityNoise{});
     c.status = c.test.confounded ? "confounded" : "ranked";
     c.mimicked_by = absorbing_parameters(rows.J, c.Z, fit.free_parameters);
     for (std::size_t j = 0; j < c.parameters.size(); ++j) {

@@ -19,6 +19,8 @@ nlohmann::json test_json(const ScoreTest& t) {
   return {{"q", t.q},
           {"q_effective", t.q_effective},
           {"LM", num(t.LM)},
+          {"LM_exact", num(t.LM_exact)},
+          {"sensitivity_noise", num(t.sensitivity_noise)},
           {"p_value", num(t.p_value)},
           {"F", num(t.F)},
           {"p_value_F", num(t.p_value_F)},
@@ -103,7 +105,7 @@ nlohmann::json diagnosis_to_json(const Diagnosis& d) {
     if (c.status == "ranked" || c.status == "confounded") {
       cj["test"] = test_json(c.test);
       // Flat copies of the main numbers, for table renderers (report_writer.hpp).
-      for (const char* k : {"LM", "p_value", "predicted_drop", "nu", "delta_aic", "delta_bic", "F", "p_value_F"})
+      for (const char* k : {"LM", "p_value", "predicted_drop", "nu", "delta_aic", "delta_bic", "F", "p_value_F", "sensitivity_noise"})
         cj[k] = cj["test"][k];
     }
     cands.push_back(cj);

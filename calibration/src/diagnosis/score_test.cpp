@@ -36,7 +36,7 @@ Eigen::MatrixXd ResidualProjector::apply(const Eigen::MatrixXd& X) const {
 }
 
 ScoreTest score_test(const Eigen::VectorXd& r, const ResidualProjector& M, const Eigen::MatrixXd& Z,
-                     const ScoreTestOptions& options) {
+                     const ScoreTestOptions& options, const SensitivityNoise& z_noise) {
   if (r.size() != M.rows())
     throw std::invalid_argument("score test: r has " + std::to_string(r.size()) + " entries, J has " +
                                 std::to_string(M.rows()) + " rows");
@@ -47,6 +47,13 @@ ScoreTest score_test(const Eigen::VectorXd& r, const ResidualProjector& M, const
   if (!Z.allFinite()) throw std::invalid_argument("score test: sensitivities Z have non-finite entries");
   if (!(options.sigma2 > 0.0) || !std::isfinite(options.sigma2))
     throw std::invalid_argument("score test: sigma2 must be finite and > 0");
+  if (!z_noise.empty() && z_noise.size() != static_cast<std::size_t>(Z.rows()))
+    throw std::invalid_argument("score test: sensitivity noise has " + std::to_string(z_noise.size()) + " rows, Z has " +
+                                std::to_string(Z.rows()));
+  for (const auto& C : z_noise)
+    if (C.rows() != Z.cols() || C.cols() != Z.cols() || !C.allFinite())
+      throw std::invalid_argument("score test: each row's sensitivity noise must be a finite " + std::to_string(Z.cols()) +
+                                  "×" + std::to_string(Z.cols()) + " covariance");
 
   ScoreTest t;
   const Eigen::Index n = r.size();
@@ -88,15 +95,33 @@ ScoreTest score_test(const Eigen::VectorXd& r, const ResidualProjector& M, const
   }
   t.confounded = t.q_effective == 0 || t.nu < options.nu_threshold;
 
-  t.LM = t.S / options.sigma2;
+  t.LM_exact = t.LM = t.S / options.sigma2;
   t.predicted_drop = t.S;
+  if (!z_noise.empty() && t.q_effective > 0) {
+    const Eigen::VectorXd Mr = M.apply(r);
+    Eigen::MatrixXd V = Eigen::MatrixXd::Zero(Z.cols(), Z.cols());
+    for (Eigen::Index k = 0; k < Mr.size(); ++k) V += Mr(k) * Mr(k) * z_noise[static_cast<std::size_t>(k)];
+    const Eigen::MatrixXd W = options.sigma2 * A + V;
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> ew(W);
+    const Eigen::VectorXd& wl = ew.eigenvalues();
+    const double wcut = options.rel_tol * std::max(wl.maxCoeff(), 0.0) + 1e-300;
+    Eigen::VectorXd winv = Eigen::VectorXd::Zero(wl.size());
+    for (Eigen::Index i = 0; i < wl.size(); ++i)
+      if (wl(i) > wcut) winv(i) = 1.0 / wl(i);
+    const Eigen::VectorXd y = ew.eigenvectors().transpose() * b;
+    t.LM = std::min(t.LM_exact, std::max(0.0, y.dot(winv.asDiagonal() * y)));
+    const double ta = options.sigma2 * A.trace();
+    t.sensitivity_noise = ta > 0.0 ? V.trace() / ta : 0.0;
+  }
+  // The score that counts as evidence, in weighted-SS units (S itself stays the predicted drop).
+  const double S_evidence = t.LM * options.sigma2;
   if (t.q_effective > 0) {
     t.p_value = chi2_upper_tail(t.LM, t.q_effective);
     const double rr = r.squaredNorm();
     const double dof = static_cast<double>(n - M.rank() - t.q_effective);
     const double rest = rr - t.S;
     if (dof > 0.0 && rest > 0.0) {
-      t.F = (t.S / t.q_effective) / (rest / dof);
+      t.F = (S_evidence / t.q_effective) / (rest / dof);
       t.p_value_F = f_upper_tail(t.F, t.q_effective, dof);
     } else if (dof > 0.0) {
       t.F = std::numeric_limits<double>::infinity();  // the effect explains all of r

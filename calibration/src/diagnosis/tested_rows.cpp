@@ -210,4 +210,18 @@ Eigen::MatrixXd TestedRows::whiten(const Eigen::MatrixXd& raw) const {
   return out;
 }
 
+std::vector<Eigen::MatrixXd> TestedRows::whiten_noise(const std::vector<Eigen::MatrixXd>& per_point) const {
+  if (static_cast<Eigen::Index>(per_point.size()) != n_points_)
+    throw std::invalid_argument("diagnosis: sensitivity noise has " + std::to_string(per_point.size()) +
+                                " rows, the fit has " + std::to_string(n_points_) + " points");
+  std::vector<Eigen::MatrixXd> out;
+  out.reserve(rows.size());
+  for (const auto& row : rows) {
+    Eigen::MatrixXd acc = Eigen::MatrixXd::Zero(per_point.front().rows(), per_point.front().cols());
+    for (std::size_t i : row.members) acc += per_point[i];
+    out.push_back(acc / (static_cast<double>(row.members.size()) * row.scale * row.scale));
+  }
+  return out;
+}
+
 }  // namespace tilth::calibration

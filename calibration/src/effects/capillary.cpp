@@ -15,15 +15,17 @@ namespace {
 //  - the share of contacts holding a bridge rises with water content w and falls again towards
 //    the funicular regime: χ(w) = (w/w_p) exp(1 − w/w_p), w_p = 0.1 (stated);
 //  - Mohr–Coulomb: apparent cohesion c_cap = χ σ_t tan φ, added to the soil cohesion.
-// The grain radius is scenario "grain_radius_m" (default 0.25 mm, a medium sand): capillary
-// cohesion of real soil comes from its fine grains, not from the DEM's coarse balls.
+// The grain radius is scenario "grain_radius_m", else the constant capillary_grain_radius_m
+// (0.25 mm, a medium sand): capillary cohesion of real soil comes from its fine grains, not from
+// the DEM's coarse balls. The DEM scales its bridges to the same grains (coarse graining,
+// solver/include/tilth/solver/effects/capillary.hpp), so both see the same bulk tensile strength.
 void capillary_surrogate(SurrogateContext& ctx) {
   constexpr double kPi = 3.14159265358979323846;
   constexpr double w_p = 0.1, k = 6.0;
   const double w = effect_parameter(ctx.request, "capillary_water");
   if (w <= 0.0) return;
   const double gamma_s = effect_constant(ctx.request, "capillary", "capillary_surface_tension");
-  const double R = ctx.scenario.value("grain_radius_m", 2.5e-4);
+  const double R = ctx.scenario.value("grain_radius_m", effect_constant(ctx.request, "capillary", "capillary_grain_radius_m"));
   const auto np = ctx.request.find("porosity");
   const double n = np != ctx.request.end() ? np->second : 0.4;
   const double Fb = 2.0 * kPi * R * gamma_s;
@@ -42,7 +44,8 @@ void register_capillary_effect() {
   e.citation =
       "Willett, Adans, Johnson & Seville (2000), Capillary bridges between two spherical bodies, "
       "Langmuir 16:9396-9405 (force law); Lian, Thornton & Adams (1993), rupture distance "
-      "s_c = (1 + theta/2) V^(1/3)";
+      "s_c = (1 + theta/2) V^(1/3); coarse graining: cohesive forces scale with the square of the size ratio, Thakur, Ooi & "
+      "Ahmadian (2016), Powder Technology 293";
   EffectParameter p;
   p.name = "capillary_water";
   p.unit = "-";
@@ -52,7 +55,7 @@ void register_capillary_effect() {
   p.fd_step = 0.005;
   p.meaning = "volumetric water content (fraction of the bulk volume)";
   e.parameters = {p};
-  e.constants = {{"capillary_surface_tension", 0.072}};
+  e.constants = {{"capillary_surface_tension", 0.072}, {"capillary_grain_radius_m", 2.5e-4}};
   e.covariates = {"depth_m", "normal_stress_Pa", "confining_Pa"};
   e.analytic_surrogate = capillary_surrogate;
   register_effect(std::move(e));

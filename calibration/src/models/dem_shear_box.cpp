@@ -38,6 +38,7 @@ SimulationResult run_static_simulation(const SimulationRequest& r, const std::st
     spec.rolling_mu_r = param(r, "rolling_mu_r", 0.0);
     spec.capillary_water = param(r, "capillary_water", 0.0);
     spec.capillary_surface_tension = param(r, "capillary_surface_tension", spec.capillary_surface_tension);
+    spec.capillary_grain_radius = param(r, "capillary_grain_radius_m", spec.capillary_grain_radius);
     read_bond(r, spec.bond);
     spec.seed = r.seed;
     spec.threads = threads < 1 ? 1 : threads;

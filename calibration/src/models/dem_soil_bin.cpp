@@ -55,6 +55,7 @@ json soil_bin_json(const SimulationRequest& req, int threads) {
   put("effects", "rolling_mu_r", "rolling_mu_r");
   put("effects", "capillary_water", "capillary_water");
   put("effects", "capillary_surface_tension", "capillary_surface_tension");
+  put("effects", "capillary_grain_radius_m", "capillary_grain_radius_m");
   put("effects", "tool_mu_ratio", "tool_mu_ratio");
   return j;
 }

@@ -19,7 +19,7 @@ namespace tilth::calibration::detail {
 inline void check_parameter_names(const SimulationRequest& r, const std::string& sim) {
   static const std::set<std::string> known{"E_c",        "kappa",      "mu",           "pb_sigma",        "pb_tau",
                                            "pb_lambda",  "pb_kn",      "pb_ks",        "porosity",        "density",
-                                           "damping_c0", "damping_c1", "rolling_mu_r", "capillary_water", "capillary_surface_tension",
+                                           "damping_c0", "damping_c1", "rolling_mu_r", "capillary_water", "capillary_surface_tension", "capillary_grain_radius_m",
                                            "tool_mu_ratio"};
   for (const auto& [name, value] : r.parameters)
     if (!known.count(name)) throw std::invalid_argument(sim + ": unknown parameter '" + name + "'");

@@ -16,6 +16,7 @@ CapillaryBridge::CapillaryBridge(CapillaryParams p) : p_(p) {
   if (!(p_.contact_angle_rad >= 0.0 && p_.contact_angle_rad < kPi / 2)) throw std::invalid_argument("capillary contact angle: must be in [0, pi/2)");
   if (!(p_.porosity > 0.0 && p_.porosity < 1.0)) throw std::invalid_argument("capillary porosity: must be in (0, 1)");
   if (!(p_.coordination > 0.0)) throw std::invalid_argument("capillary coordination: must be > 0");
+  if (!(p_.grain_radius >= 0.0)) throw std::invalid_argument("capillary_grain_radius_m: must be >= 0 m (0: the balls are the grains)");
 }
 
 void CapillaryBridge::attach(System& system) { off_ = system.pairs().add_field("capillary_bridge", 1, /*odd=*/false); }
@@ -35,7 +36,11 @@ double CapillaryBridge::force(double ra, double rb, double gap) const {
   const double R = 2.0 * ra * rb / (ra + rb);
   const double s = std::max(gap, 0.0);
   const double sh = 0.5 * s * std::sqrt(R / V);
-  return 2.0 * kPi * R * p_.surface_tension * std::cos(p_.contact_angle_rad) / (1.0 + 2.1 * sh + 10.0 * sh * sh);
+  return coarse_grain_factor(R) * 2.0 * kPi * R * p_.surface_tension * std::cos(p_.contact_angle_rad) / (1.0 + 2.1 * sh + 10.0 * sh * sh);
+}
+
+double CapillaryBridge::coarse_grain_factor(double R) const {
+  return p_.grain_radius > 0.0 ? std::max(1.0, R / p_.grain_radius) : 1.0;
 }
 
 double CapillaryBridge::interaction_range(const System& system) const {

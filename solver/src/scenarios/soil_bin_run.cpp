@@ -110,6 +110,7 @@ SoilBinResult run_soil_bin(const SoilBinSpec& spec) {
     CapillaryParams cp;
     cp.water = spec.capillary_water;
     cp.surface_tension = spec.capillary_surface_tension;
+    cp.grain_radius = spec.capillary_grain_radius;
     cp.porosity = std::clamp(1.0 - vs / (spec.length * spec.width * sp.surface_z), 0.05, 0.95);
     sys.add_part(std::make_unique<CapillaryBridge>(cp));
   }

@@ -172,6 +172,7 @@ SoilBinSpec soil_bin_spec_from_json(const json& j, const std::string& source) {
     s.rolling_mu_r = finite(e, "rolling_mu_r", s.rolling_mu_r);
     s.capillary_water = finite(e, "capillary_water", s.capillary_water);
     s.capillary_surface_tension = finite(e, "capillary_surface_tension", s.capillary_surface_tension);
+    s.capillary_grain_radius = finite(e, "capillary_grain_radius_m", s.capillary_grain_radius);
     s.tool_mu_ratio = finite(e, "tool_mu_ratio", s.tool_mu_ratio);
     e.finish();
   }
@@ -214,6 +215,7 @@ void validate_soil_bin(const SoilBinSpec& s) {
   if (!(s.rolling_mu_r >= 0.0)) bad("effects.rolling_mu_r", "must be >= 0");
   if (!(s.capillary_water >= 0.0 && s.capillary_water < 0.5)) bad("effects.capillary_water", "must be in [0, 0.5)");
   if (!(s.capillary_surface_tension > 0.0)) bad("effects.capillary_surface_tension", "must be > 0 N/m");
+  if (!(s.capillary_grain_radius >= 0.0)) bad("effects.capillary_grain_radius_m", "must be >= 0 m (0: the balls are the grains)");
   if (!(s.end_margin >= 0.0 && s.end_margin < 0.8 * s.length)) bad("numerics.end_margin_m", "must be in [0, 0.8 bin.length)");
   if (!(s.settle_time_s > 0.0)) bad("numerics.settle_time_s", "must be > 0 s");
   if (!(s.dt_safety > 0.0 && s.dt_safety <= 1.0)) bad("numerics.dt_safety", "must be in (0, 1]");

@@ -40,6 +40,7 @@ void StaticTestSpec::validate_common(const std::string& prefix) const {
   if (!(rolling_mu_r >= 0.0)) bad("rolling_mu_r", "must be >= 0");
   if (!(capillary_water >= 0.0 && capillary_water < 0.5)) bad("capillary_water", "must be in [0, 0.5)");
   if (!(capillary_surface_tension > 0.0)) bad("capillary_surface_tension", "must be > 0 N/m");
+  if (!(capillary_grain_radius >= 0.0)) bad("capillary_grain_radius_m", "must be >= 0 m (0: the balls are the grains)");
 }
 
 namespace detail {
@@ -85,6 +86,7 @@ void add_contact_effects(System& s, const StaticTestSpec& sp) {
     CapillaryParams cp;
     cp.water = sp.capillary_water;
     cp.surface_tension = sp.capillary_surface_tension;
+    cp.grain_radius = sp.capillary_grain_radius;
     cp.porosity = sp.porosity;  // the specimen is made at this porosity
     s.add_part(std::make_unique<CapillaryBridge>(cp));
   }

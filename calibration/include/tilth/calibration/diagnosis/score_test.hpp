@@ -6,6 +6,8 @@
 // beyond what re-tuning the fitted parameters already can. Everything works through the projector
 // M = I − J J⁺ built from an SVD, so a rank-deficient J (non-identifiable combination) is handled
 // by its pseudo-inverse instead of failing.
+#include <vector>
+
 #include "tilth/calibration/diagnosis/eigen.hpp"
 
 namespace tilth::calibration {
@@ -25,7 +27,9 @@ struct ScoreTest {
   int q = 0;               // parameters of the candidate (columns of Z)
   int q_effective = 0;     // rank of ZᵀMZ: the degrees of freedom actually tested
   double S = 0.0;          // rᵀ MZ (ZᵀMZ)⁺ ZᵀM r: predicted drop in the weighted sum of squares
-  double LM = 0.0;         // S / σ²
+  double LM = 0.0;         // bᵀ(σ²A + V)⁺b (= S/σ² for exact sensitivities; see SensitivityNoise)
+  double LM_exact = 0.0;   // S / σ²: the statistic if Z had no noise
+  double sensitivity_noise = 0.0;  // tr V / tr(σ²A): the share of the score variance from Z's noise
   double p_value = 1.0;    // P(χ²(q_eff) > LM)
   double F = 0.0;          // small-sample version (S/q)/((rᵀr − S)/(n − p − q))
   double p_value_F = 1.0;  // P(F(q_eff, n − p − q_eff) > F); 1 when no residual degrees of freedom
@@ -51,9 +55,19 @@ class ResidualProjector {
   Eigen::MatrixXd U_;  // orthonormal basis of range(J)
 };
 
+// Sensitivities measured on a chaotic simulator (the DEM) are finite differences of noisy runs:
+// Z = Z₀ + E, E independent of r (the diagnosis runs them on their own seeds), row k of E with
+// covariance C_k. Under "the effect is absent" b = ZᵀMr then has variance σ²ZᵀMZ + V with
+// V = Σ_k (Mr)_k² C_k: where the model misses for another reason (a large r), a noisy signature
+// correlates with that miss by chance, and without V a pure-noise sensitivity would "explain" on
+// average ‖r‖²/n of it (an effect that does nothing, ranked as if it did). With V the statistic is
+// χ²(q) again for such a signature; a real signature, far above its noise, loses little.
+// Empty = exact sensitivities (deterministic models): the classical test.
+using SensitivityNoise = std::vector<Eigen::MatrixXd>;  // per row of Z: q×q covariance
+
 // Throws std::invalid_argument on mismatched sizes or non-finite input.
 ScoreTest score_test(const Eigen::VectorXd& r, const ResidualProjector& M, const Eigen::MatrixXd& Z,
-                     const ScoreTestOptions& options = {});
+                     const ScoreTestOptions& options = {}, const SensitivityNoise& z_noise = {});
 ScoreTest score_test(const Eigen::VectorXd& r, const Eigen::MatrixXd& J, const Eigen::MatrixXd& Z,
                      const ScoreTestOptions& options = {});
 

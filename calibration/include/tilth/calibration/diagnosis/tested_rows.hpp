@@ -51,6 +51,9 @@ struct TestedRows {
   // Raw per-point changes of the prediction (one column per parameter, in fit point order) →
   // whitened row sensitivities, through the same aggregation as r and J.
   Eigen::MatrixXd whiten(const Eigen::MatrixXd& raw_point_derivatives) const;
+  // Per-point noise covariances of those changes → per-row covariances of the whitened rows. The
+  // members of a series row come from one run, so their errors count as fully correlated.
+  std::vector<Eigen::MatrixXd> whiten_noise(const std::vector<Eigen::MatrixXd>& per_point) const;
   Eigen::Index n_points() const { return n_points_; }
 
   Eigen::Index n_points_ = 0;

@@ -17,6 +17,14 @@
 // bridges, so a bridge gets V = w (V_a + V_b)/((1 − n) Z) (n = specimen porosity, Z = its
 // coordination number; total water = w × bulk volume when every ball has Z bridges).
 // The neighbour list is widened by the largest rupture distance (interaction_range()).
+// Coarse graining: a DEM ball stands for a parcel of real grains of radius r_g, far smaller (the
+// paper's balls have R = 20 mm; a soil's capillary cohesion comes from its sand and silt grains).
+// Scaling lengths by α = R/r_g leaves Ŝ unchanged and multiplies every cohesive force by α² (Thakur,
+// Ooi & Ahmadian (2016), Scaling of discrete element model parameters for cohesionless and
+// cohesive solid, Powder Technology 293: adhesive forces scale with the square of the particle
+// size), so the bulk tensile strength of the packing, ∝ F/R², is the real grains' one: the coarse
+// bridge force is α² × 2π r_g γ cos θ /(…) = α × the law above at the balls' own R. grain_radius
+// 0 (or ≥ R) means the balls are the grains (α = 1).
 #include "tilth/solver/contact_part.hpp"
 
 namespace tilth::solver {
@@ -27,6 +35,7 @@ struct CapillaryParams {
   double contact_angle_rad = 0.0;  // θ (0: fully wetting)
   double porosity = 0.4;         // n of the specimen, for the water per ball
   double coordination = 6.0;     // Z, bridges per ball
+  double grain_radius = 0.0;     // r_g of the real grains [m]; 0: the balls are the grains
 };
 
 class CapillaryBridge final : public ContactPart {
@@ -42,6 +51,7 @@ class CapillaryBridge final : public ContactPart {
   double bridge_volume(double ra, double rb) const;
   double rupture_distance(double volume) const;
   double force(double ra, double rb, double gap) const;  // magnitude, 0 beyond rupture
+  double coarse_grain_factor(double R) const;  // α = R/r_g (≥ 1) at Derjaguin radius R
   std::size_t bridges(const System& system) const;
 
  private:

@@ -65,6 +65,7 @@ struct SoilBinSpec {
   DampingLine damping = DampingLine::paper();  // damping_line: the paper's c(v) = max(0, 31.5 - 13.6 v) unless "off"
   double rolling_mu_r = 0.0;  // rolling_resistance
   double capillary_water = 0.0, capillary_surface_tension = 0.072;  // capillary
+  double capillary_grain_radius = 2.5e-4;  // real grains behind a ball [m] (coarse graining; capillary.hpp)
   // Numerics and durations.
   std::uint64_t seed = 1;
   int threads = 1;

@@ -26,6 +26,7 @@ struct StaticTestSpec {
   // capillary. There is no tool here, so tool_friction has nothing to act on.
   double rolling_mu_r = 0.0;
   double capillary_water = 0.0, capillary_surface_tension = 0.072;
+  double capillary_grain_radius = 2.5e-4;  // real grains behind a ball (coarse graining; capillary.hpp)
   // Specimen: "grow" (radius growth to the target porosity) or "pour" (poured and settled under
   // gravity, then closed by the lid): see specimen.hpp.
   std::string specimen_method = "grow";
