@@ -3,7 +3,8 @@
 # committed `tilth synthesize` commands below (specs in experiments_data/reference/specs/).
 #
 #   scripts/regenerate_reference.sh [--tilth BIN] [--into DIR] [SET...]
-#     SET: standin | reduced | paper   (default: standin reduced)
+#     SET: standin | reduced | paper | planted   (default: standin reduced planted)
+#          planted: the planted-effect DEM data of issue 6, in experiments_data/planted/
 #     --tilth BIN  the tilth binary (default build/apps/tilth)
 #     --into DIR   write into DIR/experiments_data/reference/ (specs copied there) instead of the
 #                  source tree; the commands, run from DIR, are byte-for-byte the committed ones,
@@ -18,23 +19,26 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --tilth) tilth="$(cd "$(dirname "$2")" && pwd)/$(basename "$2")"; shift 2 ;;
     --into) into="$2"; shift 2 ;;
-    standin|reduced|paper) sets+=("$1"); shift ;;
-    *) echo "regenerate_reference.sh: unknown argument '$1' (expected --tilth BIN, --into DIR, standin, reduced, paper)" >&2; exit 2 ;;
+    standin|reduced|paper|planted) sets+=("$1"); shift ;;
+    *) echo "regenerate_reference.sh: unknown argument '$1' (expected --tilth BIN, --into DIR, standin, reduced, paper, planted)" >&2; exit 2 ;;
   esac
 done
-[ ${#sets[@]} -gt 0 ] || sets=(standin reduced)
+[ ${#sets[@]} -gt 0 ] || sets=(standin reduced planted)
 [ -x "$tilth" ] || { echo "regenerate_reference.sh: tilth binary '$tilth' not found (build first, or --tilth BIN)" >&2; exit 2; }
 
 if [ -n "$into" ]; then
-  mkdir -p "$into/experiments_data/reference/specs"
-  cp "$root"/experiments_data/reference/specs/*.json "$into/experiments_data/reference/specs/"
+  for folder in reference planted; do
+    mkdir -p "$into/experiments_data/$folder/specs"
+    cp "$root"/experiments_data/$folder/specs/*.json "$into/experiments_data/$folder/specs/"
+  done
   cd "$into"
 else
   cd "$root"
 fi
 
-synth() {  # the committed command of one data set
-  "$tilth" synthesize "experiments_data/reference/specs/$1.json" --out "experiments_data/reference/$1.json" --quiet
+synth() {  # the committed command of one data set: synth NAME [FOLDER]
+  local folder="${2:-reference}"
+  "$tilth" synthesize "experiments_data/$folder/specs/$1.json" --out "experiments_data/$folder/$1.json" --quiet
 }
 
 for set in "${sets[@]}"; do
@@ -48,6 +52,12 @@ for set in "${sets[@]}"; do
       synth shear_box_reduced
       synth triaxial_reduced
       synth soil_bin_reduced
+      ;;
+    planted)
+      for effect in rolling capillary; do
+        synth "planted_${effect}_soil_bin" planted
+        synth "planted_${effect}_shear_box" planted
+      done
       ;;
     paper)
       synth shear_box_paper

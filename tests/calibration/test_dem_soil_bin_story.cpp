@@ -3,10 +3,10 @@
 // max(0, 31.5 - 13.6 v), each draft the mean of four specimens, seeds 101-104). The static values
 // are held at the paper's (the static stage is tested on its own); the undamped baseline fits E_c
 // with four specimens per prediction (seeds 7-10, none of the data's). It must under-predict the
-// low-speed draft, not the high-speed one, and the diagnosis must find damping_line significant
-// among its first two, with a positive one-step c0. Seen beside the committed shear-box data (as
-// `tilth reproduce` diagnoses, at the static values), the damping line must rank first. About 570
-// reduced cuts (label slow).
+// low-speed draft, not the high-speed one, and the diagnosis must rank damping_line first,
+// significant, with a positive one-step c0. Seen beside the committed shear-box data (as
+// `tilth reproduce` diagnoses, at the static values), the damping line must rank first too. About
+// 570 reduced cuts (label slow).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -61,14 +61,16 @@ TEST(DemSoilBinStory, UndampedBaselineUnderPredictsLowSpeedAndDampingLineIsSigni
   for (const auto& c : d.candidates)
     std::cout << c.effect << ": rank " << c.rank << ", p " << c.test.p_value << ", Bonferroni " << c.p_bonferroni << ", "
               << c.status << ", delta BIC " << c.test.delta_bic << "\n";
-  // The damping line explains the misfit significantly and switches on (c0 > 0). It is not always
-  // ranked first: with six speeds at one depth, rolling resistance (one parameter, a smaller BIC
-  // penalty) can explain the same low-speed excess about as well (issue 6 notes). It must be
-  // among the first two.
+  // The damping line explains the misfit significantly and switches on (c0 > 0), and ranks first.
+  // Before the score test counted the noise of the chaotic sensitivities (score_test.hpp,
+  // SensitivityNoise), rolling resistance ranked first here (ΔBIC −40.5 against −37.5) and tool
+  // friction was "significant" (−29): their four-specimen differences are mostly scatter, and
+  // scatter correlates with a big low-speed miss by chance. Measured with the noise counted:
+  // damping −9.8 (Bonferroni p 0.005), rolling −0.8, tool friction +1.3.
   const auto damping = std::find_if(d.candidates.begin(), d.candidates.end(), [](const Candidate& c) { return c.effect == "damping_line"; });
   ASSERT_NE(damping, d.candidates.end());
   EXPECT_EQ(damping->status, "ranked");
-  EXPECT_LE(damping->rank, 2);
+  EXPECT_EQ(damping->rank, 1);
   EXPECT_TRUE(damping->significant);
   EXPECT_LT(damping->p_bonferroni, 0.01);
   EXPECT_GT(damping->parameters.at(0).one_step, 0.0) << "the one-step c0 switches damping on";
