@@ -195,3 +195,30 @@ TEST(ScoreTest, RealSignatureFarAboveItsNoiseKeepsItsEvidence) {
   EXPECT_THROW(score_test(r, M, Z, {}, SensitivityNoise(n - 1, Eigen::MatrixXd::Zero(1, 1))), std::invalid_argument);
   EXPECT_THROW(score_test(r, M, Z, {}, SensitivityNoise(n, Eigen::MatrixXd::Zero(2, 2))), std::invalid_argument);
 }
+
+TEST(ScoreTest, NoisySignatureIsDeattenuatedForTheDropAndTheOneStep) {
+  // r = M(Z₀γ + ε); the diagnosis sees Z = Z₀ + E (sd s per row). Regressing on a noisy Z dilutes
+  // γ̂ and the predicted drop by the reliability ‖MZ₀‖²/(‖MZ₀‖² + tr N); with N known, the
+  // errors-in-variables estimate undoes it, on average.
+  std::mt19937_64 rng(79);
+  const int n = 40, reps = 600;
+  const Eigen::MatrixXd J = random_matrix(n, 2, rng), Z0 = random_matrix(n, 1, rng);
+  const ResidualProjector M(J);
+  const double gamma = 1.0, s = 0.8;  // reliability ≈ 38/(38 + 0.64·38) ≈ 0.6
+  const SensitivityNoise noise(n, Eigen::MatrixXd::Constant(1, 1, s * s));
+  double naive = 0, corrected = 0, rel = 0;
+  for (int k = 0; k < reps; ++k) {
+    const Eigen::VectorXd r = M.apply(Z0 * gamma + random_matrix(n, 1, rng)).col(0);
+    const Eigen::MatrixXd Z = Z0 + s * random_matrix(n, 1, rng);
+    naive += score_test(r, M, Z).gamma_one_step(0) / reps;
+    const ScoreTest t = score_test(r, M, Z, {}, noise);
+    corrected += t.gamma_one_step(0) / reps;
+    rel += t.reliability / reps;
+    EXPECT_LE(t.predicted_drop, r.squaredNorm() + 1e-9);
+    EXPECT_GE(t.reliability, 0.25);
+  }
+  EXPECT_LT(naive, 0.75 * gamma) << "the naive one-step is diluted (check the set-up)";
+  EXPECT_NEAR(corrected, gamma, 0.1 * gamma);
+  EXPECT_GT(rel, 0.45);
+  EXPECT_LT(rel, 0.75);
+}

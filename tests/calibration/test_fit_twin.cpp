@@ -182,3 +182,40 @@ TEST(TwinAnalytic, IntervalsCoverTheTruthAtTheNominalRate) {
   EXPECT_GE(rate, 0.88);
   EXPECT_LE(rate, 0.99);
 }
+
+// A chaotic model fitted on one specimen reports only its run's own error; the scatter between
+// specimens (here 5% per run, the data's noise 2%) is what the objective jumps by between
+// neighbouring parameter sets. With scatter_probes the prediction at θ̂ is re-run on further seeds,
+// each point's scatter is measured, and it joins the error in the intervals: the fit is the same,
+// the intervals widen by about √(σ² + s²)/σ, and the probes cost their runs only.
+TEST(TwinAnalytic, ScatterProbesWidenTheIntervalsOfAChaoticModel) {
+  register_simulator("test.rough_draft", rough_draft);
+  auto ex = executor();
+  Job plain = twin_job("probes", {{"method", "lm"}, {"diff_step", 0.1}, {"max_evaluations", 40}}, 11);
+  for (auto& ds : plain.datasets) ds.simulator = "test.rough_draft";
+  Job probed = plain;
+  for (auto& ds : probed.datasets) ds.scatter_probes = 4;
+  const auto a = run_fit(plain, *ex);
+  const std::size_t before = ex->simulations_run();
+  const auto b = run_fit(probed, *ex);
+  const std::size_t requests = 12;  // one request per point (its own covariates)
+  // Same fit, point for point (the store of the executor is not shared: every run is rerun).
+  for (const char* name : {"phi_deg", "cohesion_Pa", "gamma_kg_m3"}) EXPECT_EQ(a.parameter(name).value, b.parameter(name).value) << name;
+  EXPECT_EQ(a.chi2, b.chi2);
+  EXPECT_EQ(b.simulations, a.simulations + 4 * requests);
+  EXPECT_EQ(ex->simulations_run() - before, b.simulations);
+  // The measured scatter: 5% of the prediction, from five draws per point (median over points).
+  std::vector<double> rel;
+  for (const auto& p : b.points) rel.push_back(p.scatter_se / p.prediction);
+  for (const auto& p : a.points) EXPECT_TRUE(std::isnan(p.scatter_se));
+  std::nth_element(rel.begin(), rel.begin() + 6, rel.end());
+  EXPECT_GT(rel[6], 0.03);
+  EXPECT_LT(rel[6], 0.08);
+  // √(0.02² + 0.05²)/0.02 ≈ 2.7, with the scatter itself estimated from five draws per point.
+  for (const char* name : {"phi_deg", "cohesion_Pa", "gamma_kg_m3"}) {
+    const double wa = a.parameter(name).interval_hi - a.parameter(name).interval_lo;
+    const double wb = b.parameter(name).interval_hi - b.parameter(name).interval_lo;
+    std::cout << name << ": 95% interval width " << wa << " -> " << wb << " with probes; fitted " << b.parameter(name).value << " [" << b.parameter(name).interval_lo << ", " << b.parameter(name).interval_hi << "], plain [" << a.parameter(name).interval_lo << ", " << a.parameter(name).interval_hi << "]\n";
+    EXPECT_GT(wb, 1.8 * wa) << name;
+  }
+}

@@ -21,6 +21,7 @@ nlohmann::json test_json(const ScoreTest& t) {
           {"LM", num(t.LM)},
           {"LM_exact", num(t.LM_exact)},
           {"sensitivity_noise", num(t.sensitivity_noise)},
+          {"reliability", num(t.reliability)},
           {"p_value", num(t.p_value)},
           {"F", num(t.F)},
           {"p_value_F", num(t.p_value_F)},

@@ -112,6 +112,43 @@ ScoreTest score_test(const Eigen::VectorXd& r, const ResidualProjector& M, const
     t.LM = std::min(t.LM_exact, std::max(0.0, y.dot(winv.asDiagonal() * y)));
     const double ta = options.sigma2 * A.trace();
     t.sensitivity_noise = ta > 0.0 ? V.trace() / ta : 0.0;
+
+    // Regression dilution: A = ZᵀMZ holds the signature's energy AND its noise, E[EᵀME] =
+    // N = Σ_k M_kk C_k, so the drop predicted from a noisy Z (and the one-step γ) is attenuated
+    // towards 0. The errors-in-variables estimates use A − N instead. In the range of A, with
+    // A = L Lᵀ: K = L⁻¹ N L⁻ᵀ = U κ Uᵀ, reliability ρ = 1 − κ per direction, floored at
+    // kMinReliability (a direction that is mostly noise is not deattenuated past ×4: its drop
+    // would be a guess), A_c = L U ρ Uᵀ Lᵀ. The predicted drop never exceeds ‖Mr‖².
+    constexpr double kMinReliability = 0.25;
+    Eigen::VectorXd m_diag(n);
+    {
+      const Eigen::MatrixXd Mi = M.apply(Eigen::MatrixXd::Identity(n, n));
+      m_diag = Mi.diagonal();
+    }
+    Eigen::MatrixXd N = Eigen::MatrixXd::Zero(Z.cols(), Z.cols());
+    for (Eigen::Index k = 0; k < n; ++k) N += std::max(0.0, m_diag(k)) * z_noise[static_cast<std::size_t>(k)];
+    std::vector<Eigen::Index> keep;
+    for (Eigen::Index i = 0; i < lam.size(); ++i)
+      if (lam(i) > cut) keep.push_back(i);
+    const Eigen::Index qr = static_cast<Eigen::Index>(keep.size());
+    Eigen::MatrixXd Linv(qr, Z.cols());  // Λ^{-1/2} Vᵀ on the range of A
+    for (Eigen::Index a = 0; a < qr; ++a)
+      Linv.row(a) = eig.eigenvectors().col(keep[static_cast<std::size_t>(a)]).transpose() / std::sqrt(lam(keep[static_cast<std::size_t>(a)]));
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> ek(Linv * N * Linv.transpose());
+    Eigen::VectorXd inv_rho(qr);
+    double rho_min = 1.0;
+    for (Eigen::Index a = 0; a < qr; ++a) {
+      const double rho = std::clamp(1.0 - ek.eigenvalues()(a), kMinReliability, 1.0);
+      inv_rho(a) = 1.0 / rho;
+      rho_min = std::min(rho_min, rho);
+    }
+    const Eigen::MatrixXd G = Linv.transpose() * ek.eigenvectors();  // A_c⁺ = G ρ⁻¹ Gᵀ
+    const Eigen::VectorXd gamma_c = G * (inv_rho.asDiagonal() * (G.transpose() * b));
+    const double drop_c = b.dot(gamma_c), cap = Mr.squaredNorm();
+    const double shrink = drop_c > cap && drop_c > 0.0 ? cap / drop_c : 1.0;
+    t.reliability = rho_min;
+    t.gamma_one_step = shrink * gamma_c;
+    t.predicted_drop = std::max(0.0, std::min(drop_c, cap));
   }
   // The score that counts as evidence, in weighted-SS units (S itself stays the predicted drop).
   const double S_evidence = t.LM * options.sigma2;

@@ -153,6 +153,60 @@ StageResult run_per_point_then_line(const Job& job, const Stage& stage, const Pa
 // The final evaluation at `current` and the Jacobian over all data and the parameters in
 // `ever_free` (kept in the job's order): χ², covariance, intervals, per-point results, and the
 // tally's history, requests and failures.
+// Per point: the prediction's scatter between specimen sets at θ̂ (JobDataSet::scatter_probes), as
+// the error of one prediction: the sample sd over the centre and the probes, over √replicates.
+// NaN where a data set is not probed or fewer than two of its runs succeeded. A probe batch that
+// fails as a whole only loses its values.
+std::vector<double> probe_scatter(const Job& job, const ParameterMap& at, const Predictions& centre, Executor& executor) {
+  const std::size_t n = centre.points.size();
+  std::vector<double> out(n, kNaN);
+  int probes = 0, block = 1;
+  for (const auto& jd : job.datasets) {
+    probes = std::max(probes, jd.scatter_probes);
+    block = std::max(block, jd.replicates);
+  }
+  if (probes == 0) return out;
+  std::vector<std::size_t> offset;  // first point of each data set in the job's point order
+  std::size_t o = 0;
+  for (const auto& jd : job.datasets) {
+    offset.push_back(o);
+    o += jd.data.points.size();
+  }
+  if (o != n) return out;  // a data selection the probes do not cover
+  std::vector<std::vector<double>> values(n);
+  for (std::size_t i = 0; i < n; ++i)
+    if (centre.points[i].ok) values[i].push_back(centre.points[i].value);
+  for (int j = 0; j < probes; ++j) {
+    DataSelection sel;
+    for (std::size_t d = 0; d < job.datasets.size(); ++d)
+      if (job.datasets[d].scatter_probes > j) sel.push_back(d);
+    Job probe = job;
+    probe.seed = job.seed + static_cast<std::uint64_t>((2 + j) * block);
+    Predictions p;
+    try {
+      p = evaluate_batch(probe, {at}, executor, sel).front();
+    } catch (const std::exception&) {
+      continue;
+    }
+    std::size_t k = 0;
+    for (std::size_t d : sel)
+      for (std::size_t q = 0; q < job.datasets[d].data.points.size() && k < p.points.size(); ++q, ++k)
+        if (p.points[k].ok) values[offset[d] + q].push_back(p.points[k].value);
+  }
+  for (std::size_t d = 0; d < job.datasets.size(); ++d) {
+    if (job.datasets[d].scatter_probes == 0) continue;
+    for (std::size_t q = 0; q < job.datasets[d].data.points.size(); ++q) {
+      const auto& v = values[offset[d] + q];
+      if (v.size() < 2) continue;
+      double mean = 0, ss = 0;
+      for (double x : v) mean += x / static_cast<double>(v.size());
+      for (double x : v) ss += (x - mean) * (x - mean);
+      out[offset[d] + q] = std::sqrt(ss / static_cast<double>(v.size() - 1) / std::max(1, job.datasets[d].replicates));
+    }
+  }
+  return out;
+}
+
 void final_evaluation(const Job& job, const ParameterMap& current, const std::vector<std::string>& ever_free,
                       Executor& executor, Tally& tally, FitResult& res) {
   std::vector<std::string> cols;
@@ -164,7 +218,7 @@ void final_evaluation(const Job& job, const ParameterMap& current, const std::ve
   const auto centre = fobj.evaluate_one(u_star);
   const auto points = selected_points(job);
   std::vector<double> spacing;
-  const auto Jr = cols.empty() ? std::vector<std::vector<double>>(fobj.n_residuals())
+  auto Jr = cols.empty() ? std::vector<std::vector<double>>(fobj.n_residuals())
                                : unit_jacobian(fobj, u_star, job.optimiser.diff_step, &spacing);
   const std::size_t n = points.size(), p = cols.size();
   // A stochastic prediction (a mean of replicate DEM specimens, se > 0) scatters by its se at
@@ -172,12 +226,31 @@ void final_evaluation(const Job& job, const ParameterMap& current, const std::ve
   // (se₊² + se₋²)/((σ² + se²) h²) ≈ 2 se²/((σ² + se²) h²), which inflates JᵀJ and would make the
   // intervals far too narrow (a reduced soil-bin baseline gave E_c ± 0.01%). The covariance
   // subtracts it. A deterministic model (se = 0) is untouched.
+  //
+  // Where the probes measured a larger scatter than the run's own error, that scatter is the
+  // prediction's error against a specimen the model did not make (the data's): its row of J is
+  // re-weighted from 1/√(σ² + se²) to 1/√(σ² + s²). The difference quotients themselves stay as
+  // they are: they are taken on the fit's own specimens (common random numbers), and the jump
+  // between neighbouring θ on one packing is not what the probes measure (between packings). Counting
+  // the probes' scatter there too left the reduced static stage with no information at all.
+  const std::vector<double> scatter = probe_scatter(job, current, centre.predictions, executor);
+  const auto J_residuals = Jr;  // fit.json's J stays the residuals' own (the diagnosis projects r with it)
+  std::vector<double> weight_var(n, 0.0);  // σ² + the prediction's error², as the intervals weight it
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& pred = centre.predictions.points[i];
+    const double s2 = points[i]->sigma * points[i]->sigma;
+    weight_var[i] = s2 + (pred.ok ? pred.std_error * pred.std_error : 0.0);
+    if (!pred.ok || !(std::isfinite(scatter[i]) && scatter[i] > pred.std_error)) continue;
+    const double w = std::sqrt(weight_var[i] / (s2 + scatter[i] * scatter[i]));
+    weight_var[i] = s2 + scatter[i] * scatter[i];
+    for (double& x : Jr[i]) x *= w;
+  }
   std::vector<double> jacobian_noise;
   for (std::size_t i = 0; i < n && !cols.empty(); ++i) {
     const auto& pred = centre.predictions.points[i];
     if (!pred.ok || !(pred.std_error > 0.0)) continue;
-    const double sigma = points[i]->sigma, se = pred.std_error;
-    const double v = 2.0 * se * se / (sigma * sigma + se * se);
+    const double se = pred.std_error;
+    const double v = 2.0 * se * se / weight_var[i];
     if (jacobian_noise.empty()) jacobian_noise.assign(p, 0.0);
     for (std::size_t j = 0; j < p; ++j) jacobian_noise[j] += v / (spacing[j] * spacing[j]);
   }
@@ -200,7 +273,7 @@ void final_evaluation(const Job& job, const ParameterMap& current, const std::ve
   // fit.json's J = L⁻¹ ∂f/∂θ = −∂r/∂θ, in physical units of θ.
   res.jacobian.assign(n, std::vector<double>(p, 0.0));
   for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = 0; j < p; ++j) res.jacobian[i][j] = -Jr[i][j] / specs[j]->dtheta_du(theta[j]);
+    for (std::size_t j = 0; j < p; ++j) res.jacobian[i][j] = -J_residuals[i][j] / specs[j]->dtheta_du(theta[j]);
 
   std::map<std::string, std::size_t> col_of;
   for (std::size_t j = 0; j < p; ++j) col_of[cols[j]] = j;
@@ -258,6 +331,7 @@ void final_evaluation(const Job& job, const ParameterMap& current, const std::ve
       const auto& pred = centre.predictions.points[i];
       pr.prediction = pred.ok ? pred.value : kNaN;
       pr.prediction_se = pred.ok ? pred.std_error : kNaN;
+      pr.scatter_se = scatter[i];
       pr.ok = pred.ok;
       pr.error = pred.error;
       pr.residual = centre.residuals[i];

@@ -89,7 +89,7 @@ nlohmann::json fit_result_to_json(const FitResult& r) {
   for (const auto& p : r.points)
     pts.push_back({{"dataset", p.dataset}, {"label", p.label}, {"observable", p.observable}, {"covariates", p.covariates},
                    {"series_axis", p.series_axis}, {"measured", num(p.measured)}, {"sigma", num(p.sigma)},
-                   {"prediction", num(p.prediction)}, {"prediction_se", num(p.prediction_se)}, {"ok", p.ok},
+                   {"prediction", num(p.prediction)}, {"prediction_se", num(p.prediction_se)}, {"prediction_scatter_se", num(p.scatter_se)}, {"ok", p.ok},
                    {"error", p.error}, {"residual", num(p.residual)}});
   j["points"] = pts;
   j["jacobian"] = {{"rows", r.jacobian.size()}, {"columns", r.free_parameters}, {"values", matrix(r.jacobian)}};
@@ -179,6 +179,7 @@ FitResult fit_result_from_json(const nlohmann::json& j) {
     q.sigma = num(p.at("sigma"));
     q.prediction = num(p.at("prediction"));
     q.prediction_se = num(p.at("prediction_se"));
+    if (p.contains("prediction_scatter_se")) q.scatter_se = num(p.at("prediction_scatter_se"));
     q.ok = p.value("ok", true);
     q.error = p.value("error", "");
     q.residual = num(p.at("residual"));

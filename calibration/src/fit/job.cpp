@@ -154,8 +154,8 @@ Job parse_job(const nlohmann::json& doc, const std::string& file, std::vector<Fa
         rel = ds[i].get<std::string>();
       } else if (ds[i].is_object()) {
         for (const auto& [k, v] : ds[i].items())
-          if (k != "file" && k != "id" && k != "simulator" && k != "scenario" && k != "replicates")
-            fault(at + "." + k, "unknown field; expected file, id, simulator, scenario, replicates");
+          if (k != "file" && k != "id" && k != "simulator" && k != "scenario" && k != "replicates" && k != "scatter_probes")
+            fault(at + "." + k, "unknown field; expected file, id, simulator, scenario, replicates, scatter_probes");
         if (!ds[i].contains("file") || !ds[i].at("file").is_string()) {
           fault(at + ".file", "missing; expected the data-set path");
           continue;
@@ -180,8 +180,15 @@ Job parse_job(const nlohmann::json& doc, const std::string& file, std::vector<Fa
           else
             jd.replicates = r.get<int>();
         }
+        if (ds[i].contains("scatter_probes")) {
+          const auto& r = ds[i].at("scatter_probes");
+          if (!r.is_number_integer() || r.get<long long>() < 0 || r.get<long long>() > 100)
+            fault(at + ".scatter_probes", "expected an integer from 0 to 100 (further specimens run at the fitted values), got " + r.dump());
+          else
+            jd.scatter_probes = r.get<int>();
+        }
       } else {
-        fault(at, "expected a path or {file, id, simulator, scenario, replicates}");
+        fault(at, "expected a path or {file, id, simulator, scenario, replicates, scatter_probes}");
         continue;
       }
       if (jd.simulator.empty()) fault(at + ".simulator", "no simulator: give one here or at the job's top level");
@@ -367,6 +374,7 @@ nlohmann::json Job::to_json() const {
   for (const auto& d : datasets) {
     nlohmann::json e = {{"file", d.file}, {"id", d.id}, {"simulator", d.simulator}};
     if (d.replicates != 1) e["replicates"] = d.replicates;
+    if (d.scatter_probes != 0) e["scatter_probes"] = d.scatter_probes;
     // Only the entry's own scenario needs writing: the job and data-set parts are re-merged on load.
     if (raw.contains("datasets"))
       for (const auto& r : raw.at("datasets"))

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include <ceres/ceres.h>
+#include <glog/logging.h>
 #include <nlopt.hpp>
 
 namespace tilth::calibration {
@@ -169,7 +170,15 @@ OptimiserOutcome optimise_lm(StageObjective& objective, const std::vector<double
   EvaluationBudget budget(*cost);
   so.callbacks.push_back(&budget);
   ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
+  // Ceres logs "Terminating: Residual and Jacobian evaluation failed" at ERROR level whatever
+  // logging_type says, when the budget refuses a run: that is our stop, not a failure (the
+  // message below says why it ended). Only FATAL gets through glog while Ceres runs.
+  {
+    const int saved = FLAGS_minloglevel;
+    FLAGS_minloglevel = google::GLOG_FATAL;
+    ceres::Solve(so, &problem, &summary);
+    FLAGS_minloglevel = saved;
+  }
   OptimiserOutcome out;
   out.converged = summary.termination_type == ceres::CONVERGENCE;
   out.message = cost->exhausted() ? "lm: evaluation budget (" + std::to_string(budget_evals) + ") reached"

@@ -92,6 +92,7 @@ nlohmann::json stage_datasets(const ReproducePlan& plan, const std::vector<std::
     nlohmann::json e = {{"id", d.id}, {"file", d.file}, {"simulator", d.simulator}};
     if (!d.scenario.is_null()) e["scenario"] = d.scenario;
     if (d.replicates != 1) e["replicates"] = d.replicates;
+    if (d.scatter_probes != 0) e["scatter_probes"] = d.scatter_probes;
     ds.push_back(e);
   }
   return ds;
@@ -156,7 +157,10 @@ nlohmann::json diagnosis_job_document(const ReproducePlan& plan, const FitResult
   // absorbed the damping line's signature (LM 21 -> 1).
   PlanStage joint = plan.dynamic_stage;  // its optimiser's difference step: the soil-bin columns are cache hits
   joint.datasets = ids;
-  return job_document(plan, "diagnosis (every data set)", joint, baseline.values());
+  nlohmann::json doc = job_document(plan, "diagnosis (every data set)", joint, baseline.values());
+  // The diagnosis needs no intervals of its own: no scatter probes (they would cost runs for nothing).
+  for (auto& d : doc["datasets"]) d.erase("scatter_probes");
+  return doc;
 }
 
 Reproduction run_reproduction(const ReproducePlan& plan, Executor& executor, const ReproduceOptions& options) {

@@ -132,8 +132,8 @@ ReproducePlan load_plan(const std::string& path) {
         continue;
       }
       for (const auto& [k, v] : d.items())
-        if (k != "id" && k != "file" && k != "simulator" && k != "sha256" && k != "scenario" && k != "replicates")
-          fault(at + "." + k, "unknown field; expected id, file, simulator, sha256, scenario, replicates");
+        if (k != "id" && k != "file" && k != "simulator" && k != "sha256" && k != "scenario" && k != "replicates" && k != "scatter_probes")
+          fault(at + "." + k, "unknown field; expected id, file, simulator, sha256, scenario, replicates, scatter_probes");
       for (const char* k : {"id", "file", "simulator", "sha256"})
         if (!d.contains(k) || !d.at(k).is_string() || d.at(k).get<std::string>().empty())
           fault(at + "." + k, "missing; expected a non-empty string");
@@ -151,6 +151,13 @@ ReproducePlan load_plan(const std::string& path) {
           fault(at + ".replicates", "expected an integer from 1 to 1000, got " + r.dump());
         else
           e.replicates = r.get<int>();
+      }
+      if (d.contains("scatter_probes")) {
+        const auto& r = d.at("scatter_probes");
+        if (!r.is_number_integer() || r.get<long long>() < 0 || r.get<long long>() > 100)
+          fault(at + ".scatter_probes", "expected an integer from 0 to 100, got " + r.dump());
+        else
+          e.scatter_probes = r.get<int>();
       }
       if (!ids.insert(e.id).second) fault(at + ".id", "duplicate id '" + e.id + "'");
       p.datasets.push_back(e);

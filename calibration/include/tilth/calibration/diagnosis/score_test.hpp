@@ -33,8 +33,12 @@ struct ScoreTest {
   double p_value = 1.0;    // P(χ²(q_eff) > LM)
   double F = 0.0;          // small-sample version (S/q)/((rᵀr − S)/(n − p − q))
   double p_value_F = 1.0;  // P(F(q_eff, n − p − q_eff) > F); 1 when no residual degrees of freedom
-  double predicted_drop = 0.0;  // = S, in the weighted-SS units of rᵀr
-  Eigen::VectorXd gamma_one_step;  // (ZᵀMZ)⁺ ZᵀM r, in the units Z was differentiated in
+  // = S, in the weighted-SS units of rᵀr; with sensitivity noise the errors-in-variables drop
+  // bᵀ(A − N)⁺b (regression dilution undone, see score_test.cpp), at most ‖Mr‖².
+  double predicted_drop = 0.0;
+  // (ZᵀMZ)⁺ ZᵀM r, in the units Z was differentiated in; with sensitivity noise (A − N)⁺b.
+  Eigen::VectorXd gamma_one_step;
+  double reliability = 1.0;  // smallest share of A's energy that is signature, not noise (≥ 0.25)
   double nu = 0.0;         // ‖MZ‖²_F / ‖Z‖²_F: share of the signature re-tuning cannot mimic
   double nu_min = 0.0;     // same along the most confounded direction of γ (= nu when q = 1)
   bool confounded = false;  // nu < threshold (or Z ≡ 0): not ranked

@@ -39,6 +39,7 @@
 //        } ...]
 // }
 // Φ = ½ Σ ρ(r_i²) + ½ Σ prior_k², ρ the robust loss (identity for none).
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -77,6 +78,9 @@ struct PointResult {
   std::string dataset, label, observable, series_axis;
   std::map<std::string, double> covariates;
   double measured = 0, sigma = 0, prediction = 0, prediction_se = 0, residual = 0;
+  // Scatter of the prediction between specimens at θ̂ (JobDataSet::scatter_probes), as the error
+  // of this prediction (sd / √replicates); NaN when not probed.
+  double scatter_se = std::numeric_limits<double>::quiet_NaN();
   bool ok = true;
   std::string error;
 };

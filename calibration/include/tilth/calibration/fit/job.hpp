@@ -61,6 +61,14 @@ struct JobDataSet {
   // run is one draw of its scatter; the mean of k draws has 1/sqrt(k) of it, and its standard
   // error is measured from the k draws (see models/evaluate.hpp).
   int replicates = 1;
+  // After the fit, the prediction at θ̂ is re-run on this many further sets of specimens (seeds
+  // job.seed + (2 + j)·replicates: past the fit's block and the diagnosis's), and each point's
+  // scatter between them, over √replicates, joins its error in the intervals whenever it exceeds
+  // the prediction's own standard error. Why: a chaotic DEM run is one draw, and a nearby
+  // parameter set is another, so a single specimen's within-run error understates how far the
+  // objective jumps between neighbouring θ (the static stage's intervals missed the truth).
+  // 0 = off (deterministic models need none).
+  int scatter_probes = 0;
   DataSet data;
 };
 
