@@ -123,3 +123,35 @@ TEST(DiagnosisSeries, InconsistentFitIsRejected) {
   EXPECT_THROW(build_tested_rows(f), std::invalid_argument);
   EXPECT_THROW(build_tested_rows(FitResult{}), std::invalid_argument);
 }
+
+TEST(DiagnosisRows, ProbedScatterBetweenSpecimensSetsTheScaleOfASingleSpecimenRow) {
+  // A single-specimen prediction (se 0.5, σ 2) whose scatter between specimens was measured at
+  // 6 (JobDataSet::scatter_probes): its raw miss y − f = 8 is a 4σ residual to the fit but only
+  // 8/√(2² + 6²) = 1.26 to the diagnosis, and its sensitivities are whitened alike.
+  FitResult f;
+  f.free_parameters = {"E_c"};
+  for (int k = 0; k < 2; ++k) {
+    PointResult p;
+    p.dataset = "box";
+    p.observable = "peak_shear_Pa";
+    p.covariates = {{"normal_stress_Pa", 1e4 * (k + 1)}};
+    p.sigma = 2.0;
+    p.prediction_se = 0.5;
+    p.prediction = 100.0;
+    p.residual = 8.0 / std::sqrt(4.0 + 0.25);
+    if (k == 1) p.scatter_se = 6.0;
+    f.points.push_back(p);
+    f.jacobian.push_back({3.0 / std::sqrt(4.0 + 0.25)});
+  }
+  const TestedRows rows = build_tested_rows(f);
+  ASSERT_EQ(rows.rows.size(), 2u);
+  EXPECT_NEAR(rows.r(0), 8.0 / std::sqrt(4.25), 1e-12);  // not probed: the fit's own scale
+  EXPECT_NEAR(rows.r(1), 8.0 / std::sqrt(40.0), 1e-12);
+  EXPECT_NEAR(rows.J(1, 0), 3.0 / std::sqrt(40.0), 1e-12);
+  Eigen::MatrixXd raw(2, 1);
+  raw << 6.0, 6.0;
+  EXPECT_NEAR(rows.whiten(raw)(1, 0), 6.0 / std::sqrt(40.0), 1e-12);
+  // A scatter below the run's own error changes nothing.
+  f.points[1].scatter_se = 0.1;
+  EXPECT_NEAR(build_tested_rows(f).r(1), 8.0 / std::sqrt(4.25), 1e-12);
+}

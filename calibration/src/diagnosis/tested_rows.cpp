@@ -18,7 +18,17 @@ std::string series_key(const PointResult& p) {
   return k;
 }
 
+// The scale the fit whitened the residual with (σ² + se², models/evaluate.cpp), to undo it.
 double point_scale(const PointResult& p) { return std::sqrt(p.sigma * p.sigma + p.prediction_se * p.prediction_se); }
+// The scale the diagnosis tests with: the prediction's scatter between specimens where the fit
+// measured it (JobDataSet::scatter_probes) and it exceeds the run's own error. A single-specimen
+// prediction at a re-tuned θ is another chaotic draw: without it a shear box the static stage
+// matched reads as a 6σ miss at the diagnosis's E_c, and an effect that raises the shear
+// strength "explains" that draw (the reduced reproduction ranked capillary first).
+double test_scale(const PointResult& p) {
+  const double e = std::isfinite(p.scatter_se) ? std::max(p.prediction_se, p.scatter_se) : p.prediction_se;
+  return std::sqrt(p.sigma * p.sigma + e * e);
+}
 
 // Variance of the mean of m samples of an AR(1) process with marginal variance s2 and lag-1
 // correlation rho, exact for finite m (the asymptotic (1+ρ)/(1−ρ) overstates short windows).
@@ -131,7 +141,7 @@ TestedRows build_tested_rows(const FitResult& fit, const AggregationOptions& opt
       row.label = pt.label;
       row.covariates = pt.covariates;
       row.members = {i};
-      row.scale = point_scale(pt);
+      row.scale = test_scale(pt);
       out.rows.push_back(std::move(row));
     } else {
       const std::string key = series_key(pt);
@@ -159,7 +169,7 @@ TestedRows build_tested_rows(const FitResult& fit, const AggregationOptions& opt
     for (std::size_t k = 0; k < m; ++k) {
       const PointResult& pt = fit.points[window[k]];
       e[k] = pt.residual * point_scale(pt);  // raw residual y − f
-      s2 += point_scale(pt) * point_scale(pt);
+      s2 += test_scale(pt) * test_scale(pt);
     }
     TestedRow row;
     const PointResult& first = fit.points[window.front()];

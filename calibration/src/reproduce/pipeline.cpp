@@ -157,10 +157,9 @@ nlohmann::json diagnosis_job_document(const ReproducePlan& plan, const FitResult
   // absorbed the damping line's signature (LM 21 -> 1).
   PlanStage joint = plan.dynamic_stage;  // its optimiser's difference step: the soil-bin columns are cache hits
   joint.datasets = ids;
-  nlohmann::json doc = job_document(plan, "diagnosis (every data set)", joint, baseline.values());
-  // The diagnosis needs no intervals of its own: no scatter probes (they would cost runs for nothing).
-  for (auto& d : doc["datasets"]) d.erase("scatter_probes");
-  return doc;
+  // With the static sets' scatter probes: the diagnosis weighs each single-specimen row by its
+  // scatter between specimens (tested_rows.cpp, test_scale).
+  return job_document(plan, "diagnosis (every data set)", joint, baseline.values());
 }
 
 Reproduction run_reproduction(const ReproducePlan& plan, Executor& executor, const ReproduceOptions& options) {
