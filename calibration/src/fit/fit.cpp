@@ -150,9 +150,6 @@ StageResult run_per_point_then_line(const Job& job, const Stage& stage, const Pa
   return sr;
 }
 
-// The final evaluation at `current` and the Jacobian over all data and the parameters in
-// `ever_free` (kept in the job's order): χ², covariance, intervals, per-point results, and the
-// tally's history, requests and failures.
 // Per point: the prediction's scatter between specimen sets at θ̂ (JobDataSet::scatter_probes), as
 // the error of one prediction: the sample sd over the centre and the probes, over √replicates.
 // NaN where a data set is not probed or fewer than two of its runs succeeded. A probe batch that
@@ -207,6 +204,9 @@ std::vector<double> probe_scatter(const Job& job, const ParameterMap& at, const 
   return out;
 }
 
+// The final evaluation at `current` and the Jacobian over all data and the parameters in
+// `ever_free` (kept in the job's order): χ², covariance, intervals, per-point results, and the
+// tally's history, requests and failures.
 void final_evaluation(const Job& job, const ParameterMap& current, const std::vector<std::string>& ever_free,
                       Executor& executor, Tally& tally, FitResult& res) {
   std::vector<std::string> cols;

@@ -173,20 +173,7 @@ Job parse_job(const nlohmann::json& doc, const std::string& file, std::vector<Fa
           if (!ds[i].at("scenario").is_object()) fault(at + ".scenario", "expected an object");
           else entry_scenario = ds[i].at("scenario");
         }
-        if (ds[i].contains("replicates")) {
-          const auto& r = ds[i].at("replicates");
-          if (!r.is_number_integer() || r.get<long long>() < 1 || r.get<long long>() > 1000)
-            fault(at + ".replicates", "expected an integer from 1 to 1000 (independent specimens per prediction), got " + r.dump());
-          else
-            jd.replicates = r.get<int>();
-        }
-        if (ds[i].contains("scatter_probes")) {
-          const auto& r = ds[i].at("scatter_probes");
-          if (!r.is_number_integer() || r.get<long long>() < 0 || r.get<long long>() > 100)
-            fault(at + ".scatter_probes", "expected an integer from 0 to 100 (further specimens run at the fitted values), got " + r.dump());
-          else
-            jd.scatter_probes = r.get<int>();
-        }
+        for (const auto& [field, why] : read_specimen_fields(ds[i], jd.replicates, jd.scatter_probes)) fault(at + "." + field, why);
       } else {
         fault(at, "expected a path or {file, id, simulator, scenario, replicates, scatter_probes}");
         continue;
@@ -355,6 +342,23 @@ Job job_from_json(const nlohmann::json& doc, const std::string& file) {
   Job job = parse_job(doc, file, faults);
   throw_if_faults(faults);
   return job;
+}
+
+std::vector<std::pair<std::string, std::string>> read_specimen_fields(const nlohmann::json& entry, int& replicates,
+                                                                      int& scatter_probes) {
+  std::vector<std::pair<std::string, std::string>> bad;
+  auto count = [&](const char* key, long long lo, long long hi, const char* meaning, int& out) {
+    if (!entry.contains(key)) return;
+    const auto& v = entry.at(key);
+    if (v.is_number_integer() && v.get<long long>() >= lo && v.get<long long>() <= hi)
+      out = v.get<int>();
+    else
+      bad.emplace_back(key, "expected an integer from " + std::to_string(lo) + " to " + std::to_string(hi) + " (" + meaning +
+                                "), got " + v.dump());
+  };
+  count("replicates", 1, 1000, "independent specimens per prediction", replicates);
+  count("scatter_probes", 0, 100, "further specimens run at the fitted values", scatter_probes);
+  return bad;
 }
 
 Job load_job(const std::string& path) { return job_from_json(read_json_file(path), path); }

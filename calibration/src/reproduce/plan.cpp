@@ -145,20 +145,7 @@ ReproducePlan load_plan(const std::string& path) {
       e.sha256 = d.at("sha256").get<std::string>();
       if (e.sha256.size() != 64) fault(at + ".sha256", "expected 64 hex digits (SHA-256 of the file)");
       if (d.contains("scenario")) e.scenario = d.at("scenario");
-      if (d.contains("replicates")) {
-        const auto& r = d.at("replicates");
-        if (!r.is_number_integer() || r.get<long long>() < 1 || r.get<long long>() > 1000)
-          fault(at + ".replicates", "expected an integer from 1 to 1000, got " + r.dump());
-        else
-          e.replicates = r.get<int>();
-      }
-      if (d.contains("scatter_probes")) {
-        const auto& r = d.at("scatter_probes");
-        if (!r.is_number_integer() || r.get<long long>() < 0 || r.get<long long>() > 100)
-          fault(at + ".scatter_probes", "expected an integer from 0 to 100, got " + r.dump());
-        else
-          e.scatter_probes = r.get<int>();
-      }
+      for (const auto& [field, why] : read_specimen_fields(d, e.replicates, e.scatter_probes)) fault(at + "." + field, why);
       if (!ids.insert(e.id).second) fault(at + ".id", "duplicate id '" + e.id + "'");
       p.datasets.push_back(e);
     }

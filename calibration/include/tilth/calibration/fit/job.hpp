@@ -5,6 +5,7 @@
 // simulation can run.
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -71,6 +72,12 @@ struct JobDataSet {
   int scatter_probes = 0;
   DataSet data;
 };
+
+// The specimen fields of a data-set entry, shared by jobs and reproduction plans: "replicates"
+// (1 to 1000) and "scatter_probes" (0 to 100). Valid values are stored; each bad one is returned as
+// {field, what was expected}, for the caller to report at its own path.
+std::vector<std::pair<std::string, std::string>> read_specimen_fields(const nlohmann::json& entry, int& replicates,
+                                                                      int& scatter_probes);
 
 enum class StageType { fit, per_point_then_line };
 
