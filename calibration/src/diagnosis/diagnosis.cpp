@@ -53,6 +53,14 @@ std::string join(const std::vector<std::string>& v, const std::string& sep = ", 
 // p-values far in the tail underflow to 0 in double; say so instead of printing "p = 0".
 std::string p_text(double p) { return p < 1e-300 ? std::string("< 1e-300") : fmt::format("{:.3g}", p); }
 
+// The error of one sensitivity run at point p: its own standard error, or, where the fit probed
+// the prediction's scatter between specimens (JobDataSet::scatter_probes), that scatter if larger.
+// A sensitivity run on one specimen at a changed parameter is another chaotic draw of the DEM,
+// whose time-series error says nothing of that draw (tested_rows.cpp, test_scale).
+double run_error(double std_error, const PointResult& p) {
+  return std::isfinite(p.scatter_se) ? std::max(std_error, p.scatter_se) : std_error;
+}
+
 std::string one_step_text(const Candidate& c) {
   std::string s;
   for (const auto& p : c.parameters) s += (s.empty() ? "" : ", ") + fmt::format("{} = {:.4g}", p.name, p.one_step);
@@ -239,14 +247,15 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
     for (std::size_t k = 0; k < runs.size(); ++k) {
       if (runs[k].candidate != ci) continue;
       for (Eigen::Index i = 0; i < np; ++i)
-        (runs[k].sign > 0 ? se_plus : se_minus)(i, static_cast<Eigen::Index>(runs[k].parameter)) = preds[k].points[i].std_error;
+        (runs[k].sign > 0 ? se_plus : se_minus)(i, static_cast<Eigen::Index>(runs[k].parameter)) =
+            run_error(preds[k].points[i].std_error, fit.points[static_cast<std::size_t>(i)]);
     }
     bool any_noise = false;
     for (std::size_t i : tested) {
       if (without.count(i)) continue;
       const Eigen::Index ii = static_cast<Eigen::Index>(i);
       const bool reference_ok = one_sided && preds.back().points[i].ok;
-      const double se0 = reference_ok ? preds.back().points[i].std_error : fit.points[i].prediction_se;
+      const double se0 = run_error(reference_ok ? preds.back().points[i].std_error : fit.points[i].prediction_se, fit.points[i]);
       Eigen::VectorXd ref_coef = Eigen::VectorXd::Zero(plus.cols());  // ∂D(i, j)/∂(reference error)
       Eigen::MatrixXd& C = noise[i];
       for (Eigen::Index j = 0; j < plus.cols(); ++j) {
