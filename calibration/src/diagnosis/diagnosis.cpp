@@ -61,6 +61,32 @@ double run_error(double std_error, const PointResult& p) {
   return std::isfinite(p.scatter_se) ? std::max(std_error, p.scatter_se) : std_error;
 }
 
+// Covariance of one row of the difference quotients D (score_test.hpp, SensitivityNoise) from the
+// errors of its runs: se_plus/se_minus per parameter, se_reference of the shared run at θ. A
+// central column has (s₊² + s₋²)/4h²; the one-sided columns (s²/h² each) also share the
+// reference run's error, which correlates them.
+Eigen::MatrixXd difference_noise(const Effect& e, const Eigen::RowVectorXd& se_plus, const Eigen::RowVectorXd& se_minus,
+                                 double se_reference) {
+  const Eigen::Index q = static_cast<Eigen::Index>(e.parameters.size());
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(q, q);
+  Eigen::VectorXd ref_coef = Eigen::VectorXd::Zero(q);  // ∂D(i, j)/∂(reference error)
+  for (Eigen::Index j = 0; j < q; ++j) {
+    const EffectParameter& p = e.parameters[static_cast<std::size_t>(j)];
+    const double h = p.step();
+    const StepRule rule = p.resolved_step_rule();
+    const double sp = se_plus(j), sm = se_minus(j);
+    if (rule == StepRule::Central) {
+      C(j, j) = (sp * sp + sm * sm) / (4 * h * h);
+    } else {
+      const double s_run = rule == StepRule::Forward ? sp : sm;
+      C(j, j) = s_run * s_run / (h * h);
+      ref_coef(j) = rule == StepRule::Forward ? -1.0 / h : 1.0 / h;
+    }
+  }
+  C += se_reference * se_reference * ref_coef * ref_coef.transpose();
+  return C;
+}
+
 std::string one_step_text(const Candidate& c) {
   std::string s;
   for (const auto& p : c.parameters) s += (s.empty() ? "" : ", ") + fmt::format("{} = {:.4g}", p.name, p.one_step);
@@ -250,30 +276,15 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
         (runs[k].sign > 0 ? se_plus : se_minus)(i, static_cast<Eigen::Index>(runs[k].parameter)) =
             run_error(preds[k].points[i].std_error, fit.points[static_cast<std::size_t>(i)]);
     }
-    bool any_noise = false;
+    std::vector<double> se_reference(static_cast<std::size_t>(np), 0.0);
     for (std::size_t i : tested) {
-      if (without.count(i)) continue;
-      const Eigen::Index ii = static_cast<Eigen::Index>(i);
       const bool reference_ok = one_sided && preds.back().points[i].ok;
-      const double se0 = run_error(reference_ok ? preds.back().points[i].std_error : fit.points[i].prediction_se, fit.points[i]);
-      Eigen::VectorXd ref_coef = Eigen::VectorXd::Zero(plus.cols());  // ∂D(i, j)/∂(reference error)
-      Eigen::MatrixXd& C = noise[i];
-      for (Eigen::Index j = 0; j < plus.cols(); ++j) {
-        const EffectParameter& p = e.parameters[static_cast<std::size_t>(j)];
-        const double h = p.step();
-        const StepRule rule = p.resolved_step_rule();
-        const double sp = se_plus(ii, j), sm = se_minus(ii, j);
-        if (rule == StepRule::Central) {
-          C(j, j) = (sp * sp + sm * sm) / (4 * h * h);
-        } else {
-          const double s_run = rule == StepRule::Forward ? sp : sm;
-          C(j, j) = s_run * s_run / (h * h);
-          ref_coef(j) = rule == StepRule::Forward ? -1.0 / h : 1.0 / h;
-        }
-      }
-      C += se0 * se0 * ref_coef * ref_coef.transpose();
-      any_noise = any_noise || C.squaredNorm() > 0.0;
+      se_reference[i] = run_error(reference_ok ? preds.back().points[i].std_error : fit.points[i].prediction_se, fit.points[i]);
     }
+    for (std::size_t i : tested)
+      if (!without.count(i)) noise[i] = difference_noise(e, se_plus.row(static_cast<Eigen::Index>(i)), se_minus.row(static_cast<Eigen::Index>(i)), se_reference[i]);
+    bool any_noise = false;
+    for (const auto& C : noise) any_noise = any_noise || C.squaredNorm() > 0.0;
     for (Eigen::Index j = 0; j < plus.cols(); ++j) {
       const EffectParameter& p = e.parameters[static_cast<std::size_t>(j)];
       const double h = p.step();
