@@ -76,37 +76,6 @@ TEST(ScoreTest, DropEqualsExactLinearRefit) {
   EXPECT_NEAR(t.nu, (M * Z).squaredNorm() / Z.squaredNorm(), 1e-12);
 }
 
-// Closed form of the linear model: the baseline's θ̂ has absorbed the part of Zγ that J can mimic;
-// θ̂ + δ(γ̂) is the joint least-squares θ, and δ at any other γ is the θ that is optimal given that γ.
-TEST(ScoreTest, JointStepCarriesTheFittedParametersToTheJointOptimum) {
-  std::mt19937_64 rng(17);
-  const int n = 30, p = 2, q = 1;
-  Eigen::MatrixXd J = random_matrix(n, p, rng), Z = random_matrix(n, q, rng);
-  Z.col(0) += 0.8 * J.col(0);  // confounded in part: the baseline moves θ₀ to make up for γ
-  Eigen::VectorXd theta_true(p), gamma(q);
-  theta_true << 1.5, -0.5;
-  gamma << 2.0;
-  const Eigen::VectorXd y = J * theta_true + Z * gamma + 0.01 * random_matrix(n, 1, rng).col(0);
-  const Eigen::VectorXd theta_base = J.colPivHouseholderQr().solve(y);
-  const Eigen::VectorXd r = y - J * theta_base;
-  EXPECT_GT(std::abs(theta_base(0) - theta_true(0)), 1.0);  // the baseline's θ₀ is compensated
-  Eigen::MatrixXd JZ(n, p + q);
-  JZ << J, Z;
-  const Eigen::VectorXd coef = JZ.colPivHouseholderQr().solve(y);
-  const ScoreTest t = score_test(r, J, Z);
-  const Eigen::VectorXd delta = joint_step_of_fitted(r, J, Z, t.gamma_one_step);
-  for (int j = 0; j < p; ++j) EXPECT_NEAR(theta_base(j) + delta(j), coef(j), 1e-9);
-  EXPECT_NEAR(theta_base(0) + delta(0), theta_true(0), 0.05);
-  // At a γ of one's own choosing, θ̂ + δ(γ) minimises ‖y − Zγ − Jθ‖ over θ.
-  Eigen::VectorXd g2(q);
-  g2 << 0.5;
-  const Eigen::VectorXd d2 = joint_step_of_fitted(r, J, Z, g2);
-  const Eigen::VectorXd theta_given = J.colPivHouseholderQr().solve(y - Z * g2);
-  for (int j = 0; j < p; ++j) EXPECT_NEAR(theta_base(j) + d2(j), theta_given(j), 1e-9);
-  EXPECT_THROW(joint_step_of_fitted(r, J, Z, Eigen::VectorXd::Zero(2)), std::invalid_argument);
-  EXPECT_EQ(joint_step_of_fitted(r, Eigen::MatrixXd(n, 0), Z, gamma).size(), 0);
-}
-
 TEST(ScoreTest, SignatureInsideTheFittedSpanIsConfounded) {
   std::mt19937_64 rng(5);
   const Eigen::MatrixXd J = random_matrix(30, 2, rng);

@@ -68,16 +68,11 @@ AddEffectResult add_effect(const Job& job, const FitResult& fit, const std::stri
   std::set<std::string> effect_names_set;
   for (const auto& p : effect.parameters) effect_names_set.insert(p.name);
   std::vector<ParameterSpec> specs;
-  // A fitted parameter starts where the joint step puts it (Candidate::retune): re-tuning that had
-  // made up for the missing effect is given back as the effect comes on.
-  std::map<std::string, double> retune;
-  for (std::size_t k = 0; k < c.retune.size() && k < fit.free_parameters.size(); ++k) retune[fit.free_parameters[k]] = c.retune[k];
   for (ParameterSpec s : job.parameters.specs()) {
     if (effect_names_set.count(s.name)) continue;
     const auto it = theta.find(s.name);
     if (!s.tie) {
-      const auto rt = retune.find(s.name);
-      if (it != theta.end()) s.start = std::clamp(it->second + (rt != retune.end() ? rt->second : 0.0), s.lower, s.upper);
+      if (it != theta.end()) s.start = std::clamp(it->second, s.lower, s.upper);
       s.fixed = !was_free.count(s.name);
     }
     specs.push_back(s);
@@ -166,10 +161,6 @@ nlohmann::json before_after_json(const AddEffectResult& r, const FitResult& befo
   nlohmann::json start = nlohmann::json::object();
   for (const auto& p : r.candidate.parameters) start[p.name] = {{"one_step", num(p.one_step)}, {"start", num(p.start)}};
   j["one_step"] = start;
-  nlohmann::json refit_start = nlohmann::json::object();
-  for (const auto& ps : r.job.parameters.specs())
-    if (ps.free()) refit_start[ps.name] = num(ps.start);
-  j["refit_start"] = refit_start;  // the effect's one-step and the fitted parameters' joint re-tuning
   j["score_test"] = {{"LM", num(r.candidate.test.LM)}, {"p_value", num(r.candidate.test.p_value)},
                      {"nu", num(r.candidate.test.nu)}};
   j["effect_parameters"] = nlohmann::json::array();

@@ -320,11 +320,6 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
       cp.one_step = cp.neutral + c.test.gamma_one_step(static_cast<Eigen::Index>(j));
       cp.start = std::clamp(cp.one_step, cp.lower, cp.upper);
     }
-    Eigen::VectorXd gamma_start(static_cast<Eigen::Index>(c.parameters.size()));
-    for (std::size_t j = 0; j < c.parameters.size(); ++j)
-      gamma_start(static_cast<Eigen::Index>(j)) = c.parameters[j].start - c.parameters[j].neutral;
-    const Eigen::VectorXd delta = joint_step_of_fitted(rows.r, rows.J, c.Z, gamma_start);
-    c.retune.assign(delta.data(), delta.data() + delta.size());
   }
 
   // Bonferroni family: every candidate that received a test.

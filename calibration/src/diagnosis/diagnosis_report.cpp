@@ -103,11 +103,6 @@ nlohmann::json diagnosis_to_json(const Diagnosis& d) {
                          {"p_bonferroni", num(c.p_bonferroni)},                {"evaluations", c.evaluations},
                          {"description", c.description}, {"citation", c.citation}, {"covariates", c.covariates},
                          {"parameters", ps},         {"mimicked_by", c.mimicked_by}};
-    if (!c.retune.empty()) {
-      nlohmann::json rt = nlohmann::json::object();
-      for (std::size_t k = 0; k < c.retune.size() && k < d.free_parameters.size(); ++k) rt[d.free_parameters[k]] = num(c.retune[k]);
-      cj["retune_with_start"] = rt;
-    }
     if (c.status == "ranked" || c.status == "confounded") {
       cj["test"] = test_json(c.test);
       // Flat copies of the main numbers, for table renderers (report_writer.hpp).

@@ -175,20 +175,6 @@ ScoreTest score_test(const Eigen::VectorXd& r, const Eigen::MatrixXd& J, const E
   return score_test(r, ResidualProjector(J, options.rel_tol), Z, options);
 }
 
-Eigen::VectorXd joint_step_of_fitted(const Eigen::VectorXd& r, const Eigen::MatrixXd& J, const Eigen::MatrixXd& Z,
-                                     const Eigen::VectorXd& gamma, double rel_tol) {
-  if (J.rows() != r.size() || Z.rows() != r.size() || Z.cols() != gamma.size())
-    throw std::invalid_argument("joint step: r has " + std::to_string(r.size()) + " rows, J " +
-                                std::to_string(J.rows()) + ", Z " + std::to_string(Z.rows()) + " × " +
-                                std::to_string(Z.cols()) + " for " + std::to_string(gamma.size()) + " parameters");
-  if (J.cols() == 0) return Eigen::VectorXd();
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  svd.setThreshold(rel_tol);
-  const Eigen::VectorXd d = svd.solve(r - Z * gamma);
-  if (!d.allFinite()) throw std::invalid_argument("joint step: non-finite input");
-  return d;
-}
-
 double bonferroni(double p, int m) { return std::min(1.0, p * std::max(1, m)); }
 
 }  // namespace tilth::calibration

@@ -50,7 +50,7 @@ AddEffectResult add_effect(const Job& job, const FitResult& fit, const std::stri
 // The "before_after" block (format "tilth.before_after/1"), in the report writer's layout
 // (report_writer.hpp): effect, labels, before/after = the two fit.json objects, predicted_drop,
 // actual_drop; plus error_before/error_after {n, weighted_ss, rms_whitened_residual,
-// chi2_p_value}, drop {predicted, actual, ratio, rows_weighted_ss_before/after}, one_step, refit_start (where every free parameter of the refit started),
+// chi2_p_value}, drop {predicted, actual, ratio, rows_weighted_ss_before/after}, one_step,
 // score_test, effect_parameters [{name, unit, value, start, se, interval, identified, at_bound}],
 // parameters [{name, before, after}], points [per-point predictions before and after],
 // generic_tests_after, findings, simulations.

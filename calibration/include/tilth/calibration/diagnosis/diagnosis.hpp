@@ -70,9 +70,6 @@ struct Candidate {
   int rank = 0;                     // 1 = best; 0 = not ranked
   std::size_t evaluations = 0;      // model evaluations (parameter sets) its Z cost
   std::vector<std::string> mimicked_by;  // fitted parameters that absorb most of its signature
-  // The fitted parameters' re-tuning that goes with the start (joint_step_of_fitted), in the order
-  // of Diagnosis::free_parameters: --add starts the refit at fitted value + retune, clamped.
-  std::vector<double> retune;
   Eigen::MatrixXd Z;                // whitened sensitivities on the tested rows (not serialised)
 };
 

@@ -75,15 +75,6 @@ ScoreTest score_test(const Eigen::VectorXd& r, const ResidualProjector& M, const
 ScoreTest score_test(const Eigen::VectorXd& r, const Eigen::MatrixXd& J, const Eigen::MatrixXd& Z,
                      const ScoreTestOptions& options = {});
 
-// The re-tuning that comes with switching the effect on at γ: the fitted parameters' part of the
-// joint Gauss–Newton step from the fit, δ = J⁺(r − Zγ), in the units J was differentiated in
-// (γ̂₁ above is the same step's effect part, by Frisch–Waugh). Where re-tuning had absorbed part
-// of the missing effect (ν < 1: the undamped baseline's E_c, lowered to make up for the missing
-// damping), δ gives that part back, so a refit starts where the joint model's optimum is, not at
-// the compensated baseline. Rank-deficient J: the minimum-norm δ. Throws on mismatched sizes.
-Eigen::VectorXd joint_step_of_fitted(const Eigen::VectorXd& r, const Eigen::MatrixXd& J, const Eigen::MatrixXd& Z,
-                                     const Eigen::VectorXd& gamma, double rel_tol = 1e-10);
-
 // Bonferroni adjustment: min(1, p × m).
 double bonferroni(double p, int m);
 
