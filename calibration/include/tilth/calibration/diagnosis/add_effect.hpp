@@ -30,6 +30,10 @@ struct AddEffectResult {
   double rows_ss_before = 0.0, rows_ss_after = 0.0;  // on the diagnosis' tested rows
   double predicted_drop = 0.0, actual_drop = 0.0;     // rows_ss_before − rows_ss_after
   double drop_ratio = 0.0;                            // actual / predicted (0 when predicted is 0)
+  // The refit ended with a larger weighted SS than the baseline (actual_drop < 0). The model is
+  // nested (the effect at neutral IS the baseline), so the optimiser failed, not the effect; the
+  // findings say so and the refitted values are not a fit.
+  bool refit_worse_than_baseline = false;
   Candidate candidate;                                // score test and one-step start
   std::vector<FittedParameter> effect_parameters;     // after the refit, with intervals
   std::vector<FittedParameter> before_parameters;     // the original free parameters before...
@@ -50,7 +54,7 @@ AddEffectResult add_effect(const Job& job, const FitResult& fit, const std::stri
 // The "before_after" block (format "tilth.before_after/1"), in the report writer's layout
 // (report_writer.hpp): effect, labels, before/after = the two fit.json objects, predicted_drop,
 // actual_drop; plus error_before/error_after {n, weighted_ss, rms_whitened_residual,
-// chi2_p_value}, drop {predicted, actual, ratio, rows_weighted_ss_before/after}, one_step,
+// chi2_p_value}, drop {predicted, actual, ratio, rows_weighted_ss_before/after}, refit_worse_than_baseline, one_step,
 // score_test, effect_parameters [{name, unit, value, start, se, interval, identified, at_bound}],
 // parameters [{name, before, after}], points [per-point predictions before and after],
 // generic_tests_after, findings, simulations.

@@ -1,0 +1,67 @@
+// A refit that ends worse than the baseline is said so, not reported as the effect's result. The
+// model is nested: with the effect at its neutral value it IS the baseline, so a refit worse than
+// the baseline means the optimiser failed (a chaotic objective, too small a budget, a start on
+// the wrong side of a non-linearity), and its parameters must not be read as a fit. Constructed
+// case: rolling resistance whose draft response rises up to the diagnosis's step (μ_r = 0.01) and
+// reverses beyond it, data 20% above the baseline model (more than the effect can give), so the
+// linear one-step start overshoots into the reversed branch, and a refit budget of one Jacobian.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "test_diag_support.hpp"
+#include "test_simulator_wrappers.hpp"
+#include "tilth/calibration/diagnosis/add_effect.hpp"
+#include "tilth/calibration/diagnosis/diagnosis.hpp"
+#include "tilth/calibration/simulation.hpp"
+
+using namespace tilth::calibration;
+
+namespace {
+
+double reversing_factor(double mu_r) { return mu_r <= 0.01 ? 1.0 + 10.0 * mu_r : 1.1 - 20.0 * (mu_r - 0.01); }
+
+SimulationResult reversing_rolling(const SimulationRequest& r, int threads) {
+  SimulationRequest q = r;
+  const double mu_r = q.parameters.count("rolling_mu_r") ? q.parameters.at("rolling_mu_r") : 0.0;
+  q.parameters["rolling_mu_r"] = 0.0;
+  SimulationResult res = tilth::calibration::testing::run_as("analytic.draft_effects", q, threads);
+  for (auto& [name, o] : res.observables) o.value *= reversing_factor(mu_r);
+  return res;
+}
+
+}  // namespace
+
+TEST(AddEffectVerdict, RefitWorseThanTheBaselineIsFlaggedNotReportedAsAFit) {
+  diagtest::register_all();
+  register_simulator("test.reversing_rolling", reversing_rolling);
+  const auto dir = diagtest::temp_dir("refit_worse");
+  const auto base = diagtest::registered("analytic.draft_effects");
+  const auto data = diagtest::write_draft_data(dir, diagtest::soil(), 501, 0.02, [base](const SimulationRequest& r) {
+    auto out = base(r);
+    for (auto& [k, v] : out) v *= 1.2;
+    return out;
+  });
+  auto exec = diagtest::executor();
+  const auto f = diagtest::fit_job(diagtest::write_job(dir, data, {"cohesion_Pa"}, "test.reversing_rolling"), *exec);
+  Job job = f.job;
+  job.optimiser.method = "lm";
+  job.optimiser.max_evaluations = 4;  // one Jacobian of the two free parameters
+  job.optimiser.diff_step = 0.005;
+  const AddEffectResult a = add_effect(job, f.fit, "rolling_resistance", *exec);
+  std::cout << "one-step start " << a.candidate.parameters.at(0).start << ", weighted SS " << a.rows_ss_before << " -> "
+            << a.rows_ss_after << "\n";
+  ASSERT_GT(a.candidate.parameters.at(0).start, 0.01) << "the construction needs the start past the reversal";
+  EXPECT_GT(a.rows_ss_after, a.rows_ss_before);
+  EXPECT_TRUE(a.refit_worse_than_baseline);
+  bool said = false;
+  for (const auto& s : a.findings) said = said || s.find("worse than the baseline") != std::string::npos;
+  EXPECT_TRUE(said);
+  EXPECT_TRUE(before_after_json(a, f.fit).at("refit_worse_than_baseline").get<bool>());
+  // With the job's own budget (BOBYQA, 400 evaluations) the refit finds its way back to the rising
+  // branch and beats the baseline: not flagged.
+  const AddEffectResult b = add_effect(f.job, f.fit, "rolling_resistance", *exec);
+  EXPECT_LT(b.rows_ss_after, b.rows_ss_before);
+  EXPECT_FALSE(b.refit_worse_than_baseline);
+  std::filesystem::remove_all(dir);
+}
