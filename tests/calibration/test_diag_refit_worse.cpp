@@ -53,7 +53,7 @@ TEST(AddEffectVerdict, RefitWorseThanTheBaselineIsFlaggedNotReportedAsAFit) {
             << a.rows_ss_after << "\n";
   ASSERT_GT(a.candidate.parameters.at(0).start, 0.01) << "the construction needs the start past the reversal";
   EXPECT_GT(a.rows_ss_after, a.rows_ss_before);
-  EXPECT_TRUE(a.refit_worse_than_baseline);
+  EXPECT_TRUE(a.refit_worse_than_baseline());
   bool said = false;
   for (const auto& s : a.findings) said = said || s.find("worse than the baseline") != std::string::npos;
   EXPECT_TRUE(said);
@@ -62,6 +62,6 @@ TEST(AddEffectVerdict, RefitWorseThanTheBaselineIsFlaggedNotReportedAsAFit) {
   // branch and beats the baseline: not flagged.
   const AddEffectResult b = add_effect(f.job, f.fit, "rolling_resistance", *exec);
   EXPECT_LT(b.rows_ss_after, b.rows_ss_before);
-  EXPECT_FALSE(b.refit_worse_than_baseline);
+  EXPECT_FALSE(b.refit_worse_than_baseline());
   std::filesystem::remove_all(dir);
 }

@@ -107,7 +107,6 @@ AddEffectResult add_effect(const Job& job, const FitResult& fit, const std::stri
   out.predicted_drop = c.test.predicted_drop;
   out.actual_drop = out.rows_ss_before - out.rows_ss_after;
   out.drop_ratio = out.predicted_drop > 0.0 ? out.actual_drop / out.predicted_drop : 0.0;
-  out.refit_worse_than_baseline = out.actual_drop < 0.0;
   for (const auto& p : effect.parameters) out.effect_parameters.push_back(out.fit.parameter(p.name));
   {
     const TestedRows after_rows = build_tested_rows(out.fit, options.aggregation);
@@ -120,7 +119,7 @@ AddEffectResult add_effect(const Job& job, const FitResult& fit, const std::stri
                                      "actual drop {:.4g} vs predicted {:.4g} (ratio {:.3g})",
                                      effect_name, out.before.weighted_ss, out.after.weighted_ss, out.before.rms,
                                      out.after.rms, out.actual_drop, out.predicted_drop, out.drop_ratio));
-  if (out.refit_worse_than_baseline)
+  if (out.refit_worse_than_baseline())
     out.findings.push_back(fmt::format(
         "the refit ended worse than the baseline (weighted SS {:.4g} > {:.4g}): with {} at its neutral value the model "
         "is the baseline, so the optimiser failed here, not the effect (a chaotic objective, too small a budget, or a "
@@ -161,7 +160,7 @@ nlohmann::json before_after_json(const AddEffectResult& r, const FitResult& befo
   j["actual_drop"] = num(r.actual_drop);
   j["error_before"] = err(r.before);
   j["error_after"] = err(r.after);
-  j["refit_worse_than_baseline"] = r.refit_worse_than_baseline;
+  j["refit_worse_than_baseline"] = r.refit_worse_than_baseline();
   j["drop"] = {{"predicted", num(r.predicted_drop)},
                {"actual", num(r.actual_drop)},
                {"ratio", num(r.drop_ratio)},

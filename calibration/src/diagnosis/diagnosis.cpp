@@ -53,14 +53,6 @@ std::string join(const std::vector<std::string>& v, const std::string& sep = ", 
 // p-values far in the tail underflow to 0 in double; say so instead of printing "p = 0".
 std::string p_text(double p) { return p < 1e-300 ? std::string("< 1e-300") : fmt::format("{:.3g}", p); }
 
-// The error of one sensitivity run at point p: its own standard error, or, where the fit probed
-// the prediction's scatter between specimens (JobDataSet::scatter_probes), that scatter if larger.
-// A sensitivity run on one specimen at a changed parameter is another chaotic draw of the DEM,
-// whose time-series error says nothing of that draw (tested_rows.cpp, test_scale).
-double run_error(double std_error, const PointResult& p) {
-  return std::isfinite(p.scatter_se) ? std::max(std_error, p.scatter_se) : std_error;
-}
-
 // Covariance of one row of the difference quotients D (score_test.hpp, SensitivityNoise) from the
 // errors of its runs: se_plus/se_minus per parameter, se_reference of the shared run at θ. A
 // central column has (s₊² + s₋²)/4h²; the one-sided columns (s²/h² each) also share the

@@ -20,13 +20,12 @@ std::string series_key(const PointResult& p) {
 
 // The scale the fit whitened the residual with (σ² + se², models/evaluate.cpp), to undo it.
 double point_scale(const PointResult& p) { return std::sqrt(p.sigma * p.sigma + p.prediction_se * p.prediction_se); }
-// The scale the diagnosis tests with: the prediction's scatter between specimens where the fit
-// measured it (JobDataSet::scatter_probes) and it exceeds the run's own error. A single-specimen
-// prediction at a re-tuned θ is another chaotic draw: without it a shear box the static stage
-// matched reads as a 6σ miss at the diagnosis's E_c, and an effect that raises the shear
-// strength "explains" that draw (the reduced reproduction ranked capillary first).
+// The scale the diagnosis tests with: σ and the prediction's run_error. Without the probed
+// scatter a shear box the static stage matched reads as a 6σ miss at the diagnosis's E_c, and an
+// effect that raises the shear strength "explains" that draw (the reduced reproduction ranked
+// capillary first).
 double test_scale(const PointResult& p) {
-  const double e = std::isfinite(p.scatter_se) ? std::max(p.prediction_se, p.scatter_se) : p.prediction_se;
+  const double e = run_error(p.prediction_se, p);
   return std::sqrt(p.sigma * p.sigma + e * e);
 }
 
@@ -232,6 +231,10 @@ std::vector<Eigen::MatrixXd> TestedRows::whiten_noise(const std::vector<Eigen::M
     out.push_back(acc / (static_cast<double>(row.members.size()) * row.scale * row.scale));
   }
   return out;
+}
+
+double run_error(double own_error, const PointResult& p) {
+  return std::isfinite(p.scatter_se) ? std::max(own_error, p.scatter_se) : own_error;
 }
 
 }  // namespace tilth::calibration

@@ -265,7 +265,6 @@ Reproduction run_reproduction(const ReproducePlan& plan, Executor& executor, con
         r.added.rows_ss_after = f2.chi2;
         r.added.actual_drop = r.added.rows_ss_before - f2.chi2;
         r.added.drop_ratio = r.added.actual_drop / r.added.predicted_drop;
-        r.added.refit_worse_than_baseline = r.added.actual_drop < 0.0;
         r.added.effect_parameters.clear();
         r.added.after_parameters.clear();
         for (const auto& p : f2.parameters) {

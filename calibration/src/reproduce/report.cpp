@@ -266,7 +266,7 @@ nlohmann::json reproduction_json(const Reproduction& r) {
     findings.push_back("Adding '" + r.effect + "' brings the largest draft error per speed from " + fmt(100 * worst_b, "%.1f") +
                        "% to " + fmt(100 * worst_a, "%.1f") + "% (RMS whitened residual " + fmt(r.added.before.rms, "%.2f") +
                        " → " + fmt(r.added.after.rms, "%.2f") + ").");
-    if (r.added.refit_worse_than_baseline)
+    if (r.added.refit_worse_than_baseline())
       findings.push_back("The refit ended WORSE than the baseline: with '" + r.effect +
                          "' at its neutral value the model is the baseline, so the optimiser failed here; its values are "
                          "not a fit (give the plan's dynamic optimiser a larger budget).");

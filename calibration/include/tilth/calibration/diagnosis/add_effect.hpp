@@ -30,10 +30,10 @@ struct AddEffectResult {
   double rows_ss_before = 0.0, rows_ss_after = 0.0;  // on the diagnosis' tested rows
   double predicted_drop = 0.0, actual_drop = 0.0;     // rows_ss_before − rows_ss_after
   double drop_ratio = 0.0;                            // actual / predicted (0 when predicted is 0)
-  // The refit ended with a larger weighted SS than the baseline (actual_drop < 0). The model is
-  // nested (the effect at neutral IS the baseline), so the optimiser failed, not the effect; the
-  // findings say so and the refitted values are not a fit.
-  bool refit_worse_than_baseline = false;
+  // The refit ended with a larger weighted SS than the baseline. The model is nested (the effect
+  // at neutral IS the baseline), so the optimiser failed, not the effect; the findings say so and
+  // the refitted values are not a fit.
+  bool refit_worse_than_baseline() const { return actual_drop < 0.0; }
   Candidate candidate;                                // score test and one-step start
   std::vector<FittedParameter> effect_parameters;     // after the refit, with intervals
   std::vector<FittedParameter> before_parameters;     // the original free parameters before...

@@ -59,6 +59,13 @@ struct TestedRows {
   Eigen::Index n_points_ = 0;
 };
 
+// The error of one model run at point p that the diagnosis counts: `own_error` (the run's standard
+// error), or, where the fit probed the prediction's scatter between specimens
+// (JobDataSet::scatter_probes), that scatter if larger. A single-specimen run at another θ is
+// another chaotic draw of the DEM, which its own time-series error says nothing of. The tested
+// rows' scale and the sensitivity runs' noise (diagnosis.cpp) both use it.
+double run_error(double own_error, const PointResult& p);
+
 // Throws std::invalid_argument when the fit has no points, a σ ≤ 0, or a Jacobian whose size does
 // not match its points and free parameters. Failed points (ok = false) are left out and counted.
 TestedRows build_tested_rows(const FitResult& fit, const AggregationOptions& options = {});

@@ -31,8 +31,8 @@ namespace tilth::calibration {
 
 struct PlanDataSet {
   std::string id, file_as_written, file, simulator, sha256;
-  int replicates = 1;
-  int scatter_probes = 0;  // JobDataSet::scatter_probes  // independent specimens per prediction (JobDataSet::replicates)
+  int replicates = 1;      // independent specimens per prediction (JobDataSet::replicates)
+  int scatter_probes = 0;  // further specimens at the fitted values (JobDataSet::scatter_probes)
   nlohmann::json scenario;  // null when absent
 };
 
