@@ -21,7 +21,8 @@ const std::vector<Set> kSets = {
     {"standin", "reference", {"standin_shear_box", "standin_triaxial", "standin_soil_bin"}},
     {"reduced", "reference", {"shear_box_reduced", "triaxial_reduced", "soil_bin_reduced"}},
     {"planted", "planted",
-     {"planted_rolling_soil_bin", "planted_rolling_shear_box", "planted_capillary_soil_bin", "planted_capillary_shear_box"}},
+     {"planted_rolling_soil_bin", "planted_rolling_shear_box", "planted_capillary_soil_bin", "planted_capillary_shear_box",
+      "planted_rolling_strong_soil_bin", "planted_rolling_strong_shear_box"}},
 };
 
 TEST(ReproduceReference, RegeneratedFilesAreByteIdenticalToTheCommittedOnes) {

@@ -60,7 +60,11 @@ TEST(DemSoilBinStory, UndampedBaselineUnderPredictsLowSpeedAndDampingLineIsSigni
   ASSERT_NE(top, d.candidates.end());
   for (const auto& c : d.candidates)
     std::cout << c.effect << ": rank " << c.rank << ", p " << c.test.p_value << ", Bonferroni " << c.p_bonferroni << ", "
-              << c.status << ", delta BIC " << c.test.delta_bic << "\n";
+              << c.status << ", delta BIC " << c.test.delta_bic
+              << (c.tested_against_best ? ", p beyond best " + std::to_string(c.p_beyond_best) + ", best beyond it " +
+                                              std::to_string(c.p_best_beyond)
+                                        : std::string())
+              << "\n";
   // The damping line explains the misfit significantly and switches on (c0 > 0), and ranks first.
   // Before the score test counted the noise of the chaotic sensitivities (score_test.hpp,
   // SensitivityNoise), rolling resistance ranked first here (ΔBIC −40.5 against −37.5) and tool

@@ -9,17 +9,13 @@
 #include <fmt/format.h>
 
 #include "tilth/calibration/diagnosis/distributions.hpp"
+#include "tilth/calibration/diagnosis/signature.hpp"
 #include "tilth/calibration/effects/effect.hpp"
 #include "tilth/calibration/models/evaluate.hpp"
 
 namespace tilth::calibration {
 
 namespace {
-struct Run {
-  std::size_t candidate, parameter;
-  int sign;  // +1: neutral + h, −1: neutral − h
-};
-
 int status_order(const std::string& s) {
   if (s == "ranked") return 0;
   if (s == "confounded") return 1;
@@ -53,30 +49,18 @@ std::string join(const std::vector<std::string>& v, const std::string& sep = ", 
 // p-values far in the tail underflow to 0 in double; say so instead of printing "p = 0".
 std::string p_text(double p) { return p < 1e-300 ? std::string("< 1e-300") : fmt::format("{:.3g}", p); }
 
-// Covariance of one row of the difference quotients D (score_test.hpp, SensitivityNoise) from the
-// errors of its runs: se_plus/se_minus per parameter, se_reference of the shared run at θ. A
-// central column has (s₊² + s₋²)/4h²; the one-sided columns (s²/h² each) also share the
-// reference run's error, which correlates them.
-Eigen::MatrixXd difference_noise(const Effect& e, const Eigen::RowVectorXd& se_plus, const Eigen::RowVectorXd& se_minus,
-                                 double se_reference) {
-  const Eigen::Index q = static_cast<Eigen::Index>(e.parameters.size());
-  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(q, q);
-  Eigen::VectorXd ref_coef = Eigen::VectorXd::Zero(q);  // ∂D(i, j)/∂(reference error)
-  for (Eigen::Index j = 0; j < q; ++j) {
-    const EffectParameter& p = e.parameters[static_cast<std::size_t>(j)];
-    const double h = p.step();
-    const StepRule rule = p.resolved_step_rule();
-    const double sp = se_plus(j), sm = se_minus(j);
-    if (rule == StepRule::Central) {
-      C(j, j) = (sp * sp + sm * sm) / (4 * h * h);
-    } else {
-      const double s_run = rule == StepRule::Forward ? sp : sm;
-      C(j, j) = s_run * s_run / (h * h);
-      ref_coef(j) = rule == StepRule::Forward ? -1.0 / h : 1.0 / h;
-    }
-  }
-  C += se_reference * se_reference * ref_coef * ref_coef.transpose();
-  return C;
+// The score test of `tested`'s parameters with `given`'s freed beside the fit's: Z_given joins
+// J in the projector, so only what `tested` explains beyond both counts. Z_given's own noise is
+// not propagated (it enters the projector, not the score); the p-value is that much optimistic
+// about telling them apart, never about merging them.
+double conditional_p_value(const TestedRows& rows, const Candidate& given, const Candidate& tested,
+                           const ScoreTestOptions& so) {
+  Eigen::MatrixXd J(rows.J.rows(), rows.J.cols() + given.Z.cols());
+  J << rows.J, given.Z;
+  const ScoreTest t = score_test(rows.r, ResidualProjector(J), tested.Z, so, tested.Z_noise);
+  // Confounded with the given effect plus re-tuning (≥ 99% of its signature mimicked): what is
+  // left is rounding, not a signature, and explains nothing beyond.
+  return t.confounded ? 1.0 : t.p_value;
 }
 
 std::string one_step_text(const Candidate& c) {
@@ -128,7 +112,7 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
   const ParameterMap theta = fit.values();
   const std::set<std::string> free(fit.free_parameters.begin(), fit.free_parameters.end());
   std::vector<ParameterMap> maps;
-  std::vector<Run> runs;
+  std::vector<SensitivityRun> runs;  // .prediction set once the batch is back
   for (const auto& name : names) {
     const Effect& e = find_effect(name);
     Candidate c;
@@ -147,7 +131,7 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
       cp.lower = p.lower;
       cp.upper = p.upper;
       cp.neutral = p.neutral;
-      cp.step = p.step();
+      cp.step = cp.registered_step = p.step();
       cp.step_rule = to_string(p.resolved_step_rule());
       cp.one_step = cp.start = p.neutral;
       c.parameters.push_back(cp);
@@ -169,7 +153,7 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
           for (const auto& q : e.parameters) m[q.name] = q.neutral;
           m[p.name] = p.neutral + sign * p.step();
           maps.push_back(std::move(m));
-          runs.push_back({ci, j, sign});
+          runs.push_back({ci, j, sign, p.step(), nullptr});
           ++c.evaluations;
         }
       }
@@ -198,26 +182,73 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
   const std::size_t sims_before = executor.simulations_run();
   std::vector<Predictions> preds;
   std::string batch_error;
+  const auto run_batch = [&](const std::vector<ParameterMap>& batch, std::vector<Predictions>& out) {
+    out = evaluate_batch(sensitivity_job, batch, executor);
+    for (const auto& p : out) {
+      d.requests += p.requests;
+      if (p.points.size() != fit.points.size())
+        throw std::runtime_error(
+            fmt::format("the model gave {} predictions, the fit has {} points", p.points.size(), fit.points.size()));
+    }
+  };
   if (!maps.empty()) {
     try {
-      preds = evaluate_batch(sensitivity_job, maps, executor);
-      for (const auto& p : preds) {
-        d.requests += p.requests;
-        if (p.points.size() != fit.points.size())
-          throw std::runtime_error(fmt::format("the model gave {} predictions, the fit has {} points",
-                                               p.points.size(), fit.points.size()));
-      }
+      run_batch(maps, preds);
     } catch (const std::exception& ex) {
       batch_error = ex.what();
     }
   }
-  d.simulations = executor.simulations_run() - sims_before;
-  if (one_sided && batch_error.empty() && !preds.empty())
+  const Predictions* reference = nullptr;
+  if (one_sided && batch_error.empty() && !preds.empty()) {
+    reference = &preds.back();
     for (std::size_t i : tested)
-      if (!preds.back().points[i].ok)
-        d.reference_fallbacks.push_back(fmt::format("{} ({}): {}", fit.points[i].label, fit.points[i].dataset, preds.back().points[i].error));
+      if (!reference->points[i].ok)
+        d.reference_fallbacks.push_back(
+            fmt::format("{} ({}): {}", fit.points[i].label, fit.points[i].dataset, reference->points[i].error));
+  }
+  if (batch_error.empty())
+    for (std::size_t k = 0; k < runs.size(); ++k) runs[k].prediction = &preds[k];
 
-  const Eigen::Index np = static_cast<Eigen::Index>(fit.points.size());
+  // A one-sided difference that does not rise above its noise is measured once more at a longer
+  // step (signature.hpp: the rule, and why), all such columns in a second batch.
+  std::vector<ParameterMap> maps2;
+  std::vector<SensitivityRun> runs2;
+  if (batch_error.empty() && opt.enlarge_weak_steps) {
+    for (std::size_t ci = 0; ci < d.candidates.size(); ++ci) {
+      Candidate& c = d.candidates[ci];
+      if (c.status == "in_model") continue;
+      const Effect& e = find_effect(c.effect);
+      const Signature s = measure_signature(e, ci, runs, reference, fit, tested);
+      if (2 * s.without.size() > tested.size()) continue;  // untested below
+      for (const WeakColumn& w : weak_columns(e, s, rows)) {
+        const EffectParameter& p = e.parameters[w.parameter];
+        const int sign = p.resolved_step_rule() == StepRule::Forward ? +1 : -1;
+        ParameterMap m = theta;
+        for (const auto& q : e.parameters) m[q.name] = q.neutral;
+        m[p.name] = p.neutral + sign * w.enlarged_step;
+        maps2.push_back(std::move(m));
+        runs2.push_back({ci, w.parameter, sign, w.enlarged_step, nullptr});
+        ++c.evaluations;
+        c.parameters[w.parameter].first_signal_to_noise = w.signal_to_noise;
+      }
+    }
+  }
+  std::vector<Predictions> preds2;
+  std::string batch2_error;
+  if (!maps2.empty()) {
+    try {
+      run_batch(maps2, preds2);
+      for (std::size_t k = 0; k < runs2.size(); ++k) {
+        runs2[k].prediction = &preds2[k];
+        runs.push_back(runs2[k]);
+      }
+    } catch (const std::exception& ex) {
+      batch2_error = ex.what();
+      d.step_enlargement_error = batch2_error;
+    }
+  }
+  d.simulations = executor.simulations_run() - sims_before;
+
   for (std::size_t ci = 0; ci < d.candidates.size(); ++ci) {
     Candidate& c = d.candidates[ci];
     if (c.status == "in_model") continue;
@@ -227,73 +258,20 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
       continue;
     }
     const Effect& e = find_effect(c.effect);
-    Eigen::MatrixXd plus = Eigen::MatrixXd::Constant(np, static_cast<Eigen::Index>(c.parameters.size()), NAN);
-    Eigen::MatrixXd minus = plus;
-    std::set<std::size_t> without;  // tested points where one of this candidate's runs failed
-    std::string first_failure;
-    for (std::size_t k = 0; k < runs.size(); ++k) {
-      if (runs[k].candidate != ci) continue;
-      const auto& pts = preds[k].points;
-      for (std::size_t i : tested) {
-        if (pts[i].ok) continue;
-        without.insert(i);
-        if (first_failure.empty())
-          first_failure = fmt::format("sensitivity run {} = {:.6g} failed at {} ({}): {}", c.parameters[runs[k].parameter].name,
-                                      maps[k].at(c.parameters[runs[k].parameter].name), fit.points[i].label,
-                                      fit.points[i].dataset, pts[i].error);
-      }
-      for (Eigen::Index i = 0; i < np; ++i)
-        (runs[k].sign > 0 ? plus : minus)(i, static_cast<Eigen::Index>(runs[k].parameter)) = preds[k].points[i].value;
-    }
+    const Signature s = measure_signature(e, ci, runs, reference, fit, tested);
+    for (std::size_t j = 0; j < c.parameters.size(); ++j) c.parameters[j].step = s.steps[j];
     // A DEM cut now and then finds no steady state. One such run leaves its point without a
     // sensitivity (its row of Z is 0: no evidence either way), not the whole candidate untested;
     // with more than half of the points lost the candidate is untested.
-    if (2 * without.size() > tested.size()) {
+    if (2 * s.without.size() > tested.size()) {
       c.status = "untested";
-      c.reason = first_failure + fmt::format(" ({} of {} points without a sensitivity)", without.size(), tested.size());
+      c.reason = s.first_failure + fmt::format(" ({} of {} points without a sensitivity)", s.without.size(), tested.size());
       continue;
     }
-    if (!without.empty())
-      c.reason = fmt::format("{} of {} points without a sensitivity, tested on the rest; first: {}", without.size(),
-                             tested.size(), first_failure);
-    Eigen::MatrixXd D = Eigen::MatrixXd::Zero(np, plus.cols());
-    // The noise of each difference, from the runs' own standard errors (the mean over replicate
-    // specimens on the DEM; 0 for a deterministic model): row i of D has covariance C_i, with the
-    // one-sided columns sharing the reference run's error (score_test.hpp, SensitivityNoise).
-    std::vector<Eigen::MatrixXd> noise(static_cast<std::size_t>(np), Eigen::MatrixXd::Zero(plus.cols(), plus.cols()));
-    Eigen::MatrixXd se_plus = Eigen::MatrixXd::Zero(np, plus.cols()), se_minus = se_plus;
-    for (std::size_t k = 0; k < runs.size(); ++k) {
-      if (runs[k].candidate != ci) continue;
-      for (Eigen::Index i = 0; i < np; ++i)
-        (runs[k].sign > 0 ? se_plus : se_minus)(i, static_cast<Eigen::Index>(runs[k].parameter)) =
-            run_error(preds[k].points[i].std_error, fit.points[static_cast<std::size_t>(i)]);
-    }
-    std::vector<double> se_reference(static_cast<std::size_t>(np), 0.0);
-    for (std::size_t i : tested) {
-      const bool reference_ok = one_sided && preds.back().points[i].ok;
-      se_reference[i] = run_error(reference_ok ? preds.back().points[i].std_error : fit.points[i].prediction_se, fit.points[i]);
-    }
-    for (std::size_t i : tested)
-      if (!without.count(i)) noise[i] = difference_noise(e, se_plus.row(static_cast<Eigen::Index>(i)), se_minus.row(static_cast<Eigen::Index>(i)), se_reference[i]);
-    bool any_noise = false;
-    for (const auto& C : noise) any_noise = any_noise || C.squaredNorm() > 0.0;
-    for (Eigen::Index j = 0; j < plus.cols(); ++j) {
-      const EffectParameter& p = e.parameters[static_cast<std::size_t>(j)];
-      const double h = p.step();
-      const StepRule rule = p.resolved_step_rule();
-      for (std::size_t i : tested) {
-        if (without.count(i)) continue;
-        const Eigen::Index ii = static_cast<Eigen::Index>(i);
-        // A reference point that failed (a DEM cut with no steady state) falls back to the fit's
-        // own prediction there, so one failed run does not leave every effect untested.
-        const bool reference_ok = one_sided && preds.back().points[i].ok;
-        const double f0 = reference_ok ? preds.back().points[i].value : fit.points[i].prediction;
-        D(ii, j) = rule == StepRule::Central    ? (plus(ii, j) - minus(ii, j)) / (2 * h)
-                   : rule == StepRule::Forward ? (plus(ii, j) - f0) / h
-                                                : (f0 - minus(ii, j)) / h;
-      }
-    }
-    c.Z = rows.whiten(D);
+    if (!s.without.empty())
+      c.reason = fmt::format("{} of {} points without a sensitivity, tested on the rest; first: {}", s.without.size(),
+                             tested.size(), s.first_failure);
+    c.Z = rows.whiten(s.D);
     if (!c.Z.allFinite()) {
       c.status = "untested";
       c.reason = "the sensitivity runs gave non-finite predictions";
@@ -304,7 +282,8 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
       c.reason = "switching the effect on does not change any prediction at the fitted parameters";
       continue;
     }
-    c.test = score_test(rows.r, M, c.Z, so, any_noise ? rows.whiten_noise(noise) : SensitivityNoise{});
+    if (s.any_noise) c.Z_noise = rows.whiten_noise(s.noise);
+    c.test = score_test(rows.r, M, c.Z, so, c.Z_noise);
     c.status = c.test.confounded ? "confounded" : "ranked";
     c.mimicked_by = absorbing_parameters(rows.J, c.Z, fit.free_parameters);
     for (std::size_t j = 0; j < c.parameters.size(); ++j) {
@@ -332,6 +311,21 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
   for (auto& c : d.candidates)
     if (c.status == "ranked") c.rank = ++rank;
 
+  // Each other significant candidate against the best: two effects whose signatures explain the
+  // same part of the misfit (on soil-bin draft alone, anything that raises the low-speed draft)
+  // rank by chance; the conditional tests say so instead of letting the order speak.
+  if (!d.candidates.empty() && d.candidates.front().significant) {
+    const Candidate& b = d.candidates.front();
+    for (std::size_t i = 1; i < d.candidates.size(); ++i) {
+      Candidate& c = d.candidates[i];
+      if (!c.significant) continue;
+      c.p_beyond_best = conditional_p_value(rows, b, c, so);
+      c.p_best_beyond = conditional_p_value(rows, c, b, so);
+      c.tested_against_best = true;
+      c.indistinguishable_from_best = c.p_beyond_best >= opt.alpha && c.p_best_beyond >= opt.alpha;
+    }
+  }
+
   // Generic covariate tests against the fitted model. (What remains once an effect is added is
   // tested on the refit's own residuals by add_effect, not on a linearisation.)
   const Candidate* best = (!d.candidates.empty() && d.candidates.front().significant) ? &d.candidates.front() : nullptr;
@@ -352,15 +346,40 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
         F.push_back(fmt::format("{} is also significant (Bonferroni p = {}, delta BIC {:.4g} vs {:.4g})",
                                 d.candidates[i].effect, p_text(d.candidates[i].p_bonferroni), d.candidates[i].test.delta_bic,
                                 best->test.delta_bic));
-        if (d.candidates[i].test.delta_bic - best->test.delta_bic < kBicNearTie)
+        const Candidate& c = d.candidates[i];
+        if (c.indistinguishable_from_best)
+          F.push_back(fmt::format("the data cannot tell {} from {}: neither explains a significant part of the misfit "
+                                  "beyond the other (p = {} for {} beyond {}, p = {} the other way), so their order is "
+                                  "not evidence; data the two act on differently (another test, or another covariate) "
+                                  "would separate them",
+                                  best->effect, c.effect, p_text(c.p_beyond_best), c.effect, best->effect,
+                                  p_text(c.p_best_beyond)));
+        else if (c.test.delta_bic - best->test.delta_bic < kBicNearTie)
           F.push_back(fmt::format("the data barely tell {} from {} (delta BIC within 2): data along another covariate "
                                   "(depth, or more speeds) would separate them",
-                                  best->effect, d.candidates[i].effect));
+                                  best->effect, c.effect));
+        else if (c.p_beyond_best >= opt.alpha)
+          F.push_back(fmt::format("{} explains nothing significant beyond {} (p = {})", c.effect, best->effect,
+                                  p_text(c.p_beyond_best)));
+        else
+          F.push_back(fmt::format("{} explains a significant part beyond {} too (p = {}): the data may lack both",
+                                  c.effect, best->effect, p_text(c.p_beyond_best)));
       }
   } else {
     F.push_back(fmt::format("no registered effect is significant at Bonferroni p < {} ({} tested)", opt.alpha,
                             d.family_size));
   }
+  for (const auto& c : d.candidates)
+    for (const auto& p : c.parameters)
+      if (p.step_enlarged())
+        F.push_back(fmt::format("{}: the difference at {} = {:.4g} (the registered step) was within its noise "
+                                "(signal/noise energy {:.3g} < {}); measured again at {:.4g}",
+                                c.effect, p.name, p.neutral + (p.step_rule == "backward" ? -1 : 1) * p.registered_step,
+                                p.first_signal_to_noise, kMinSignalToNoise,
+                                p.neutral + (p.step_rule == "backward" ? -1 : 1) * p.step));
+  if (!d.step_enlargement_error.empty())
+    F.push_back("the runs at enlarged steps failed (" + d.step_enlargement_error +
+                "); those differences keep the registered step");
   for (const auto& f : d.reference_fallbacks)
     F.push_back("the sensitivity run at the fitted parameters failed at " + f +
                 "; one-sided differences there use the fit's own prediction");

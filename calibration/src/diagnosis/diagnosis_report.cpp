@@ -96,13 +96,20 @@ nlohmann::json diagnosis_to_json(const Diagnosis& d) {
     nlohmann::json ps = nlohmann::json::array();
     for (const auto& p : c.parameters)
       ps.push_back({{"name", p.name}, {"unit", p.unit}, {"lower", p.lower}, {"upper", p.upper},
-                    {"neutral", p.neutral}, {"step", p.step}, {"step_rule", p.step_rule},
+                    {"neutral", p.neutral}, {"step", p.step}, {"registered_step", p.registered_step},
+                    {"step_enlarged", p.step_enlarged()},
+                    {"first_signal_to_noise", p.step_enlarged() ? num(p.first_signal_to_noise) : nlohmann::json()},
+                    {"step_rule", p.step_rule},
                     {"one_step", num(p.one_step)}, {"start", num(p.start)}});
     nlohmann::json cj = {{"effect", c.effect},       {"status", c.status},     {"reason", c.reason},
                          {"rank", c.rank},           {"significant", c.significant},
                          {"p_bonferroni", num(c.p_bonferroni)},                {"evaluations", c.evaluations},
                          {"description", c.description}, {"citation", c.citation}, {"covariates", c.covariates},
                          {"parameters", ps},         {"mimicked_by", c.mimicked_by}};
+    if (c.tested_against_best)
+      cj["against_best"] = {{"p_beyond_best", num(c.p_beyond_best)},
+                            {"p_best_beyond", num(c.p_best_beyond)},
+                            {"indistinguishable", c.indistinguishable_from_best}};
     if (c.status == "ranked" || c.status == "confounded") {
       cj["test"] = test_json(c.test);
       // Flat copies of the main numbers, for table renderers (report_writer.hpp).

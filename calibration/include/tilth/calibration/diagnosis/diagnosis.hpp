@@ -11,7 +11,8 @@
 // or the effect declares a kink there (EffectParameter::step_rule). The perturbed runs of ALL
 // candidates go to the executor in ONE batch with the job's seed (common random numbers); the
 // unperturbed predictions are the fit's own, so a candidate costs q_k (one-sided) to 2 q_k
-// (central) model evaluations. Then the score test ranks them.
+// (central) model evaluations; a one-sided difference that stays within its noise is measured once
+// more at a longer step, in a second batch (signature.hpp). Then the score test ranks them.
 //
 // Decision rules, fixed a priori (never tuned on test data):
 //  - significance: Bonferroni-adjusted p < alpha (= 0.01), the family being every registered
@@ -47,12 +48,19 @@ struct DiagnosisOptions {
   AggregationOptions aggregation;
   std::vector<std::string> effects;  // restrict to these (empty = every registered effect)
   bool generic_tests = true;
+  // Measure a one-sided difference that is within its noise once more at a longer step
+  // (signature.hpp). Off: every difference at the effect's registered step (for comparison).
+  bool enlarge_weak_steps = true;
 };
 
 struct CandidateParameter {
   std::string name, unit;
-  double lower = 0, upper = 0, neutral = 0, step = 0;
+  double lower = 0, upper = 0, neutral = 0;
+  double step = 0;             // the step its difference used
+  double registered_step = 0;  // the effect's own step (EffectParameter::step()); step differs when enlarged
+  double first_signal_to_noise = 0;  // ‖Z_j‖²/noise at the registered step, when that was too weak (signature.hpp)
   std::string step_rule;     // forward | backward | central
+  bool step_enlarged() const { return step != registered_step; }
   double one_step = 0;       // neutral + γ̂₁ (unclamped)
   double start = 0;          // one-step clamped into the bounds: where --add starts
 };
@@ -70,7 +78,15 @@ struct Candidate {
   int rank = 0;                     // 1 = best; 0 = not ranked
   std::size_t evaluations = 0;      // model evaluations (parameter sets) its Z cost
   std::vector<std::string> mimicked_by;  // fitted parameters that absorb most of its signature
+  // For a significant candidate other than the best: its score test with the best one's
+  // parameters free beside the fit's (does it explain anything beyond the best?), and the best
+  // one's test with this one's free (does the best explain anything beyond it?). Both above
+  // alpha: the data cannot tell the two apart, and their order is not evidence.
+  double p_beyond_best = 1.0, p_best_beyond = 1.0;
+  bool tested_against_best = false;
+  bool indistinguishable_from_best = false;
   Eigen::MatrixXd Z;                // whitened sensitivities on the tested rows (not serialised)
+  SensitivityNoise Z_noise;         // whitened noise of Z's rows (empty: exact; not serialised)
 };
 
 struct ResidualEntry {
@@ -98,6 +114,9 @@ struct Diagnosis {
   // Points where the sensitivity run at the fitted parameters failed; their one-sided differences
   // use the fit's own prediction instead (stated in the findings).
   std::vector<std::string> reference_fallbacks;
+  // Why the second batch (enlarged steps, signature.hpp) failed, if it did; those columns keep
+  // the registered step.
+  std::string step_enlargement_error;
   double wall_s = 0;
   TestedRows rows;                         // what was tested (not serialised)
 };

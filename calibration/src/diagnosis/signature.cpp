@@ -1,0 +1,124 @@
+#include "tilth/calibration/diagnosis/signature.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <tuple>
+
+#include <fmt/format.h>
+
+namespace tilth::calibration {
+
+namespace {
+// Covariance of one row of the difference quotients D (score_test.hpp, SensitivityNoise) from the
+// errors of its runs: se_plus/se_minus per parameter, se_reference of the shared run at θ. A
+// central column has (s₊² + s₋²)/4h²; the one-sided columns (s²/h² each) also share the
+// reference run's error, which correlates them.
+Eigen::MatrixXd difference_noise(const Effect& e, const std::vector<double>& steps, const Eigen::RowVectorXd& se_plus,
+                                 const Eigen::RowVectorXd& se_minus, double se_reference) {
+  const Eigen::Index q = static_cast<Eigen::Index>(e.parameters.size());
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(q, q);
+  Eigen::VectorXd ref_coef = Eigen::VectorXd::Zero(q);  // ∂D(i, j)/∂(reference error)
+  for (Eigen::Index j = 0; j < q; ++j) {
+    const StepRule rule = e.parameters[static_cast<std::size_t>(j)].resolved_step_rule();
+    const double h = steps[static_cast<std::size_t>(j)];
+    const double sp = se_plus(j), sm = se_minus(j);
+    if (rule == StepRule::Central) {
+      C(j, j) = (sp * sp + sm * sm) / (4 * h * h);
+    } else {
+      const double s_run = rule == StepRule::Forward ? sp : sm;
+      C(j, j) = s_run * s_run / (h * h);
+      ref_coef(j) = rule == StepRule::Forward ? -1.0 / h : 1.0 / h;
+    }
+  }
+  C += se_reference * se_reference * ref_coef * ref_coef.transpose();
+  return C;
+}
+}  // namespace
+
+Signature measure_signature(const Effect& e, std::size_t candidate, const std::vector<SensitivityRun>& runs,
+                            const Predictions* reference, const FitResult& fit, const std::set<std::size_t>& tested) {
+  const Eigen::Index np = static_cast<Eigen::Index>(fit.points.size());
+  const Eigen::Index q = static_cast<Eigen::Index>(e.parameters.size());
+  Signature s;
+  s.steps.resize(static_cast<std::size_t>(q), 0.0);
+  for (std::size_t j = 0; j < e.parameters.size(); ++j) s.steps[j] = e.parameters[j].step();
+
+  // The run each (column, sign) uses: the last one given.
+  std::map<std::pair<std::size_t, int>, const SensitivityRun*> used;
+  for (const auto& rk : runs)
+    if (rk.candidate == candidate) used[{rk.parameter, rk.sign}] = &rk;
+
+  Eigen::MatrixXd plus = Eigen::MatrixXd::Constant(np, q, NAN), minus = plus;
+  Eigen::MatrixXd se_plus = Eigen::MatrixXd::Zero(np, q), se_minus = se_plus;
+  for (const auto& [key, rk] : used) {
+    const Eigen::Index j = static_cast<Eigen::Index>(rk->parameter);
+    s.steps[rk->parameter] = rk->step;
+    const auto& pts = rk->prediction->points;
+    for (std::size_t i : tested) {
+      if (pts[i].ok) continue;
+      s.without.insert(i);
+      if (s.first_failure.empty()) {
+        const EffectParameter& p = e.parameters[rk->parameter];
+        s.first_failure = fmt::format("sensitivity run {} = {:.6g} failed at {} ({}): {}", p.name,
+                                      p.neutral + rk->sign * rk->step, fit.points[i].label, fit.points[i].dataset,
+                                      pts[i].error);
+      }
+    }
+    for (Eigen::Index i = 0; i < np; ++i) {
+      (rk->sign > 0 ? plus : minus)(i, j) = pts[static_cast<std::size_t>(i)].value;
+      (rk->sign > 0 ? se_plus : se_minus)(i, j) =
+          run_error(pts[static_cast<std::size_t>(i)].std_error, fit.points[static_cast<std::size_t>(i)]);
+    }
+  }
+
+  // The noise of each difference, from the runs' own standard errors (the mean over replicate
+  // specimens on the DEM; 0 for a deterministic model) or the probed scatter (run_error).
+  s.noise.assign(static_cast<std::size_t>(np), Eigen::MatrixXd::Zero(q, q));
+  s.D = Eigen::MatrixXd::Zero(np, q);
+  for (std::size_t i : tested) {
+    if (s.without.count(i)) continue;
+    const Eigen::Index ii = static_cast<Eigen::Index>(i);
+    // A reference point that failed (a DEM cut with no steady state) falls back to the fit's own
+    // prediction there, so one failed run does not leave every effect untested.
+    const bool reference_ok = reference != nullptr && reference->points[i].ok;
+    const double f0 = reference_ok ? reference->points[i].value : fit.points[i].prediction;
+    const double se0 = run_error(reference_ok ? reference->points[i].std_error : fit.points[i].prediction_se, fit.points[i]);
+    s.noise[i] = difference_noise(e, s.steps, se_plus.row(ii), se_minus.row(ii), se0);
+    s.any_noise = s.any_noise || s.noise[i].squaredNorm() > 0.0;
+    for (Eigen::Index j = 0; j < q; ++j) {
+      const double h = s.steps[static_cast<std::size_t>(j)];
+      const StepRule rule = e.parameters[static_cast<std::size_t>(j)].resolved_step_rule();
+      s.D(ii, j) = rule == StepRule::Central   ? (plus(ii, j) - minus(ii, j)) / (2 * h)
+                   : rule == StepRule::Forward ? (plus(ii, j) - f0) / h
+                                               : (f0 - minus(ii, j)) / h;
+    }
+  }
+  return s;
+}
+
+std::vector<WeakColumn> weak_columns(const Effect& e, const Signature& s, const TestedRows& rows) {
+  std::vector<WeakColumn> weak;
+  if (!s.any_noise) return weak;
+  const Eigen::MatrixXd Z = rows.whiten(s.D);
+  const std::vector<Eigen::MatrixXd> V = rows.whiten_noise(s.noise);
+  if (!Z.allFinite()) return weak;  // the caller reports the candidate untested
+  for (std::size_t j = 0; j < e.parameters.size(); ++j) {
+    const EffectParameter& p = e.parameters[j];
+    const StepRule rule = p.resolved_step_rule();
+    if (rule == StepRule::Central) continue;
+    const Eigen::Index jj = static_cast<Eigen::Index>(j);
+    double noise = 0.0;
+    for (const auto& Vk : V) noise += Vk(jj, jj);
+    if (!(noise > 0.0)) continue;
+    const double snr = Z.col(jj).squaredNorm() / noise;
+    if (snr >= kMinSignalToNoise) continue;
+    const double room = rule == StepRule::Forward ? p.upper - p.neutral : p.neutral - p.lower;
+    const double h = s.steps[j];
+    const double h2 = std::min(kStepGrowth * h, room);
+    if (h2 > h) weak.push_back({j, snr, h, h2});
+  }
+  return weak;
+}
+
+}  // namespace tilth::calibration
