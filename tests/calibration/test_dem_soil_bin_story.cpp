@@ -3,8 +3,8 @@
 // max(0, 31.5 - 13.6 v), each draft the mean of four specimens, seeds 101-104). The static values
 // are held at the paper's (the static stage is tested on its own); the undamped baseline fits E_c
 // with four specimens per prediction (seeds 7-10, none of the data's). It must under-predict the
-// low-speed draft, not the high-speed one, and the diagnosis must rank damping_line first,
-// significant, with a positive one-step c0. Seen beside the committed shear-box data (as
+// low-speed draft, not the high-speed one, and the diagnosis must find damping_line significant
+// with a positive one-step c0, first or indistinguishable from the first. Seen beside the committed shear-box data (as
 // `tilth reproduce` diagnoses, at the static values), the damping line must rank first too. About
 // 570 reduced cuts (label slow).
 #include <gtest/gtest.h>
@@ -65,19 +65,23 @@ TEST(DemSoilBinStory, UndampedBaselineUnderPredictsLowSpeedAndDampingLineIsSigni
                                               std::to_string(c.p_best_beyond)
                                         : std::string())
               << "\n";
-  // The damping line explains the misfit significantly and switches on (c0 > 0), and ranks first.
-  // Before the score test counted the noise of the chaotic sensitivities (score_test.hpp,
-  // SensitivityNoise), rolling resistance ranked first here (ΔBIC −40.5 against −37.5) and tool
-  // friction was "significant" (−29): their four-specimen differences are mostly scatter, and
-  // scatter correlates with a big low-speed miss by chance. Measured with the noise counted:
-  // damping −9.8 (Bonferroni p 0.005), rolling −0.8, tool friction +1.3.
+  // The damping line explains the misfit significantly and switches on (c0 > 0). Before the
+  // score test counted the noise of the chaotic sensitivities (score_test.hpp, SensitivityNoise),
+  // rolling resistance ranked first here (ΔBIC −40.5 against −37.5) on scatter that correlated
+  // with the low-speed miss by chance. Once rolling's difference is measured at a step that rises
+  // above that scatter (signature.hpp: 0.01 → 0.05), it genuinely raises the low-speed draft too:
+  // measured damping −9.8 (Bonferroni p 0.005), rolling −12.5, and neither explains a significant
+  // part beyond the other (damping beyond rolling p 0.10, rolling beyond damping p 0.86). On draft
+  // alone the two cannot be told apart, and the diagnosis must say so if it does not rank damping
+  // first; the shear box below separates them.
   const auto damping = std::find_if(d.candidates.begin(), d.candidates.end(), [](const Candidate& c) { return c.effect == "damping_line"; });
   ASSERT_NE(damping, d.candidates.end());
   EXPECT_EQ(damping->status, "ranked");
-  EXPECT_EQ(damping->rank, 1);
   EXPECT_TRUE(damping->significant);
   EXPECT_LT(damping->p_bonferroni, 0.01);
   EXPECT_GT(damping->parameters.at(0).one_step, 0.0) << "the one-step c0 switches damping on";
+  EXPECT_TRUE(damping->rank == 1 || damping->indistinguishable_from_best)
+      << "damping_line is rank " << damping->rank << " and distinguishable from " << top->effect;
   EXPECT_TRUE(top->significant);
 
   // The same baseline beside the shear box it must also match, as `tilth reproduce` diagnoses it:
