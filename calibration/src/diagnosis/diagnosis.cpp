@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "tilth/calibration/diagnosis/distributions.hpp"
+#include "tilth/calibration/diagnosis/encompassing.hpp"
 #include "tilth/calibration/diagnosis/signature.hpp"
 #include "tilth/calibration/effects/effect.hpp"
 #include "tilth/calibration/models/evaluate.hpp"
@@ -48,20 +49,6 @@ std::string join(const std::vector<std::string>& v, const std::string& sep = ", 
 
 // p-values far in the tail underflow to 0 in double; say so instead of printing "p = 0".
 std::string p_text(double p) { return p < 1e-300 ? std::string("< 1e-300") : fmt::format("{:.3g}", p); }
-
-// The score test of `tested`'s parameters with `given`'s freed beside the fit's: Z_given joins
-// J in the projector, so only what `tested` explains beyond both counts. Z_given's own noise is
-// not propagated (it enters the projector, not the score); the p-value is that much optimistic
-// about telling them apart, never about merging them.
-double conditional_p_value(const TestedRows& rows, const Candidate& given, const Candidate& tested,
-                           const ScoreTestOptions& so) {
-  Eigen::MatrixXd J(rows.J.rows(), rows.J.cols() + given.Z.cols());
-  J << rows.J, given.Z;
-  const ScoreTest t = score_test(rows.r, ResidualProjector(J), tested.Z, so, tested.Z_noise);
-  // Confounded with the given effect plus re-tuning (≥ 99% of its signature mimicked): what is
-  // left is rounding, not a signature, and explains nothing beyond.
-  return t.confounded ? 1.0 : t.p_value;
-}
 
 std::string one_step_text(const Candidate& c) {
   std::string s;
@@ -307,24 +294,12 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
     if (a.status == "confounded") return a.test.p_value < b.test.p_value;
     return false;
   });
+  promote_encompassing(d.candidates, rows, so, opt.alpha);  // encompassing.hpp
   int rank = 0;
   for (auto& c : d.candidates)
     if (c.status == "ranked") c.rank = ++rank;
 
-  // Each other significant candidate against the best: two effects whose signatures explain the
-  // same part of the misfit (on soil-bin draft alone, anything that raises the low-speed draft)
-  // rank by chance; the conditional tests say so instead of letting the order speak.
-  if (!d.candidates.empty() && d.candidates.front().significant) {
-    const Candidate& b = d.candidates.front();
-    for (std::size_t i = 1; i < d.candidates.size(); ++i) {
-      Candidate& c = d.candidates[i];
-      if (!c.significant) continue;
-      c.p_beyond_best = conditional_p_value(rows, b, c, so);
-      c.p_best_beyond = conditional_p_value(rows, c, b, so);
-      c.tested_against_best = true;
-      c.indistinguishable_from_best = c.p_beyond_best >= opt.alpha && c.p_best_beyond >= opt.alpha;
-    }
-  }
+  compare_with_best(d.candidates, rows, so, opt.alpha);  // encompassing.hpp
 
   // Generic covariate tests against the fitted model. (What remains once an effect is added is
   // tested on the refit's own residuals by add_effect, not on a linearisation.)
@@ -336,6 +311,13 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
   F.push_back(fmt::format("baseline fit: weighted SS {:.4g} over {} tested rows ({} free parameters), RMS whitened "
                           "residual {:.3g}, chi2 p = {}",
                           d.rss, d.n_rows, d.n_free, d.rms, p_text(d.chi2_p_value)));
+  if (best && !best->encompasses.empty())
+    F.push_back(fmt::format("{} is first although {} has the lower delta BIC: {} explains a significant part of the "
+                            "misfit beyond {} (p = {}), {} nothing significant beyond {} (p = {}); {} encompasses it "
+                            "(J test, Davidson & MacKinnon 1981)",
+                            best->effect, best->encompasses, best->effect, best->encompasses,
+                            p_text(best->p_encompassing[0]), best->encompasses, best->effect,
+                            p_text(best->p_encompassing[1]), best->effect));
   if (best) {
     F.push_back(fmt::format("{} explains the misfit best: predicted drop in weighted SS {:.4g} (LM = {:.4g}, p = {}, "
                             "Bonferroni p = {}), one-step estimate {}; refit with `tilth diagnose DIR --add {}`",
@@ -354,13 +336,11 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
                                   "would separate them",
                                   best->effect, c.effect, p_text(c.p_beyond_best), c.effect, best->effect,
                                   p_text(c.p_best_beyond)));
-        else if (c.test.delta_bic - best->test.delta_bic < kBicNearTie)
-          F.push_back(fmt::format("the data barely tell {} from {} (delta BIC within 2): data along another covariate "
-                                  "(depth, or more speeds) would separate them",
-                                  best->effect, c.effect));
         else if (c.p_beyond_best >= opt.alpha)
-          F.push_back(fmt::format("{} explains nothing significant beyond {} (p = {})", c.effect, best->effect,
-                                  p_text(c.p_beyond_best)));
+          F.push_back(fmt::format("{} explains nothing significant beyond {} (p = {}), {} a significant part beyond "
+                                  "it (p = {}): a runner-up that correlates with the same miss",
+                                  c.effect, best->effect, p_text(c.p_beyond_best), best->effect,
+                                  p_text(c.p_best_beyond)));
         else
           F.push_back(fmt::format("{} explains a significant part beyond {} too (p = {}): the data may lack both",
                                   c.effect, best->effect, p_text(c.p_beyond_best)));

@@ -106,6 +106,10 @@ nlohmann::json diagnosis_to_json(const Diagnosis& d) {
                          {"p_bonferroni", num(c.p_bonferroni)},                {"evaluations", c.evaluations},
                          {"description", c.description}, {"citation", c.citation}, {"covariates", c.covariates},
                          {"parameters", ps},         {"mimicked_by", c.mimicked_by}};
+    if (!c.encompasses.empty())
+      cj["encompasses"] = {{"effect", c.encompasses},
+                           {"p_beyond_it", num(c.p_encompassing[0])},
+                           {"p_it_beyond", num(c.p_encompassing[1])}};
     if (c.tested_against_best)
       cj["against_best"] = {{"p_beyond_best", num(c.p_beyond_best)},
                             {"p_best_beyond", num(c.p_best_beyond)},

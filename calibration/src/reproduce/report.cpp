@@ -250,13 +250,14 @@ nlohmann::json reproduction_json(const Reproduction& r) {
                  (top_candidate ? " against " + fmt(top_candidate->test.delta_bic, "%.3g") + " for '" + top + "'" : std::string()) + ")";
     findings.push_back(where + ".");
   }
-  // Near-ties with the top-ranked effect (diagnosis.hpp, kBicNearTie), as the diagnosis states them.
+  // Candidates the data cannot tell from the top-ranked one (encompassing.hpp), as the diagnosis
+  // states them.
   if (top_candidate && top_candidate->significant)
     for (const auto& c : r.diagnosis.candidates)
-      if (&c != top_candidate && c.significant && c.test.delta_bic - top_candidate->test.delta_bic < kBicNearTie)
-        findings.push_back("The data barely tell '" + top + "' from '" + c.effect + "' (delta BIC " +
-                           fmt(top_candidate->test.delta_bic, "%.3g") + " and " + fmt(c.test.delta_bic, "%.3g") +
-                           "): data along another covariate (depth, or more speeds) would separate them.");
+      if (&c != top_candidate && c.indistinguishable_from_best)
+        findings.push_back("The data cannot tell '" + top + "' from '" + c.effect + "': neither explains a significant "
+                           "part of the misfit beyond the other (p = " + fmt(c.p_beyond_best, "%.2g") + " and " +
+                           fmt(c.p_best_beyond, "%.2g") + "); data the two act on differently would separate them.");
   if (r.effect_added) {
     double worst_b = 0, worst_a = 0;
     for (const auto& d : draft) {

@@ -19,11 +19,14 @@
 //    candidate tested; raw p is reported too. Generic covariate tests form a second family.
 //  - confounded: ν < nu_threshold (= 0.01): re-tuning mimics ≥ 99% of the effect's signature;
 //    such a candidate is reported, not ranked.
-//  - ranking: by predicted ΔBIC (−LM + q ln n), most negative first.
+//  - ranking: by predicted ΔBIC (−LM + q ln n), most negative first; then a significant candidate
+//    that encompasses the first (explains a significant part beyond it at alpha, while the first
+//    explains nothing significant beyond it: the J test, Davidson & MacKinnon 1981) moves to first.
 //  - σ² = 1 (Σ stated by the data); rᵀr/n when the job's uncertainty.scale_by_chi2 says Σ is
 //    only relative.
 //  - a boundary-neutral parameter is tested two-sided with χ²(q): conservative (the exact
 //    boundary law is the mixture ½χ²₀ + ½χ²₁, whose tail is half as heavy).
+#include <array>
 #include <string>
 #include <vector>
 
@@ -38,9 +41,6 @@
 
 namespace tilth::calibration {
 
-// Two significant effects whose delta BIC differ by less than this are a near-tie: "not worth
-// more than a bare mention" (Kass & Raftery 1995); the findings say the data barely tell them apart.
-inline constexpr double kBicNearTie = 2.0;
 
 struct DiagnosisOptions {
   double alpha = 0.01;
@@ -85,6 +85,11 @@ struct Candidate {
   double p_beyond_best = 1.0, p_best_beyond = 1.0;
   bool tested_against_best = false;
   bool indistinguishable_from_best = false;
+  // Set on the first when it was moved above a candidate with a lower ΔBIC that it encompasses
+  // (explains significantly beyond it, while that one explains nothing beyond it: the J test):
+  // that candidate, and the two p-values {this beyond it, it beyond this}.
+  std::string encompasses;
+  std::array<double, 2> p_encompassing{1.0, 1.0};
   Eigen::MatrixXd Z;                // whitened sensitivities on the tested rows (not serialised)
   SensitivityNoise Z_noise;         // whitened noise of Z's rows (empty: exact; not serialised)
 };
