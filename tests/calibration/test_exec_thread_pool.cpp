@@ -137,6 +137,26 @@ TEST_F(ThreadPool, ManyRequestsGetOneThreadEachFewShareThePool) {
   EXPECT_EQ(threads_seen.count(3), 5u);
 }
 
+// A DEM run's chaos depends on its thread count (the force sums' order). A resumed batch whose
+// other members the store answers must run what is left with the threads the whole batch would
+// have given it, or a resumed job draws other results than the uninterrupted one (seen: a failed
+// sensitivity run, redone alone on 2 threads instead of 1, found a steady state the first time
+// it had not).
+TEST_F(ThreadPool, WhatTheStoreLeavesOfABatchRunsWithTheBatchsThreadCount) {
+  const fs::path dir = fresh_dir("resume_threads");
+  auto batch = batch_of(4);
+  {
+    auto exec = make_executor(opts(4, dir));
+    exec->run({batch[0], batch[1], batch[2]});  // an interrupted job: 3 of the 4 finished
+  }
+  threads_seen.clear();
+  auto resumed = make_executor(opts(4, dir, true));
+  resumed->run(batch);
+  EXPECT_EQ(resumed->cache_hits(), 3u);
+  EXPECT_EQ(threads_seen, std::multiset<int>({1})) << "the 4-request batch gives each run 1 of the 4 threads";
+  fs::remove_all(dir);
+}
+
 TEST_F(ThreadPool, StoreAnswersRepeatsAndDuplicatesRunOnce) {
   const fs::path dir = fresh_dir("cache");
   auto exec = make_executor(opts(2, dir));

@@ -110,7 +110,7 @@ std::vector<SimulationResult> CachingExecutor::run(const std::vector<SimulationR
       }
     }
   };
-  dispatch(work, done);
+  dispatch(work, batch.size(), done);
   // A store that cannot be written (disk full, permissions) breaks the resume promise: stop loudly.
   if (store_error) std::rethrow_exception(store_error);
   return results;

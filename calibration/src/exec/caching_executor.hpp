@@ -29,8 +29,11 @@ class CachingExecutor : public Executor {
  protected:
   using Done = std::function<void(std::size_t index, SimulationResult result)>;
   // Runs every request of `work`; calls done(i, result) once per i as each finishes, from any
-  // thread. Returns when all are done.
-  virtual void dispatch(const std::vector<SimulationRequest>& work, const Done& done) = 0;
+  // thread. Returns when all are done. `requested` is the size of the batch as asked for, before
+  // the store answered part of it: threads per simulation follow it, not what is left, so a
+  // resumed job runs its remaining (chaotic, thread-count-dependent) simulations exactly as the
+  // uninterrupted job would have.
+  virtual void dispatch(const std::vector<SimulationRequest>& work, std::size_t requested, const Done& done) = 0;
   const ExecutorOptions options_;
 
  private:
@@ -44,7 +47,7 @@ class ThreadPoolExecutor final : public CachingExecutor {
   explicit ThreadPoolExecutor(const ExecutorOptions& options) : CachingExecutor(options) {}
 
  private:
-  void dispatch(const std::vector<SimulationRequest>& work, const Done& done) override;
+  void dispatch(const std::vector<SimulationRequest>& work, std::size_t requested, const Done& done) override;
 };
 
 // Defined in mpi_master.cpp: farms the work out to ranks 1..N-1.

@@ -40,7 +40,8 @@ class MpiMasterExecutor final : public CachingExecutor {
   explicit MpiMasterExecutor(const ExecutorOptions& options) : CachingExecutor(options) {}
 
  private:
-  void dispatch(const std::vector<SimulationRequest>& work, const Done& done) override {
+  void dispatch(const std::vector<SimulationRequest>& work, std::size_t /*requested: threads are fixed here*/,
+                const Done& done) override {
     MasterState& ms = master_state();
     std::lock_guard lock(ms.mutex);
     const int size = mpi_size();
