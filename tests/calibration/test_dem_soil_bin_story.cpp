@@ -71,7 +71,7 @@ TEST(DemSoilBinStory, UndampedBaselineUnderPredictsLowSpeedAndDampingLineIsSigni
   // with the low-speed miss by chance. Once rolling's difference is measured at a step that rises
   // above that scatter (signature.hpp: 0.01 → 0.05), it genuinely raises the low-speed draft too:
   // measured damping −9.8 (Bonferroni p 0.005), rolling −12.5, and neither explains a significant
-  // part beyond the other (damping beyond rolling p 0.10, rolling beyond damping p 0.86). On draft
+  // part beyond the other (damping beyond rolling p 0.15, rolling beyond damping p 0.85). On draft
   // alone the two cannot be told apart, and the diagnosis must say so if it does not rank damping
   // first; the shear box below separates them.
   const auto damping = std::find_if(d.candidates.begin(), d.candidates.end(), [](const Candidate& c) { return c.effect == "damping_line"; });
