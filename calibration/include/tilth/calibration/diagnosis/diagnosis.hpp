@@ -2,7 +2,7 @@
 // Where the model fails and which registered effect is missing (CALIBRATION.md §4).
 //
 //   FitDirectory d = read_fit_directory(dir);
-//   Diagnosis dg = diagnose(d.job, d.fit, executor);           // one parallel batch of runs
+//   Diagnosis dg = diagnose(d.job, d.fit, executor);           // one parallel batch (two when a step is re-measured)
 //   write_diagnosis(dir, dg);                                  // DIR/diagnosis.json, .md
 //
 // For every registered effect that is off in the fit (its parameters absent, or fixed at neutral)
