@@ -120,3 +120,34 @@ TEST(Encompassing, TwoCandidatesThatEachExplainBeyondTheOtherKeepTheirOrder) {
   EXPECT_LT(ranked[1].p_best_beyond, 0.01);
   EXPECT_FALSE(ranked[1].indistinguishable_from_best);
 }
+
+TEST(Encompassing, TheNoisyTruthOutweighsAMimicThatAlsoExplainsSomethingBeyondIt) {
+  // r = 10 z + 2.5 u: the noisy truth (along z) misses the u part, which the exact mimic (z + 1.9 u)
+  // partly carries, so each explains a significant part beyond the other; but z alone leaves far
+  // less unexplained (2.5 u) than the mimic alone does. ΔBIC still ranks the mimic first (the
+  // truth pays for its noise); the conditional tests must put the truth first, and the findings
+  // that the data may lack both.
+  LinearCase s = make_case(2024);
+  s.rows.r += 2.5 * s.u;
+  s.rows.r.array() -= s.rows.r.mean();
+  const ScoreTestOptions so;
+  const double sd = 0.2;
+  auto ranked = ranked_by_bic({candidate_of("noisy_truth", s.z + sd * s.noise, sd, s, so),
+                               candidate_of("exact_mimic", s.z + 1.9 * s.u, 0.0, s, so)});
+  for (const auto& c : ranked)
+    std::cout << c.effect << ": LM " << c.test.LM << ", delta BIC " << c.test.delta_bic << "\n";
+  ASSERT_TRUE(ranked[0].significant && ranked[1].significant);
+  ASSERT_EQ(ranked[0].effect, "exact_mimic") << "the construction: ΔBIC ranks the mimic first";
+  const double truth_beyond = conditional_p_value(s.rows, ranked[0], ranked[1], so);
+  const double mimic_beyond = conditional_p_value(s.rows, ranked[1], ranked[0], so);
+  std::cout << "truth beyond mimic p " << truth_beyond << ", mimic beyond truth p " << mimic_beyond << "\n";
+  ASSERT_LT(mimic_beyond, 0.01) << "the construction: the mimic explains a part beyond the truth";
+  promote_encompassing(ranked, s.rows, so, 0.01);
+  EXPECT_EQ(ranked[0].effect, "noisy_truth");
+  EXPECT_EQ(ranked[0].encompasses, "exact_mimic");
+  EXPECT_LT(ranked[0].p_encompassing[0], ranked[0].p_encompassing[1]);
+  EXPECT_LT(ranked[0].p_encompassing[1], 0.01) << "outweighing, not encompassing";
+  compare_with_best(ranked, s.rows, so, 0.01);
+  EXPECT_FALSE(ranked[1].indistinguishable_from_best);
+  EXPECT_LT(ranked[1].p_beyond_best, 0.01) << "the data may lack both";
+}

@@ -43,7 +43,10 @@ void promote_encompassing(std::vector<Candidate>& ranked, const TestedRows& rows
       if (!c.significant || displaced.count(c.effect)) continue;
       const double beyond = conditional_p_value(rows, ranked.front(), c, so);
       const double back = conditional_p_value(rows, c, ranked.front(), so);
-      if (beyond < alpha && back >= alpha) {
+      // Encompassing: c explains a significant part beyond the first, the first nothing beyond c.
+      // Outweighing: each explains a significant part beyond the other (the data may lack both),
+      // and c's part is the more significant: added first, c leaves the other the less to explain.
+      if (beyond < alpha && (back >= alpha || beyond < back)) {
         c.encompasses = ranked.front().effect;
         c.p_encompassing = {beyond, back};
         displaced.insert(c.encompasses);

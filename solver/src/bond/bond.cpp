@@ -15,14 +15,28 @@ void require(bool ok, const std::string& where, const std::string& field, const 
   if (!ok) throw std::invalid_argument(where + "." + field + ": " + what);
 }
 
-// Rotation taking unit vector u onto unit vector v (Rodrigues), applied to x.
-Vec3 rotate_between(const Vec3& u, const Vec3& v, const Vec3& x) {
-  const Vec3 k = u.cross(v);
-  const double s = k.norm(), c = u.dot(v);
-  if (s < 1e-300) return x;  // parallel (the contact plane did not turn)
-  const Vec3 a = k / s;
-  return x * c + a.cross(x) * s + a * (a.dot(x)) * (1.0 - c);
-}
+// The rotation taking unit vector u onto unit vector v (Rodrigues), worked out once per bond and
+// step and applied to both the shear force and the moment: the axis needs a square root and a
+// division, the costliest part of the bond update.
+class PlaneTurn {
+ public:
+  PlaneTurn(const Vec3& u, const Vec3& v) {
+    const Vec3 k = u.cross(v);
+    s_ = k.norm();
+    c_ = u.dot(v);
+    turned_ = s_ >= 1e-300;  // otherwise parallel: the contact plane did not turn
+    if (turned_) a_ = k / s_;
+  }
+  Vec3 apply(const Vec3& x) const {
+    if (!turned_) return x;
+    return x * c_ + a_.cross(x) * s_ + a_ * (a_.dot(x)) * (1.0 - c_);
+  }
+
+ private:
+  Vec3 a_ = Vec3::Zero();
+  double s_ = 0.0, c_ = 1.0;
+  bool turned_ = false;
+};
 
 }  // namespace
 
@@ -170,8 +184,9 @@ void BondPart::add_forces(System& system, ForceSink& sink) {
       const Vec3 n_old(o[bond_slot::kN], o[bond_slot::kN + 1], o[bond_slot::kN + 2]);
       Vec3 Fs(o[bond_slot::kFs], o[bond_slot::kFs + 1], o[bond_slot::kFs + 2]);
       Vec3 M(o[bond_slot::kM], o[bond_slot::kM + 1], o[bond_slot::kM + 2]);
-      Fs = rotate_between(n_old, n, Fs);
-      M = rotate_between(n_old, n, M);
+      const PlaneTurn turn(n_old, n);
+      Fs = turn.apply(Fs);
+      M = turn.apply(M);
       Fs -= Fs.dot(n) * n;  // keep it in the plane against round-off
       // Contact point halfway across the gap, so the pair's angular momentum is conserved.
       const double gap = dist - ra - rb;

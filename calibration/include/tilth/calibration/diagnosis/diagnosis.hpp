@@ -21,7 +21,9 @@
 //    such a candidate is reported, not ranked.
 //  - ranking: by predicted ΔBIC (−LM + q ln n), most negative first; then a significant candidate
 //    that encompasses the first (explains a significant part beyond it at alpha, while the first
-//    explains nothing significant beyond it: the J test, Davidson & MacKinnon 1981) moves to first.
+//    explains nothing significant beyond it: the J test, Davidson & MacKinnon 1981) moves to first,
+//    and so does one that outweighs it (each explains a significant part beyond the other, this
+//    one's the more significant; encompassing.hpp).
 //  - σ² = 1 (Σ stated by the data); rᵀr/n when the job's uncertainty.scale_by_chi2 says Σ is
 //    only relative.
 //  - a boundary-neutral parameter is tested two-sided with χ²(q): conservative (the exact
@@ -86,8 +88,9 @@ struct Candidate {
   bool tested_against_best = false;
   bool indistinguishable_from_best = false;
   // Set on the first when it was moved above a candidate with a lower ΔBIC that it encompasses
-  // (explains significantly beyond it, while that one explains nothing beyond it: the J test):
-  // that candidate, and the two p-values {this beyond it, it beyond this}.
+  // (explains significantly beyond it, while that one explains nothing beyond it: the J test) or
+  // outweighs (both beyond the other, this one with the smaller p): that candidate, and the two
+  // p-values {this beyond it, it beyond this}; the second < alpha marks outweighing.
   std::string encompasses;
   std::array<double, 2> p_encompassing{1.0, 1.0};
   Eigen::MatrixXd Z;                // whitened sensitivities on the tested rows (not serialised)

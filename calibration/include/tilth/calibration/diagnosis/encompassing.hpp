@@ -12,7 +12,11 @@
 //    first while the first explains nothing significant beyond it "encompasses" the first (Mizon
 //    & Richard 1986) and moves to first. Why it can happen: ΔBIC charges each candidate for the
 //    noise of its own sensitivities (score_test.hpp), so a noisier signature can rank below one it
-//    explains away.
+//    explains away. When each explains a significant part beyond the other (the data may lack
+//    both), the one whose part beyond the other is the more significant (the smaller conditional
+//    p) "outweighs" it and goes first: with it added, the other has the less left to explain.
+//    The two conditional tests weigh the same rows and charge each signature's noise alike, so
+//    their p-values are comparable where the ΔBIC of noisier and cleaner signatures is not.
 //  - compare_with_best: every other significant candidate against the (final) first, both ways,
 //    for the findings: indistinguishable (neither beyond the other), a runner-up (nothing beyond
 //    the first), or a second missing effect (significant beyond the first).
@@ -32,8 +36,9 @@ double conditional_p_value(const TestedRows& rows, const Candidate& given, const
                            const ScoreTestOptions& so);
 
 // Reorders `ranked` (sorted by ΔBIC, significant flags set): while a significant candidate
-// encompasses the first, it moves to first and records `encompasses` / `p_encompassing`. A
-// candidate once displaced never returns, so this ends.
+// encompasses or outweighs the first, it moves to first and records `encompasses` (the effect it
+// displaced) and `p_encompassing` {p beyond it, p of it beyond}; p_encompassing[1] < alpha marks
+// outweighing. A candidate once displaced never returns, so this ends.
 void promote_encompassing(std::vector<Candidate>& ranked, const TestedRows& rows, const ScoreTestOptions& so,
                           double alpha);
 
