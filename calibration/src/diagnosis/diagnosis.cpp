@@ -311,20 +311,21 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
   F.push_back(fmt::format("baseline fit: weighted SS {:.4g} over {} tested rows ({} free parameters), RMS whitened "
                           "residual {:.3g}, chi2 p = {}",
                           d.rss, d.n_rows, d.n_free, d.rms, p_text(d.chi2_p_value)));
-  if (best && !best->encompasses.empty() && best->p_encompassing[1] < opt.alpha)
-    F.push_back(fmt::format("{} is first although {} has the lower delta BIC: each explains a significant part of the "
-                            "misfit beyond the other, {} beyond {} the more (p = {}) than {} beyond {} (p = {}); add {} "
-                            "first, and the data may lack both (J test, Davidson & MacKinnon 1981)",
-                            best->effect, best->encompasses, best->effect, best->encompasses,
-                            p_text(best->p_encompassing[0]), best->encompasses, best->effect,
-                            p_text(best->p_encompassing[1]), best->effect));
-  else if (best && !best->encompasses.empty())
+  if (best && !best->encompasses.empty()) {
+    // Encompassing (the displaced one explains nothing beyond) or outweighing (less, but
+    // significant: both may be missing); encompassing.hpp.
+    const bool outweighs = best->p_encompassing[1] < opt.alpha;
     F.push_back(fmt::format("{} is first although {} has the lower delta BIC: {} explains a significant part of the "
-                            "misfit beyond {} (p = {}), {} nothing significant beyond {} (p = {}); {} encompasses it "
-                            "(J test, Davidson & MacKinnon 1981)",
+                            "misfit beyond {} (p = {}), {} {} beyond {} (p = {}); {} (J test, Davidson & MacKinnon "
+                            "1981)",
                             best->effect, best->encompasses, best->effect, best->encompasses,
-                            p_text(best->p_encompassing[0]), best->encompasses, best->effect,
-                            p_text(best->p_encompassing[1]), best->effect));
+                            p_text(best->p_encompassing[0]), best->encompasses,
+                            outweighs ? "a weaker but significant part" : "nothing significant", best->effect,
+                            p_text(best->p_encompassing[1]),
+                            outweighs ? fmt::format("{} outweighs it: add {} first, and the data may lack both",
+                                                    best->effect, best->effect)
+                                      : fmt::format("{} encompasses it", best->effect)));
+  }
   if (best) {
     F.push_back(fmt::format("{} explains the misfit best: predicted drop in weighted SS {:.4g} (LM = {:.4g}, p = {}, "
                             "Bonferroni p = {}), one-step estimate {}; refit with `tilth diagnose DIR --add {}`",
