@@ -13,6 +13,7 @@
 
 #include "test_diag_support.hpp"
 #include "test_simulator_wrappers.hpp"
+#include "tilth/calibration/diagnosis/add_effect.hpp"
 #include "tilth/calibration/diagnosis/diagnosis.hpp"
 #include "tilth/calibration/simulation.hpp"
 
@@ -73,4 +74,38 @@ TEST(DiagnosisProbedChaos, MeasuredScatterIsChargedToEverySensitivityRun) {
   }
   EXPECT_GE(planted_first_probed, seeds - 1);
   EXPECT_GE(planted_first_unprobed, seeds - 1);
+}
+
+TEST(DiagnosisProbedChaos, AddingAnEffectReportsTheTestedRowsWhereTheDropIsCounted) {
+  // With the scatter probed, the diagnosis tests the rows at sqrt(σ² + s²), not at the stated σ
+  // the fit weighs its points with: the same residuals make a smaller weighted SS there. The drop
+  // is counted on the tested rows, so the result must carry their SS and RMS beside the fit's and
+  // say so, or "SS 229 -> 65, drop 53" reads as arithmetic gone wrong.
+  diagtest::register_all();
+  register_simulator("test.unreported_chaos", unreported_chaos);
+  auto exec = diagtest::executor();
+  const auto dir = diagtest::temp_dir("probed_chaos_add");
+  auto truth = diagtest::soil();
+  truth["damping_c0"] = 60.0;
+  const auto data = diagtest::write_draft_data(dir, truth, 4200);
+  const auto job_path = diagtest::write_job(dir, data, {"gamma_kg_m3"}, "test.unreported_chaos");
+  nlohmann::json job;
+  std::ifstream(job_path) >> job;
+  job["datasets"] = nlohmann::json::array({{{"file", data}, {"scatter_probes", 4}}});
+  std::ofstream(job_path) << job.dump(2);
+  const auto f = diagtest::fit_job(job_path, *exec);
+  const AddEffectResult a = add_effect(f.job, f.fit, "damping_line", *exec);
+  std::filesystem::remove_all(dir);
+  std::cout << "fit's points: SS " << a.before.weighted_ss << " -> " << a.after.weighted_ss << "; tested rows: SS "
+            << a.rows_ss_before << " -> " << a.rows_ss_after << " (" << a.rows_n << " rows)\n";
+  ASSERT_TRUE(a.rows_weigh_differently());
+  EXPECT_LT(a.rows_ss_before, a.before.weighted_ss) << "the probed scatter (4%) is above the stated sigma";
+  EXPECT_DOUBLE_EQ(a.actual_drop, a.rows_ss_before - a.rows_ss_after);
+  EXPECT_NEAR(a.rows_rms(a.rows_ss_before), std::sqrt(a.rows_ss_before / a.rows_n), 1e-12);
+  bool said = false;
+  for (const auto& s : a.findings) said |= s.find("tested rows the diagnosis weighs") != std::string::npos;
+  EXPECT_TRUE(said) << "the findings give the tested rows' SS beside the fit's";
+  const auto j = before_after_json(a, f.fit);
+  EXPECT_EQ(j["drop"]["rows_n"].get<int>(), a.rows_n);
+  EXPECT_NEAR(j["drop"]["rows_rms_after"].get<double>(), a.rows_rms(a.rows_ss_after), 1e-9);
 }

@@ -103,6 +103,7 @@ AddEffectResult add_effect(const Job& job, const FitResult& fit, const std::stri
   out.before = summarise(fit);
   out.after = summarise(out.fit);
   out.rows_ss_before = dg.rss;
+  out.rows_n = dg.n_rows;
   out.rows_ss_after = build_tested_rows(out.fit, options.aggregation).r.squaredNorm();
   out.predicted_drop = c.test.predicted_drop;
   out.actual_drop = out.rows_ss_before - out.rows_ss_after;
@@ -119,6 +120,12 @@ AddEffectResult add_effect(const Job& job, const FitResult& fit, const std::stri
                                      "actual drop {:.4g} vs predicted {:.4g} (ratio {:.3g})",
                                      effect_name, out.before.weighted_ss, out.after.weighted_ss, out.before.rms,
                                      out.after.rms, out.actual_drop, out.predicted_drop, out.drop_ratio));
+  if (out.rows_weigh_differently())
+    out.findings.push_back(fmt::format(
+        "on the {} tested rows the diagnosis weighs (series aggregated, probed scatter where measured), where the drop "
+        "is counted: weighted SS {:.4g} -> {:.4g}, RMS whitened residual {:.3g} -> {:.3g}",
+        out.rows_n, out.rows_ss_before, out.rows_ss_after, out.rows_rms(out.rows_ss_before),
+        out.rows_rms(out.rows_ss_after)));
   if (out.refit_worse_than_baseline())
     out.findings.push_back(fmt::format(
         "the refit ended worse than the baseline (weighted SS {:.4g} > {:.4g}): with {} at its neutral value the model "
@@ -165,7 +172,10 @@ nlohmann::json before_after_json(const AddEffectResult& r, const FitResult& befo
                {"actual", num(r.actual_drop)},
                {"ratio", num(r.drop_ratio)},
                {"rows_weighted_ss_before", num(r.rows_ss_before)},
-               {"rows_weighted_ss_after", num(r.rows_ss_after)}};
+               {"rows_weighted_ss_after", num(r.rows_ss_after)},
+               {"rows_n", r.rows_n},
+               {"rows_rms_before", num(r.rows_rms(r.rows_ss_before))},
+               {"rows_rms_after", num(r.rows_rms(r.rows_ss_after))}};
   nlohmann::json start = nlohmann::json::object();
   for (const auto& p : r.candidate.parameters) start[p.name] = {{"one_step", num(p.one_step)}, {"start", num(p.start)}};
   j["one_step"] = start;
@@ -202,7 +212,14 @@ std::string before_after_markdown(const AddEffectResult& r) {
   s += "| | before | after |\n|---|---|---|\n";
   s += fmt::format("| weighted SS | {:.4g} | {:.4g} |\n", r.before.weighted_ss, r.after.weighted_ss);
   s += fmt::format("| RMS whitened residual | {:.3g} | {:.3g} |\n", r.before.rms, r.after.rms);
-  s += fmt::format("| chi2 p-value | {:.3g} | {:.3g} |\n\n", r.before.chi2_p_value, r.after.chi2_p_value);
+  s += fmt::format("| chi2 p-value | {:.3g} | {:.3g} |\n", r.before.chi2_p_value, r.after.chi2_p_value);
+  if (r.rows_weigh_differently()) {
+    s += fmt::format("| weighted SS, the diagnosis' {} tested rows | {:.4g} | {:.4g} |\n", r.rows_n, r.rows_ss_before,
+                     r.rows_ss_after);
+    s += fmt::format("| RMS whitened residual, tested rows | {:.3g} | {:.3g} |\n", r.rows_rms(r.rows_ss_before),
+                     r.rows_rms(r.rows_ss_after));
+  }
+  s += "\n";
   s += fmt::format("Drop in weighted SS: actual {:.4g}, predicted by the score test {:.4g} (ratio {:.3g}).\n\n",
                    r.actual_drop, r.predicted_drop, r.drop_ratio);
   s += "| parameter | one-step start | fitted | 95% interval |\n|---|---|---|---|\n";

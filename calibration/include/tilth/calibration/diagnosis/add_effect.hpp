@@ -8,6 +8,8 @@
 // fit's points), the actual drop in weighted SS against the predicted one (both on the same tested
 // rows as the diagnosis, so series aggregation is applied to both alike), and the new parameters
 // with their 95% intervals.
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -28,6 +30,15 @@ struct AddEffectResult {
   std::string effect;
   ErrorSummary before, after;
   double rows_ss_before = 0.0, rows_ss_after = 0.0;  // on the diagnosis' tested rows
+  int rows_n = 0;                                     // how many tested rows
+  // The tested rows weigh differently from the fit's points when series are aggregated or a data
+  // set's scatter was probed ("scatter_probes": its rows at the measured scatter, not the stated
+  // σ); the findings then give both, since the drop is on the tested rows.
+  bool rows_weigh_differently() const {
+    return std::abs(rows_ss_before - before.weighted_ss) > 1e-9 * std::max(1.0, before.weighted_ss) ||
+           rows_n != before.n;
+  }
+  double rows_rms(double ss) const { return rows_n > 0 ? std::sqrt(ss / rows_n) : 0.0; }
   double predicted_drop = 0.0, actual_drop = 0.0;     // rows_ss_before − rows_ss_after
   double drop_ratio = 0.0;                            // actual / predicted (0 when predicted is 0)
   // The refit ended with a larger weighted SS than the baseline. The model is nested (the effect
@@ -54,7 +65,7 @@ AddEffectResult add_effect(const Job& job, const FitResult& fit, const std::stri
 // The "before_after" block (format "tilth.before_after/1"), in the report writer's layout
 // (report_writer.hpp): effect, labels, before/after = the two fit.json objects, predicted_drop,
 // actual_drop; plus error_before/error_after {n, weighted_ss, rms_whitened_residual,
-// chi2_p_value}, drop {predicted, actual, ratio, rows_weighted_ss_before/after}, refit_worse_than_baseline, one_step,
+// chi2_p_value}, drop {predicted, actual, ratio, rows_weighted_ss_before/after, rows_n, rows_rms_before/after}, refit_worse_than_baseline, one_step,
 // score_test, effect_parameters [{name, unit, value, start, se, interval, identified, at_bound}],
 // parameters [{name, before, after}], points [per-point predictions before and after],
 // generic_tests_after, findings, simulations.
