@@ -100,6 +100,37 @@ TEST(ReproduceStandin, DraftErrorFallsToTheNoiseLevel) {
   }
 }
 
+TEST(ReproduceStandin, EachSpeedsMissIsSetAgainstItsNoiseAndTheFindingCountsThem) {
+  // The paper's 4% per speed is checkable only where 4% is above the noise: each row carries the
+  // miss in units of the data's σ and the refit prediction's own error in quadrature, and one
+  // finding says how many speeds are within 4%, how many beyond it only within 2 noise units.
+  const auto& r = shared().r;
+  int within = 0, unresolved = 0, n = 0;
+  for (const auto& d : r.report["draft"]) {
+    ASSERT_TRUE(d["after_in_noise_units"].is_number()) << d.dump();
+    const double se = d["refit_se"].is_number() ? d["refit_se"].get<double>() : 0.0;
+    const double noise = std::sqrt(d["sigma"].get<double>() * d["sigma"].get<double>() + se * se);
+    EXPECT_NEAR(d["after_in_noise_units"].get<double>(), (d["refit"].get<double>() - d["measured"].get<double>()) / noise,
+                1e-9);
+    const double err = std::fabs(d["error_after"].get<double>());
+    ++n;
+    if (err <= 0.04)
+      ++within;
+    else if (std::fabs(d["after_in_noise_units"].get<double>()) <= 2.0)
+      ++unresolved;
+  }
+  std::string finding;
+  for (const auto& f : r.report["findings"])
+    if (f.get<std::string>().rfind("Draft after the refit:", 0) == 0) finding = f.get<std::string>();
+  ASSERT_FALSE(finding.empty()) << r.report["findings"].dump();
+  EXPECT_NE(finding.find(std::to_string(within) + " of " + std::to_string(n) + " speeds within the paper's 4%"),
+            std::string::npos)
+      << finding;
+  if (unresolved > 0) {
+    EXPECT_NE(finding.find(std::to_string(unresolved) + " beyond 4%"), std::string::npos) << finding;
+  }
+}
+
 TEST(ReproduceStandin, ReportFilesAreWritten) {
   const auto out = shared().dir / "out";
   for (const char* f : {"report.json", "report.md", "report.html", "static/fit.json", "dynamic/fit.json",

@@ -89,6 +89,36 @@ struct Fits {
   std::string stage;
 };
 
+// Where the paper's 1–4% is met, and where the noise does not resolve 4% (the issue's "where the
+// noise allows it"): a speed beyond 4% but within 2 noise units is a miss these data cannot
+// tell from noise; one beyond both is a real miss.
+std::string draft_accuracy_finding(const nlohmann::json& draft) {
+  constexpr double kPaperAccuracy = 0.04, kNoiseUnits = 2.0;
+  int n = 0, within = 0, unresolved = 0;
+  std::string real_misses;
+  for (const auto& d : draft) {
+    if (!d["error_after"].is_number() || !d["after_in_noise_units"].is_number()) continue;
+    ++n;
+    const double err = std::fabs(d["error_after"].get<double>()), z = std::fabs(d["after_in_noise_units"].get<double>());
+    if (err <= kPaperAccuracy) {
+      ++within;
+    } else if (z <= kNoiseUnits) {
+      ++unresolved;
+    } else {
+      real_misses += (real_misses.empty() ? "" : ", ") + fmt(d["x"].is_number() ? d["x"].get<double>() : NAN, "%g") + " (" +
+                     fmt(100 * d["error_after"].get<double>(), "%+.1f") + "%, " +
+                     fmt(d["after_in_noise_units"].get<double>(), "%+.1f") + " noise units)";
+    }
+  }
+  std::string s = "Draft after the refit: " + std::to_string(within) + " of " + std::to_string(n) +
+                  " speeds within the paper's 4%";
+  if (unresolved > 0)
+    s += "; " + std::to_string(unresolved) + " beyond 4% but within " + fmt(kNoiseUnits, "%g") +
+         " noise units (the data's σ and the prediction's own error in quadrature), a miss these data do not resolve";
+  s += real_misses.empty() ? "; none beyond the noise." : "; beyond the noise at " + real_misses + ".";
+  return s;
+}
+
 }  // namespace
 
 nlohmann::json reproduction_json(const Reproduction& r) {
@@ -179,11 +209,21 @@ nlohmann::json reproduction_json(const Reproduction& r) {
                           {"baseline", num(p.prediction)},
                           {"error_before", num(p.prediction / p.measured - 1)}};
       if (k < after.size()) {
+        // The miss in units of the noise it is measured against: the data's σ and the refit
+        // prediction's own error (a mean over specimens), independent, so in quadrature. The
+        // paper's 4% is only checkable where 4% is above that noise.
+        const double noise = std::hypot(p.sigma, std::isfinite(after[k]->prediction_se) ? after[k]->prediction_se : 0.0);
         e["refit"] = num(after[k]->prediction);
+        e["refit_se"] = num(after[k]->prediction_se);
         e["error_after"] = num(after[k]->prediction / after[k]->measured - 1);
+        e["noise_after"] = num(noise);
+        e["after_in_noise_units"] = num(noise > 0 ? (after[k]->prediction - p.measured) / noise : NAN);
       } else {
         e["refit"] = nullptr;
+        e["refit_se"] = nullptr;
         e["error_after"] = nullptr;
+        e["noise_after"] = nullptr;
+        e["after_in_noise_units"] = nullptr;
       }
       ++k;
       draft.push_back(e);
@@ -267,6 +307,7 @@ nlohmann::json reproduction_json(const Reproduction& r) {
     findings.push_back("Adding '" + r.effect + "' brings the largest draft error per speed from " + fmt(100 * worst_b, "%.1f") +
                        "% to " + fmt(100 * worst_a, "%.1f") + "% (RMS whitened residual " + fmt(r.added.before.rms, "%.2f") +
                        " → " + fmt(r.added.after.rms, "%.2f") + ").");
+    findings.push_back(draft_accuracy_finding(draft));
     if (r.added.refit_worse_than_baseline())
       findings.push_back("The refit ended WORSE than the baseline: with '" + r.effect +
                          "' at its neutral value the model is the baseline, so the optimiser failed here; its values are "
@@ -317,7 +358,8 @@ void write_reproduction_report(const std::string& dir, const Reproduction& r) {
   std::vector<std::vector<std::string>> m, b, a;
   for (const auto& d : j["draft"]) {
     rows.push_back({fmt_j(d["x"]), fmt_j(d["measured"], "%.1f"), fmt_j(d["sigma"], "%.1f"), fmt_j(d["baseline"], "%.1f"),
-                    pct(d["error_before"]), fmt_j(d["refit"], "%.1f"), pct(d["error_after"])});
+                    pct(d["error_before"]), fmt_j(d["refit"], "%.1f"), pct(d["error_after"]),
+                    fmt_j(d["after_in_noise_units"], "%+.2f")});
     if (!d["x"].is_number()) continue;
     const std::string x = report::gp_num(d["x"].get<double>());
     m.push_back({x, report::gp_num(d["measured"].get<double>()), report::gp_num(d["sigma"].get<double>())});
@@ -326,7 +368,11 @@ void write_reproduction_report(const std::string& dir, const Reproduction& r) {
     if (d["refit"].is_number())
       a.push_back({x, report::gp_num(d["refit"].get<double>()), report::gp_num(100 * d["error_after"].get<double>())});
   }
-  doc.table({r.plan.draft_covariate, "data [N]", "σ [N]", "baseline [N]", "error before", "refit [N]", "error after"}, rows);
+  doc.table({r.plan.draft_covariate, "data [N]", "σ [N]", "baseline [N]", "error before", "refit [N]", "error after",
+             "after in noise units"},
+            rows);
+  doc.paragraph("Noise units: (refit − data) / √(σ² + se²), se the refit prediction's own error (a mean over "
+                "specimens). Beyond 4% but within 2 units is a miss these data do not resolve.");
   if (!m.empty()) {
     const std::string label_after = r.effect_added ? "refit (+" + r.effect + ")" : "refit";
     std::string body = report::gp_datablock("m", m) + report::gp_datablock("b", b) + report::gp_datablock("a", a);
