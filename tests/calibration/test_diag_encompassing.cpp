@@ -151,3 +151,41 @@ TEST(Encompassing, TheNoisyTruthOutweighsAMimicThatAlsoExplainsSomethingBeyondIt
   EXPECT_FALSE(ranked[1].indistinguishable_from_best);
   EXPECT_LT(ranked[1].p_beyond_best, 0.01) << "the data may lack both";
 }
+
+TEST(Encompassing, WherePValuesUnderflowTheEvidenceStillOrdersTheCandidates) {
+  // r = 100 z + 60 u with exact signatures along z and along u: each explains a part beyond the
+  // other so large that both conditional p-values underflow to 0 in doubles. Their evidence −ln p
+  // (asymptotic there) stays finite and ordered: z's part beyond u (≈ 100² × 60) is the larger.
+  LinearCase s = make_case(77);
+  s.rows.r = 10.0 * s.rows.r + 60.0 * s.u;  // 10 (10 z + ε) + 60 u
+  s.rows.r.array() -= s.rows.r.mean();
+  const ScoreTestOptions so;
+  const Candidate along_z = candidate_of("along_z", s.z, 0.0, s, so);
+  const Candidate along_u = candidate_of("along_u", s.u, 0.0, s, so);
+  const ConditionalTest z_beyond = conditional_test(s.rows, along_u, along_z, so);
+  const ConditionalTest u_beyond = conditional_test(s.rows, along_z, along_u, so);
+  std::cout << "-ln p: z beyond u " << z_beyond.minus_log_p << ", u beyond z " << u_beyond.minus_log_p << "\n";
+  ASSERT_EQ(z_beyond.p, 0.0) << "the construction: p underflows";
+  ASSERT_EQ(u_beyond.p, 0.0) << "the construction: p underflows";
+  EXPECT_TRUE(std::isfinite(z_beyond.minus_log_p) && std::isfinite(u_beyond.minus_log_p));
+  EXPECT_GT(u_beyond.minus_log_p, 700.0) << "beyond what a double's p can hold";
+  EXPECT_GT(z_beyond.minus_log_p, u_beyond.minus_log_p);
+  auto ranked = ranked_by_bic({along_u, along_z});
+  promote_encompassing(ranked, s.rows, so, 0.01);
+  EXPECT_EQ(ranked[0].effect, "along_z");
+}
+
+TEST(Encompassing, TheEvidenceOfAConditionalTestIsMinusLnP) {
+  // Where p is representable, the evidence is exactly −ln p (the asymptotic branch only takes over
+  // where p underflows); checked on the outweighing construction.
+  LinearCase s = make_case(2024);
+  s.rows.r += 2.5 * s.u;
+  s.rows.r.array() -= s.rows.r.mean();
+  const ScoreTestOptions so;
+  const Candidate truth = candidate_of("noisy_truth", s.z + 0.2 * s.noise, 0.2, s, so);
+  const Candidate mimic = candidate_of("exact_mimic", s.z + 1.9 * s.u, 0.0, s, so);
+  const ConditionalTest t = conditional_test(s.rows, truth, mimic, so);
+  ASSERT_GT(t.p, 0.0);
+  EXPECT_NEAR(t.minus_log_p, -std::log(t.p), 1e-9 * std::max(1.0, t.minus_log_p));
+  EXPECT_DOUBLE_EQ(conditional_p_value(s.rows, truth, mimic, so), t.p);
+}

@@ -7,8 +7,25 @@
 
 namespace tilth::calibration {
 
+namespace {
+
+// −ln p of a χ²(k) statistic x, finite where p underflows to 0 (x beyond ~1400): from the leading
+// term of the upper incomplete gamma's asymptotic series, Q(k/2, x/2) ≈ (x/2)^(k/2−1) e^(−x/2) / Γ(k/2).
+// Two very strong candidates (p = 0 both ways in doubles) are still ordered by their evidence.
+double minus_log_p(double p, double x, double k) {
+  if (p > 1e-280) return -std::log(p);
+  return 0.5 * x - (0.5 * k - 1.0) * std::log(0.5 * x) + std::lgamma(0.5 * k);
+}
+
+}  // namespace
+
 double conditional_p_value(const TestedRows& rows, const Candidate& given, const Candidate& tested,
                            const ScoreTestOptions& so) {
+  return conditional_test(rows, given, tested, so).p;
+}
+
+ConditionalTest conditional_test(const TestedRows& rows, const Candidate& given, const Candidate& tested,
+                                 const ScoreTestOptions& so) {
   // With `given` freed, the model is r = Jδ + Z_given γ + ε, but Z_given was measured with error
   // E (row covariance C_k): the residual then carries −E γ besides ε, row variance σ² + γᵀC_kγ.
   // Ignored, that noise is a residual the test takes for signal, and any candidate correlates with
@@ -30,7 +47,8 @@ double conditional_p_value(const TestedRows& rows, const Candidate& given, const
   SensitivityNoise noise = tested.Z_noise;
   for (std::size_t k = 0; k < noise.size(); ++k) noise[k] *= w(static_cast<Eigen::Index>(k)) * w(static_cast<Eigen::Index>(k));
   const ScoreTest t = score_test(r, ResidualProjector(J), Z, so, noise);
-  return t.confounded ? 1.0 : t.p_value;
+  if (t.confounded) return {};
+  return {t.p_value, minus_log_p(t.p_value, t.LM, t.q_effective)};
 }
 
 void promote_encompassing(std::vector<Candidate>& ranked, const TestedRows& rows, const ScoreTestOptions& so,
@@ -41,14 +59,14 @@ void promote_encompassing(std::vector<Candidate>& ranked, const TestedRows& rows
     for (std::size_t i = 1; i < ranked.size() && !moved; ++i) {
       Candidate& c = ranked[i];
       if (!c.significant || displaced.count(c.effect)) continue;
-      const double beyond = conditional_p_value(rows, ranked.front(), c, so);
-      const double back = conditional_p_value(rows, c, ranked.front(), so);
+      const ConditionalTest beyond = conditional_test(rows, ranked.front(), c, so);
+      const ConditionalTest back = conditional_test(rows, c, ranked.front(), so);
       // Encompassing: c explains a significant part beyond the first, the first nothing beyond c.
       // Outweighing: each explains a significant part beyond the other (the data may lack both),
       // and c's part is the more significant: added first, c leaves the other the less to explain.
-      if (beyond < alpha && (back >= alpha || beyond < back)) {
+      if (beyond.p < alpha && (back.p >= alpha || beyond.minus_log_p > back.minus_log_p)) {
         c.encompasses = ranked.front().effect;
-        c.p_encompassing = {beyond, back};
+        c.p_encompassing = {beyond.p, back.p};
         displaced.insert(c.encompasses);
         const auto at = ranked.begin() + static_cast<std::ptrdiff_t>(i);
         std::rotate(ranked.begin(), at, at + 1);  // c first, the others keep their order

@@ -35,6 +35,15 @@ namespace tilth::calibration {
 double conditional_p_value(const TestedRows& rows, const Candidate& given, const Candidate& tested,
                            const ScoreTestOptions& so);
 
+// The same test with its evidence −ln p, finite where p underflows (LM beyond ~1400), so that
+// two very strong candidates are still ordered. Confounded: p = 1, evidence 0.
+struct ConditionalTest {
+  double p = 1.0;
+  double minus_log_p = 0.0;
+};
+ConditionalTest conditional_test(const TestedRows& rows, const Candidate& given, const Candidate& tested,
+                                 const ScoreTestOptions& so);
+
 // Reorders `ranked` (sorted by ΔBIC, significant flags set): while a significant candidate
 // encompasses or outweighs the first, it moves to first and records `encompasses` (the effect it
 // displaced) and `p_encompassing` {p beyond it, p of it beyond}; p_encompassing[1] < alpha marks
