@@ -1,6 +1,8 @@
-// `tilth diagnose DIR [--add EFFECT]`: where the fitted model fails and which registered effect is
-// missing (DIR/diagnosis.json, DIR/diagnosis.md, the directory's report), or refit with an
-// effect switched on and compare (DIR/add_<effect>/, DIR/before_after.json).
+// `tilth diagnose DIR [--add EFFECT]...`: where the fitted model fails and which registered effect
+// is missing (DIR/diagnosis.json, DIR/diagnosis.md, the directory's report), or refit with an
+// effect switched on and compare (DIR/add_<effect>/, DIR/before_after.json); several --add refit
+// each and compare the refits.
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 
@@ -21,7 +23,8 @@ namespace {
 using namespace tilth::calibration;
 
 struct DiagnoseArgs {
-  std::string dir, add, store;
+  std::string dir, store;
+  std::vector<std::string> add;
   std::vector<std::string> effects;
   int threads = 0;
   bool no_store = false, no_report = false, quiet = false;
@@ -41,7 +44,7 @@ int run(const DiagnoseArgs& a) {
   register_effect_simulators();
   register_builtin_effects();
   if (tilth::app::ran_as_mpi_worker()) return 0;
-  if (!a.add.empty()) find_effect(a.add);  // unknown effect: fail before reading anything else
+  for (const auto& e : a.add) find_effect(e);  // unknown effect: fail before reading anything else
   for (const auto& e : a.effects) find_effect(e);
   const FitDirectory fd = read_fit_directory(a.dir);  // no finished fit → clear error
   ExecutorOptions eo = tilth::app::executor_options(a.threads, a.quiet);
@@ -60,10 +63,25 @@ int run(const DiagnoseArgs& a) {
     std::cout << diagnosis_summary_text(d);
     std::cout << "wrote " << (std::filesystem::path(a.dir) / "diagnosis.json").string() << "\n";
   } else {
-    const AddEffectResult r = add_effect(fd.job, fd.fit, a.add, *exec, opt);
-    const std::string sub = write_add_effect(a.dir, r, fd.fit);
-    std::cout << before_after_markdown(r);
-    std::cout << "wrote " << sub << " and " << (std::filesystem::path(a.dir) / "before_after.json").string() << "\n";
+    // One refit per named effect, each from the same baseline; with several, they are compared on
+    // what the refits reached (compare_added_effects) and the best one's before/after is the
+    // directory's (DIR/before_after.json).
+    std::vector<AddEffectResult> results;
+    std::vector<std::string> seen;
+    for (const auto& effect : a.add) {
+      if (std::find(seen.begin(), seen.end(), effect) != seen.end()) continue;  // named twice: one refit
+      seen.push_back(effect);
+      results.push_back(add_effect(fd.job, fd.fit, effect, *exec, opt));
+      const std::string sub = write_add_effect(a.dir, results.back(), fd.fit);
+      std::cout << before_after_markdown(results.back());
+      std::cout << "wrote " << sub << "\n";
+    }
+    if (results.size() > 1) {
+      const AddedComparison c = compare_added_effects(results);
+      std::cout << "\n# The added effects compared\n\n" << c.markdown << "\n- " << c.finding << "\n";
+      write_add_effect(a.dir, results[c.order.front()], fd.fit);
+    }
+    std::cout << "wrote " << (std::filesystem::path(a.dir) / "before_after.json").string() << "\n";
   }
   if (!a.no_report) write_report(a.dir, a.quiet);
   return 0;
@@ -74,7 +92,10 @@ tilth::app::Registration reg{
      [](CLI::App& sub) {
        auto a = std::make_shared<DiagnoseArgs>();
        sub.add_option("DIR", a->dir, "output directory of `tilth fit` (holds fit.json and job.json)")->required();
-       sub.add_option("--add", a->add, "refit with this effect's parameters freed and compare before/after");
+       sub.add_option("--add", a->add,
+                      "refit with this effect's parameters freed and compare before/after; repeat it (--add A --add B) "
+                      "to refit each and compare what the refits reach")
+           ->allow_extra_args(false);
        sub.add_option("--effects", a->effects, "test only these registered effects (default: all)");
        sub.add_option("--threads", a->threads, "threads of the local pool (0 = all cores)");
        sub.add_option("--store", a->store, "run-store directory (default DIR/store; 'none' = no store)");

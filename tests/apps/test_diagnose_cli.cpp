@@ -93,3 +93,31 @@ TEST(DiagnoseCli, StoreOptionUsesTheGivenRunStore) {
   EXPECT_EQ(read_json(out / "diagnosis.json").at("candidates").at(0).at("effect"), "damping_line");
   fs::remove_all(dir);
 }
+
+// Two effects added in one call: each is refitted from the same baseline and written to its own
+// DIR/add_<effect>/; the comparison names the one whose refit reached the lower BIC on the tested
+// rows (on damping-line data, the damping line), and DIR/before_after.json is that one's.
+TEST(DiagnoseCli, TwoAddedEffectsAreRefittedAndComparedOnWhatTheRefitsReach) {
+  diagtest::register_all();
+  const fs::path dir = diagtest::temp_dir("cli_compare");
+  auto truth = diagtest::soil();
+  truth["damping_c0"] = 30.0;
+  truth["damping_c1"] = -8.0;
+  const std::string data = diagtest::write_draft_data(dir, truth, 303);
+  const std::string job = diagtest::write_job(dir, data, {"gamma_kg_m3"});
+  const fs::path out = dir / "fit";
+  CliRun r = run("fit " + job + " --out " + out.string() + " --threads 2 --store none --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = run("diagnose " + out.string() + " --add rolling_resistance --add damping_line --threads 2 --no-store --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(fs::exists(out / "add_damping_line" / "before_after.json"));
+  EXPECT_TRUE(fs::exists(out / "add_rolling_resistance" / "before_after.json"));
+  EXPECT_NE(r.out.find("The added effects compared"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("refitted, damping_line fits best"), std::string::npos) << r.out;
+  const auto ba = read_json(out / "before_after.json");
+  EXPECT_EQ(ba.at("effect"), "damping_line") << "the directory's before/after is the best refit's";
+  const auto rolling = read_json(out / "add_rolling_resistance" / "before_after.json");
+  EXPECT_LT(ba.at("drop").at("rows_weighted_ss_after").get<double>(),
+            rolling.at("drop").at("rows_weighted_ss_after").get<double>());
+  fs::remove_all(dir);
+}

@@ -65,3 +65,37 @@ TEST(AddEffectVerdict, RefitWorseThanTheBaselineIsFlaggedNotReportedAsAFit) {
   EXPECT_FALSE(b.refit_worse_than_baseline());
   std::filesystem::remove_all(dir);
 }
+
+// compare_added_effects on hand-built results: the order follows what the refits reached (BIC on
+// the tested rows: SS_after − SS_before + q ln n), not the score test's predicted drops, and a
+// refit that ended worse than the baseline is never best.
+TEST(AddedEffectsCompared, TheRefitsDecideAndAFailedRefitIsNeverBest) {
+  auto result = [](const std::string& name, int q, double predicted, double ss_after) {
+    AddEffectResult r;
+    r.effect = name;
+    r.rows_n = 18;
+    r.rows_ss_before = 277.0;
+    r.rows_ss_after = ss_after;
+    r.actual_drop = r.rows_ss_before - ss_after;
+    r.predicted_drop = predicted;
+    r.effect_parameters.resize(static_cast<std::size_t>(q));
+    return r;
+  };
+  // Measured shape (capillary-planted DEM data): the score test favoured rolling (205.6 against
+  // 129.8 predicted), the refits did not (21.2 against 47.8).
+  const std::vector<AddEffectResult> v = {result("rolling_resistance", 1, 205.6, 47.8), result("capillary", 1, 129.8, 21.2),
+                                          result("broken", 1, 300.0, 290.0)};
+  const AddedComparison c = compare_added_effects(v);
+  ASSERT_EQ(c.order.size(), 3u);
+  EXPECT_EQ(v[c.order[0]].effect, "capillary");
+  EXPECT_EQ(v[c.order[1]].effect, "rolling_resistance");
+  EXPECT_EQ(v[c.order[2]].effect, "broken") << "a refit worse than the baseline is last";
+  EXPECT_NEAR(c.delta_bic[1], 21.2 - 277.0 + std::log(18.0), 1e-9);
+  EXPECT_NE(c.finding.find("refitted, capillary fits best"), std::string::npos) << c.finding;
+  EXPECT_NE(c.finding.find("the score test had predicted the larger drop for rolling_resistance"), std::string::npos)
+      << c.finding;
+  EXPECT_NE(c.markdown.find("refit failed"), std::string::npos) << c.markdown;
+  // A second parameter costs ln n: an equal fit with two parameters ranks below one with one.
+  const AddedComparison d = compare_added_effects({result("two", 2, 10.0, 30.0), result("one", 1, 10.0, 30.0)});
+  EXPECT_EQ(d.order[0], 1u);
+}

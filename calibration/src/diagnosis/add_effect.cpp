@@ -104,6 +104,7 @@ AddEffectResult add_effect(const Job& job, const FitResult& fit, const std::stri
   out.after = summarise(out.fit);
   out.rows_ss_before = dg.rss;
   out.rows_n = dg.n_rows;
+  out.sigma_known = dg.sigma_known;
   out.rows_ss_after = build_tested_rows(out.fit, options.aggregation).r.squaredNorm();
   out.predicted_drop = c.test.predicted_drop;
   out.actual_drop = out.rows_ss_before - out.rows_ss_after;
@@ -203,6 +204,53 @@ nlohmann::json before_after_json(const AddEffectResult& r, const FitResult& befo
   j["findings"] = r.findings;
   j["simulations"] = r.simulations;
   return j;
+}
+
+AddedComparison compare_added_effects(const std::vector<AddEffectResult>& results) {
+  AddedComparison c;
+  for (const auto& r : results) {
+    const double n = std::max(1, r.rows_n), q = static_cast<double>(r.effect_parameters.size());
+    const double fit_term = r.sigma_known ? r.rows_ss_after - r.rows_ss_before
+                                          : n * std::log(std::max(r.rows_ss_after, 1e-300) / std::max(r.rows_ss_before, 1e-300));
+    c.delta_bic.push_back(fit_term + q * std::log(n));
+    c.order.push_back(c.order.size());
+  }
+  std::stable_sort(c.order.begin(), c.order.end(), [&](std::size_t a, std::size_t b) {
+    const bool wa = results[a].refit_worse_than_baseline(), wb = results[b].refit_worse_than_baseline();
+    if (wa != wb) return wb;  // a failed refit is never best
+    return c.delta_bic[a] < c.delta_bic[b];
+  });
+  c.markdown = "| effect | parameters | weighted SS after (tested rows) | RMS after | actual drop | predicted drop | "
+               "ΔBIC of the refit | |\n|---|---|---|---|---|---|---|---|\n";
+  for (std::size_t k = 0; k < c.order.size(); ++k) {
+    const AddEffectResult& r = results[c.order[k]];
+    std::string params;
+    for (const auto& p : r.effect_parameters)
+      params += fmt::format("{}{} = {:.4g} [{:.4g}, {:.4g}]", params.empty() ? "" : "; ", p.name, p.value, p.interval_lo,
+                            p.interval_hi);
+    c.markdown += fmt::format("| {} | {} | {:.4g} | {:.3g} | {:.4g} | {:.4g} | {:.4g} | {} |\n", r.effect, params,
+                              r.rows_ss_after, r.rows_rms(r.rows_ss_after), r.actual_drop, r.predicted_drop,
+                              c.delta_bic[c.order[k]],
+                              r.refit_worse_than_baseline() ? "refit failed (worse than the baseline)"
+                                                            : (k == 0 ? "best" : ""));
+  }
+  if (c.order.size() >= 2) {
+    const AddEffectResult& best = results[c.order[0]];
+    const AddEffectResult& next = results[c.order[1]];
+    c.finding = fmt::format(
+        "refitted, {} fits best: weighted SS on the tested rows {:.4g} (RMS {:.3g}) against {:.4g} (RMS {:.3g}) with {}; "
+        "ΔBIC {:.4g} against {:.4g}{}",
+        best.effect, best.rows_ss_after, best.rows_rms(best.rows_ss_after), next.rows_ss_after,
+        next.rows_rms(next.rows_ss_after), next.effect, c.delta_bic[c.order[0]], c.delta_bic[c.order[1]],
+        best.predicted_drop < next.predicted_drop
+            ? fmt::format(" (the score test had predicted the larger drop for {}: {:.4g} against {:.4g}; {}'s "
+                          "response is not linear in its parameters)",
+                          next.effect, next.predicted_drop, best.predicted_drop, best.effect)
+            : "");
+  } else if (c.order.size() == 1) {
+    c.finding = fmt::format("refitted with {}: ΔBIC {:.4g}", results[0].effect, c.delta_bic[0]);
+  }
+  return c;
 }
 
 std::string before_after_markdown(const AddEffectResult& r) {

@@ -39,6 +39,7 @@ struct AddEffectResult {
            rows_n != before.n;
   }
   double rows_rms(double ss) const { return rows_n > 0 ? std::sqrt(ss / rows_n) : 0.0; }
+  bool sigma_known = true;  // the data's σ is absolute (else only relative: SS scaled by χ²)
   double predicted_drop = 0.0, actual_drop = 0.0;     // rows_ss_before − rows_ss_after
   double drop_ratio = 0.0;                            // actual / predicted (0 when predicted is 0)
   // The refit ended with a larger weighted SS than the baseline. The model is nested (the effect
@@ -61,6 +62,22 @@ struct AddEffectResult {
 // the fit, std::runtime_error when its sensitivity runs fail (with the reason).
 AddEffectResult add_effect(const Job& job, const FitResult& fit, const std::string& effect, Executor& executor,
                            const DiagnosisOptions& options = {});
+
+// Several effects each added and refitted from the same baseline, compared on what the refits
+// actually reached rather than on the score test's local prediction: the score test linearises at
+// the neutral value, and an effect that saturates (a capillary bridge force hardly depends on the
+// water content once the bridge forms) or bends can explain more, or less, once refitted than its
+// signature promised. BIC of each refit on the diagnosis's tested rows, relative to the baseline:
+// SS_after − SS_before + q ln n with σ known, n ln(SS_after/SS_before) + q ln n when σ is only
+// relative; q the effect's parameter count. A refit that ended worse than the baseline is listed
+// but never best.
+struct AddedComparison {
+  std::vector<std::size_t> order;  // indices into the results, best first
+  std::vector<double> delta_bic;   // per result (input order)
+  std::string finding;             // which is best, by how much, against which
+  std::string markdown;            // a table of all
+};
+AddedComparison compare_added_effects(const std::vector<AddEffectResult>& results);
 
 // The "before_after" block (format "tilth.before_after/1"), in the report writer's layout
 // (report_writer.hpp): effect, labels, before/after = the two fit.json objects, predicted_drop,
