@@ -341,17 +341,19 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
           F.push_back(fmt::format("the data cannot tell {} from {}: neither explains a significant part of the misfit "
                                   "beyond the other (p = {} for {} beyond {}, p = {} the other way), so their order is "
                                   "not evidence; data the two act on differently (another test, or another covariate) "
-                                  "would separate them",
+                                  "would separate them, and `tilth diagnose DIR --add {} --add {}` refits both and "
+                                  "compares what the refits reach",
                                   best->effect, c.effect, p_text(c.p_beyond_best), c.effect, best->effect,
-                                  p_text(c.p_best_beyond)));
+                                  p_text(c.p_best_beyond), best->effect, c.effect));
         else if (c.p_beyond_best >= opt.alpha)
           F.push_back(fmt::format("{} explains nothing significant beyond {} (p = {}), {} a significant part beyond "
                                   "it (p = {}): a runner-up that correlates with the same miss",
                                   c.effect, best->effect, p_text(c.p_beyond_best), best->effect,
                                   p_text(c.p_best_beyond)));
         else
-          F.push_back(fmt::format("{} explains a significant part beyond {} too (p = {}): the data may lack both",
-                                  c.effect, best->effect, p_text(c.p_beyond_best)));
+          F.push_back(fmt::format("{} explains a significant part beyond {} too (p = {}): the data may lack both; "
+                                  "`tilth diagnose DIR --add {} --add {}` refits each and compares what the refits reach",
+                                  c.effect, best->effect, p_text(c.p_beyond_best), best->effect, c.effect));
       }
   } else {
     F.push_back(fmt::format("no registered effect is significant at Bonferroni p < {} ({} tested)", opt.alpha,
