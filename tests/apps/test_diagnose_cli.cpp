@@ -14,24 +14,31 @@ namespace {
 using cliapp::CliRun;
 using cliapp::run;
 using cliapp::read_json;
+
+// Soil-bin data with the damping line on (c0 = 30, c1 = −8, 2% noise, `seed`) in `dir`, fitted
+// without it by `tilth fit` into dir/fit (no store); returns that directory.
+fs::path fit_undamped_baseline(const fs::path& dir, std::uint64_t seed) {
+  auto truth = diagtest::soil();
+  truth["damping_c0"] = 30.0;
+  truth["damping_c1"] = -8.0;
+  const std::string data = diagtest::write_draft_data(dir, truth, seed);
+  const std::string job = diagtest::write_job(dir, data, {"gamma_kg_m3"});
+  const fs::path out = dir / "fit";
+  const CliRun r = run("fit " + job + " --out " + out.string() + " --threads 2 --store none --quiet");
+  EXPECT_EQ(r.code, 0) << r.out;
+  return out;
+}
 }  // namespace
 
 TEST(DiagnoseCli, FitDiagnoseAddDampingLine) {
   diagtest::register_all();
   const fs::path dir = diagtest::temp_dir("cli");
-  auto truth = diagtest::soil();
-  truth["damping_c0"] = 30.0;
-  truth["damping_c1"] = -8.0;
-  const std::string data = diagtest::write_draft_data(dir, truth, 301);
-  const std::string job = diagtest::write_job(dir, data, {"gamma_kg_m3"});
-  const fs::path out = dir / "fit";
-
-  CliRun r = run("fit " + job + " --out " + out.string() + " --threads 2 --store none --quiet");
-  ASSERT_EQ(r.code, 0) << r.out;
+  const fs::path out = fit_undamped_baseline(dir, 301);
+  ASSERT_TRUE(fs::exists(out / "fit.json"));
   const auto fit = read_json(out / "fit.json");
   EXPECT_LT(fit.at("p_value").get<double>(), 1e-4) << "the undamped baseline must miss";
 
-  r = run("diagnose " + out.string() + " --threads 2 --no-store --quiet");
+  CliRun r = run("diagnose " + out.string() + " --threads 2 --no-store --quiet");
   ASSERT_EQ(r.code, 0) << r.out;
   const auto d = read_json(out / "diagnosis.json");
   EXPECT_EQ(d.at("format"), "tilth.diagnosis/1");
@@ -100,15 +107,9 @@ TEST(DiagnoseCli, StoreOptionUsesTheGivenRunStore) {
 TEST(DiagnoseCli, TwoAddedEffectsAreRefittedAndComparedOnWhatTheRefitsReach) {
   diagtest::register_all();
   const fs::path dir = diagtest::temp_dir("cli_compare");
-  auto truth = diagtest::soil();
-  truth["damping_c0"] = 30.0;
-  truth["damping_c1"] = -8.0;
-  const std::string data = diagtest::write_draft_data(dir, truth, 303);
-  const std::string job = diagtest::write_job(dir, data, {"gamma_kg_m3"});
-  const fs::path out = dir / "fit";
-  CliRun r = run("fit " + job + " --out " + out.string() + " --threads 2 --store none --quiet");
-  ASSERT_EQ(r.code, 0) << r.out;
-  r = run("diagnose " + out.string() + " --add rolling_resistance --add damping_line --threads 2 --no-store --quiet");
+  const fs::path out = fit_undamped_baseline(dir, 303);
+  ASSERT_TRUE(fs::exists(out / "fit.json"));
+  const CliRun r = run("diagnose " + out.string() + " --add rolling_resistance --add damping_line --threads 2 --no-store --quiet");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_TRUE(fs::exists(out / "add_damping_line" / "before_after.json"));
   EXPECT_TRUE(fs::exists(out / "add_rolling_resistance" / "before_after.json"));

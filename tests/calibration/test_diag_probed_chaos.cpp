@@ -101,11 +101,13 @@ TEST(DiagnosisProbedChaos, AddingAnEffectReportsTheTestedRowsWhereTheDropIsCount
   ASSERT_TRUE(a.rows_weigh_differently());
   EXPECT_LT(a.rows_ss_before, a.before.weighted_ss) << "the probed scatter (4%) is above the stated sigma";
   EXPECT_DOUBLE_EQ(a.actual_drop, a.rows_ss_before - a.rows_ss_after);
-  EXPECT_NEAR(a.rows_rms(a.rows_ss_before), std::sqrt(a.rows_ss_before / a.rows_n), 1e-12);
+  EXPECT_NEAR(a.rows_rms_before(), std::sqrt(a.rows_ss_before / a.rows_n), 1e-12);
+  EXPECT_EQ(a.rows_n_after, a.rows_n) << "no refit point failed";
+  EXPECT_NEAR(a.rows_rms_after(), std::sqrt(a.rows_ss_after / a.rows_n_after), 1e-12);
   bool said = false;
   for (const auto& s : a.findings) said |= s.find("tested rows the diagnosis weighs") != std::string::npos;
   EXPECT_TRUE(said) << "the findings give the tested rows' SS beside the fit's";
   const auto j = before_after_json(a, f.fit);
   EXPECT_EQ(j["drop"]["rows_n"].get<int>(), a.rows_n);
-  EXPECT_NEAR(j["drop"]["rows_rms_after"].get<double>(), a.rows_rms(a.rows_ss_after), 1e-9);
+  EXPECT_NEAR(j["drop"]["rows_rms_after"].get<double>(), a.rows_rms_after(), 1e-9);
 }

@@ -74,6 +74,7 @@ TEST(AddedEffectsCompared, TheRefitsDecideAndAFailedRefitIsNeverBest) {
     AddEffectResult r;
     r.effect = name;
     r.rows_n = 18;
+    r.rows_n_after = 18;
     r.rows_ss_before = 277.0;
     r.rows_ss_after = ss_after;
     r.actual_drop = r.rows_ss_before - ss_after;

@@ -105,13 +105,14 @@ AddEffectResult add_effect(const Job& job, const FitResult& fit, const std::stri
   out.rows_ss_before = dg.rss;
   out.rows_n = dg.n_rows;
   out.sigma_known = dg.sigma_known;
-  out.rows_ss_after = build_tested_rows(out.fit, options.aggregation).r.squaredNorm();
+  const TestedRows after_rows = build_tested_rows(out.fit, options.aggregation);  // the drop's rows, and the generic tests'
+  out.rows_ss_after = after_rows.r.squaredNorm();
+  out.rows_n_after = static_cast<int>(after_rows.r.size());
   out.predicted_drop = c.test.predicted_drop;
   out.actual_drop = out.rows_ss_before - out.rows_ss_after;
   out.drop_ratio = out.predicted_drop > 0.0 ? out.actual_drop / out.predicted_drop : 0.0;
   for (const auto& p : effect.parameters) out.effect_parameters.push_back(out.fit.parameter(p.name));
   {
-    const TestedRows after_rows = build_tested_rows(out.fit, options.aggregation);
     ScoreTestOptions so;
     so.sigma2 = dg.sigma_known ? 1.0 : std::max(after_rows.r.squaredNorm() / after_rows.r.size(), 1e-300);
     so.nu_threshold = options.nu_threshold;
@@ -125,8 +126,8 @@ AddEffectResult add_effect(const Job& job, const FitResult& fit, const std::stri
     out.findings.push_back(fmt::format(
         "on the {} tested rows the diagnosis weighs (series aggregated, probed scatter where measured), where the drop "
         "is counted: weighted SS {:.4g} -> {:.4g}, RMS whitened residual {:.3g} -> {:.3g}",
-        out.rows_n, out.rows_ss_before, out.rows_ss_after, out.rows_rms(out.rows_ss_before),
-        out.rows_rms(out.rows_ss_after)));
+        out.rows_n, out.rows_ss_before, out.rows_ss_after, out.rows_rms_before(),
+        out.rows_rms_after()));
   if (out.refit_worse_than_baseline())
     out.findings.push_back(fmt::format(
         "the refit ended worse than the baseline (weighted SS {:.4g} > {:.4g}): with {} at its neutral value the model "
@@ -175,8 +176,9 @@ nlohmann::json before_after_json(const AddEffectResult& r, const FitResult& befo
                {"rows_weighted_ss_before", num(r.rows_ss_before)},
                {"rows_weighted_ss_after", num(r.rows_ss_after)},
                {"rows_n", r.rows_n},
-               {"rows_rms_before", num(r.rows_rms(r.rows_ss_before))},
-               {"rows_rms_after", num(r.rows_rms(r.rows_ss_after))}};
+               {"rows_n_after", r.rows_n_after},
+               {"rows_rms_before", num(r.rows_rms_before())},
+               {"rows_rms_after", num(r.rows_rms_after())}};
   nlohmann::json start = nlohmann::json::object();
   for (const auto& p : r.candidate.parameters) start[p.name] = {{"one_step", num(p.one_step)}, {"start", num(p.start)}};
   j["one_step"] = start;
@@ -229,7 +231,7 @@ AddedComparison compare_added_effects(const std::vector<AddEffectResult>& result
       params += fmt::format("{}{} = {:.4g} [{:.4g}, {:.4g}]", params.empty() ? "" : "; ", p.name, p.value, p.interval_lo,
                             p.interval_hi);
     c.markdown += fmt::format("| {} | {} | {:.4g} | {:.3g} | {:.4g} | {:.4g} | {:.4g} | {} |\n", r.effect, params,
-                              r.rows_ss_after, r.rows_rms(r.rows_ss_after), r.actual_drop, r.predicted_drop,
+                              r.rows_ss_after, r.rows_rms_after(), r.actual_drop, r.predicted_drop,
                               c.delta_bic[c.order[k]],
                               r.refit_worse_than_baseline() ? "refit failed (worse than the baseline)"
                                                             : (k == 0 ? "best" : ""));
@@ -240,8 +242,8 @@ AddedComparison compare_added_effects(const std::vector<AddEffectResult>& result
     c.finding = fmt::format(
         "refitted, {} fits best: weighted SS on the tested rows {:.4g} (RMS {:.3g}) against {:.4g} (RMS {:.3g}) with {}; "
         "ΔBIC {:.4g} against {:.4g}{}",
-        best.effect, best.rows_ss_after, best.rows_rms(best.rows_ss_after), next.rows_ss_after,
-        next.rows_rms(next.rows_ss_after), next.effect, c.delta_bic[c.order[0]], c.delta_bic[c.order[1]],
+        best.effect, best.rows_ss_after, best.rows_rms_after(), next.rows_ss_after,
+        next.rows_rms_after(), next.effect, c.delta_bic[c.order[0]], c.delta_bic[c.order[1]],
         best.predicted_drop < next.predicted_drop
             ? fmt::format(" (the score test had predicted the larger drop for {}: {:.4g} against {:.4g}; {}'s "
                           "response is not linear in its parameters)",
@@ -264,8 +266,8 @@ std::string before_after_markdown(const AddEffectResult& r) {
   if (r.rows_weigh_differently()) {
     s += fmt::format("| weighted SS, the diagnosis' {} tested rows | {:.4g} | {:.4g} |\n", r.rows_n, r.rows_ss_before,
                      r.rows_ss_after);
-    s += fmt::format("| RMS whitened residual, tested rows | {:.3g} | {:.3g} |\n", r.rows_rms(r.rows_ss_before),
-                     r.rows_rms(r.rows_ss_after));
+    s += fmt::format("| RMS whitened residual, tested rows | {:.3g} | {:.3g} |\n", r.rows_rms_before(),
+                     r.rows_rms_after());
   }
   s += "\n";
   s += fmt::format("Drop in weighted SS: actual {:.4g}, predicted by the score test {:.4g} (ratio {:.3g}).\n\n",

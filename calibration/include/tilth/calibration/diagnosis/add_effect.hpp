@@ -30,7 +30,8 @@ struct AddEffectResult {
   std::string effect;
   ErrorSummary before, after;
   double rows_ss_before = 0.0, rows_ss_after = 0.0;  // on the diagnosis' tested rows
-  int rows_n = 0;                                     // how many tested rows
+  int rows_n = 0;        // how many tested rows at the baseline
+  int rows_n_after = 0;  // ... after the refit (fewer if a refit point failed)
   // The tested rows weigh differently from the fit's points when series are aggregated or a data
   // set's scatter was probed ("scatter_probes": its rows at the measured scatter, not the stated
   // σ); the findings then give both, since the drop is on the tested rows.
@@ -38,7 +39,8 @@ struct AddEffectResult {
     return std::abs(rows_ss_before - before.weighted_ss) > 1e-9 * std::max(1.0, before.weighted_ss) ||
            rows_n != before.n;
   }
-  double rows_rms(double ss) const { return rows_n > 0 ? std::sqrt(ss / rows_n) : 0.0; }
+  double rows_rms_before() const { return rows_n > 0 ? std::sqrt(rows_ss_before / rows_n) : 0.0; }
+  double rows_rms_after() const { return rows_n_after > 0 ? std::sqrt(rows_ss_after / rows_n_after) : 0.0; }
   bool sigma_known = true;  // the data's σ is absolute (else only relative: SS scaled by χ²)
   double predicted_drop = 0.0, actual_drop = 0.0;     // rows_ss_before − rows_ss_after
   double drop_ratio = 0.0;                            // actual / predicted (0 when predicted is 0)
@@ -82,7 +84,7 @@ AddedComparison compare_added_effects(const std::vector<AddEffectResult>& result
 // The "before_after" block (format "tilth.before_after/1"), in the report writer's layout
 // (report_writer.hpp): effect, labels, before/after = the two fit.json objects, predicted_drop,
 // actual_drop; plus error_before/error_after {n, weighted_ss, rms_whitened_residual,
-// chi2_p_value}, drop {predicted, actual, ratio, rows_weighted_ss_before/after, rows_n, rows_rms_before/after}, refit_worse_than_baseline, one_step,
+// chi2_p_value}, drop {predicted, actual, ratio, rows_weighted_ss_before/after, rows_n, rows_n_after, rows_rms_before/after}, refit_worse_than_baseline, one_step,
 // score_test, effect_parameters [{name, unit, value, start, se, interval, identified, at_bound}],
 // parameters [{name, before, after}], points [per-point predictions before and after],
 // generic_tests_after, findings, simulations.
