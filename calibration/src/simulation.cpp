@@ -37,10 +37,11 @@ SimulationRequest SimulationRequest::from_json(const nlohmann::json& j) {
   return r;
 }
 
-std::string SimulationRequest::key() const {
+std::string SimulationRequest::key(int threads_per_simulation) const {
   // nlohmann::json objects keep keys sorted, and doubles print round-trip exact, so equal
   // requests give equal dumps. The solver version is part of the key: a new solver reruns.
-  const std::string text = to_json().dump() + "|solver=" + TILTH_VERSION;
+  std::string text = to_json().dump() + "|solver=" + TILTH_VERSION;
+  if (threads_per_simulation != 1) text += "|threads=" + std::to_string(threads_per_simulation);
   return solver::hex16(solver::fnv1a(text));
 }
 

@@ -157,6 +157,26 @@ TEST_F(ThreadPool, WhatTheStoreLeavesOfABatchRunsWithTheBatchsThreadCount) {
   fs::remove_all(dir);
 }
 
+// The other half of the same promise: a store filled at one thread count does not answer a job
+// run at another (before, a singleton batch resumed with --threads 1 was served the 2-thread run).
+TEST_F(ThreadPool, AStoredRunMadeWithOtherThreadsIsRunAgainNotServed) {
+  const fs::path dir = fresh_dir("other_threads");
+  const auto one = batch_of(1);
+  { make_executor(opts(2, dir))->run(one); }  // a lone request: 2 threads
+  threads_seen.clear();
+  calls = 0;
+  auto narrower = make_executor(opts(1, dir, true));
+  const auto again = narrower->run(one);
+  EXPECT_EQ(calls.load(), 1);
+  EXPECT_EQ(narrower->cache_hits(), 0u);
+  EXPECT_EQ(threads_seen, std::multiset<int>({1}));
+  EXPECT_FALSE(again[0].from_cache);
+  auto same = make_executor(opts(2, dir, true));  // the 2-thread job resumed: served
+  EXPECT_TRUE(same->run(one)[0].from_cache);
+  EXPECT_EQ(calls.load(), 1);
+  fs::remove_all(dir);
+}
+
 TEST_F(ThreadPool, StoreAnswersRepeatsAndDuplicatesRunOnce) {
   const fs::path dir = fresh_dir("cache");
   auto exec = make_executor(opts(2, dir));

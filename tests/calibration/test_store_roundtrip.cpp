@@ -8,7 +8,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../../calibration/src/store/hdf5_util.hpp"
 #include "tilth/calibration/run_store.hpp"
+#include "tilth/solver/stable_hash.hpp"
 
 namespace fs = std::filesystem;
 using namespace tilth::calibration;
@@ -174,4 +176,53 @@ TEST(RunStore, ReadRunFileNamesTheFile) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find(bad.string()), std::string::npos);
   }
+}
+
+// A DEM run's chaos depends on its thread count, so a run made on 2 threads is not the run a
+// 1-thread request asks for, and the other way round.
+TEST(RunStore, ARunIsServedOnlyAtTheThreadCountItRanWith) {
+  const fs::path dir = fresh_dir("threads");
+  const SimulationRequest req = sample_request(1e8);
+  {
+    RunStore store(dir.string(), false);
+    store.put(req, sample_result(), "2026-01-02T03:04:05Z", 2);
+    EXPECT_TRUE(store.find(req, 2).has_value());
+    EXPECT_FALSE(store.find(req, 1).has_value());
+    EXPECT_FALSE(store.find(req, 4).has_value());
+  }
+  EXPECT_NE(req.key(2), req.key(1));
+  EXPECT_TRUE(fs::exists(dir / "runs" / (req.key(2) + ".h5")));
+  RunStore reopened(dir.string(), true);
+  ASSERT_EQ(reopened.runs().size(), 1u);
+  EXPECT_EQ(reopened.runs()[0].threads, 2);
+  EXPECT_TRUE(reopened.find(req, 2).has_value());
+  EXPECT_FALSE(reopened.find(req).has_value());
+}
+
+// Stores written before thread counts were recorded (format 1: no "threads" attribute, a checksum
+// without it) stay readable, as 1-thread runs under the key they always had.
+TEST(RunStore, AFormatOneEntryIsReadAsAOneThreadRun) {
+  namespace h5 = tilth::calibration::h5;
+  const fs::path dir = fresh_dir("format1");
+  const SimulationRequest req = sample_request(1e8);
+  { RunStore(dir.string(), false).put(req, sample_result(), "2026-01-02T03:04:05Z"); }
+  const fs::path file = dir / "runs" / (req.key() + ".h5");
+  {  // Rewrite the entry as the previous build wrote it.
+    const StoredRun run = RunStore::read_run_file(file.string());
+    const std::string legacy_checksum = tilth::solver::hex16(tilth::solver::fnv1a(
+        run.key + "\n" + run.request.dump() + "\n" + run.result.to_json().dump() + "\n" + run.timestamp));
+    h5::Handle f(H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
+    ASSERT_GE(f.get(), 0);
+    ASSERT_GE(H5Adelete(f.get(), "threads"), 0);
+    ASSERT_GE(H5Adelete(f.get(), "format"), 0);
+    ASSERT_GE(H5Adelete(f.get(), "checksum"), 0);
+    h5::write_int64_attr(f.get(), "format", 1);
+    h5::write_string_attr(f.get(), "checksum", legacy_checksum);
+  }
+  RunStore store(dir.string(), true);
+  EXPECT_TRUE(store.corrupt_entries().empty());
+  ASSERT_EQ(store.size(), 1u);
+  EXPECT_EQ(store.runs()[0].threads, 1);
+  EXPECT_TRUE(store.find(req, 1).has_value());
+  EXPECT_FALSE(store.find(req, 2).has_value());
 }

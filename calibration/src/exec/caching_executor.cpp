@@ -67,13 +67,14 @@ CachingExecutor::CachingExecutor(const ExecutorOptions& options) : options_(opti
 
 std::vector<SimulationResult> CachingExecutor::run(const std::vector<SimulationRequest>& batch) {
   std::vector<SimulationResult> results(batch.size());
+  const int threads = threads_per_run(batch.size());
   // Distinct unknown requests, each run once even when it appears several times in the batch.
   std::vector<SimulationRequest> work;
   std::vector<std::vector<std::size_t>> positions;  // work index → batch positions
   std::map<std::string, std::size_t> work_of_key;
   for (std::size_t i = 0; i < batch.size(); ++i) {
     if (store_) {
-      if (auto hit = store_->find(batch[i])) {
+      if (auto hit = store_->find(batch[i], threads)) {
         results[i] = std::move(*hit);
         ++cache_hits_;
         continue;
@@ -95,7 +96,7 @@ std::vector<SimulationResult> CachingExecutor::run(const std::vector<SimulationR
     ++simulations_run_;
     if (store_) {
       try {
-        store_->put(work[w], result);
+        store_->put(work[w], result, "", threads);
       } catch (...) {
         std::lock_guard lock(error_mutex);
         if (!store_error) store_error = std::current_exception();
@@ -110,7 +111,7 @@ std::vector<SimulationResult> CachingExecutor::run(const std::vector<SimulationR
       }
     }
   };
-  dispatch(work, batch.size(), done);
+  dispatch(work, threads, done);
   // A store that cannot be written (disk full, permissions) breaks the resume promise: stop loudly.
   if (store_error) std::rethrow_exception(store_error);
   return results;

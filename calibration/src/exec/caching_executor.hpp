@@ -28,12 +28,14 @@ class CachingExecutor : public Executor {
 
  protected:
   using Done = std::function<void(std::size_t index, SimulationResult result)>;
-  // Runs every request of `work`; calls done(i, result) once per i as each finishes, from any
-  // thread. Returns when all are done. `requested` is the size of the batch as asked for, before
-  // the store answered part of it: threads per simulation follow it, not what is left, so a
-  // resumed job runs its remaining (chaotic, thread-count-dependent) simulations exactly as the
-  // uninterrupted job would have.
-  virtual void dispatch(const std::vector<SimulationRequest>& work, std::size_t requested, const Done& done) = 0;
+  // Threads each simulation of a batch of `requested` requests gets. It follows the batch as asked
+  // for, not what the store leaves of it, so a resumed job runs its remaining (chaotic,
+  // thread-count-dependent) simulations exactly as the uninterrupted job would have; and the
+  // store is looked up at this count, so it never serves a run made with other threads.
+  virtual int threads_per_run(std::size_t requested) const = 0;
+  // Runs every request of `work` on `threads` threads each; calls done(i, result) once per i as
+  // each finishes, from any thread. Returns when all are done.
+  virtual void dispatch(const std::vector<SimulationRequest>& work, int threads, const Done& done) = 0;
   const ExecutorOptions options_;
 
  private:
@@ -47,7 +49,8 @@ class ThreadPoolExecutor final : public CachingExecutor {
   explicit ThreadPoolExecutor(const ExecutorOptions& options) : CachingExecutor(options) {}
 
  private:
-  void dispatch(const std::vector<SimulationRequest>& work, std::size_t requested, const Done& done) override;
+  int threads_per_run(std::size_t requested) const override;
+  void dispatch(const std::vector<SimulationRequest>& work, int threads, const Done& done) override;
 };
 
 // Defined in mpi_master.cpp: farms the work out to ranks 1..N-1.

@@ -40,12 +40,15 @@ class MpiMasterExecutor final : public CachingExecutor {
   explicit MpiMasterExecutor(const ExecutorOptions& options) : CachingExecutor(options) {}
 
  private:
-  void dispatch(const std::vector<SimulationRequest>& work, std::size_t /*requested: threads are fixed here*/,
-                const Done& done) override {
+  // Each rank is one lane: its simulations get the pinned count or 1, whatever the batch size.
+  int threads_per_run(std::size_t /*requested*/) const override {
+    return options_.threads_per_simulation > 0 ? options_.threads_per_simulation : 1;
+  }
+
+  void dispatch(const std::vector<SimulationRequest>& work, int threads, const Done& done) override {
     MasterState& ms = master_state();
     std::lock_guard lock(ms.mutex);
     const int size = mpi_size();
-    const int threads = options_.threads_per_simulation > 0 ? options_.threads_per_simulation : 1;
     const int max_attempts = std::max(1, options_.max_attempts);
     const auto silence_limit = std::chrono::duration<double>(std::max(2.0, options_.worker_timeout_s));
 
@@ -102,7 +105,7 @@ class MpiMasterExecutor final : public CachingExecutor {
     auto attempt_failed = [&](std::size_t task, int rank, const std::string& reason) {
       if (attempts[task] < max_attempts) {
         if (!options_.quiet)
-          std::cerr << "tilth: simulation " << work[task].key() << " failed on MPI rank " << rank << " (" << reason
+          std::cerr << "tilth: simulation " << work[task].key(threads) << " failed on MPI rank " << rank << " (" << reason
                     << "); re-sending (attempt " << attempts[task] + 1 << " of " << max_attempts << ")\n";
         queue.push_front(task);
         return;

@@ -19,10 +19,13 @@ int threads_per_simulation(int threads, std::size_t requests) {
   return std::max(1, total / static_cast<int>(std::min<std::size_t>(requests, static_cast<std::size_t>(total))));
 }
 
-void ThreadPoolExecutor::dispatch(const std::vector<SimulationRequest>& work, std::size_t requested, const Done& done) {
+int ThreadPoolExecutor::threads_per_run(std::size_t requested) const {
+  if (options_.threads_per_simulation > 0) return options_.threads_per_simulation;
+  return threads_per_simulation(options_.threads > 0 ? options_.threads : hardware_threads(), requested);
+}
+
+void ThreadPoolExecutor::dispatch(const std::vector<SimulationRequest>& work, int per_sim, const Done& done) {
   const int total = options_.threads > 0 ? options_.threads : hardware_threads();
-  const int per_sim = options_.threads_per_simulation > 0 ? options_.threads_per_simulation
-                                                          : threads_per_simulation(total, std::max(requested, work.size()));
   const std::size_t workers = std::max<std::size_t>(
       1, std::min<std::size_t>(work.size(), static_cast<std::size_t>(std::max(1, total / per_sim))));
   std::atomic<std::size_t> next{0};

@@ -21,15 +21,19 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr long long kFormat = 1;
+constexpr long long kFormat = 2;
+constexpr long long kFormatWithoutThreads = 1;
 
 using solver::fnv1a;
 using solver::hex16;
 
 // Covers everything a reader reconstructs, so any damaged byte that still parses is caught.
-std::string content_checksum(const StoredRun& run) {
-  return hex16(fnv1a(run.key + "\n" + run.request.dump() + "\n" + run.result.to_json().dump() + "\n" +
-                     run.timestamp));
+// Format 1 had no thread count; its checksum is kept as it was so those entries still verify.
+std::string content_checksum(const StoredRun& run, long long format) {
+  std::string text =
+      run.key + "\n" + run.request.dump() + "\n" + run.result.to_json().dump() + "\n" + run.timestamp;
+  if (format != kFormatWithoutThreads) text += "\nthreads=" + std::to_string(run.threads);
+  return hex16(fnv1a(text));
 }
 
 void fsync_path(const std::string& path, bool directory) {
@@ -72,7 +76,8 @@ void RunStore::write_run_file(const std::string& path, const StoredRun& run) {
   h5::write_string_attr(root, "simulator", run.request.value("simulator", ""));
   h5::write_string_attr(root, "solver_version", r.solver_version);
   h5::write_string_attr(root, "timestamp", run.timestamp);
-  h5::write_string_attr(root, "checksum", content_checksum(run));
+  h5::write_string_attr(root, "checksum", content_checksum(run, kFormat));
+  h5::write_int64_attr(root, "threads", run.threads);
   h5::write_uint64_attr(root, "seed", run.request.value("seed", std::uint64_t{0}));
   h5::write_int64_attr(root, "ok", r.ok ? 1 : 0);
   h5::write_double_attr(root, "wall_s", &r.wall_s, 1);
@@ -112,7 +117,10 @@ StoredRun RunStore::read_run_file(const std::string& path) {
     const hid_t root = file.get();
     {
       const long long format = h5::read_int64_attr(root, "format");
-      if (format != kFormat) throw std::runtime_error("unknown format " + std::to_string(format));
+      if (format != kFormat && format != kFormatWithoutThreads)
+        throw std::runtime_error("unknown format " + std::to_string(format) + " (this build reads 1 and 2)");
+      run.threads = format == kFormatWithoutThreads ? 1 : static_cast<int>(h5::read_int64_attr(root, "threads"));
+      if (run.threads < 1) throw std::runtime_error("threads " + std::to_string(run.threads) + " is not >= 1");
       run.key = h5::read_string_attr(root, "key");
       run.timestamp = h5::read_string_attr(root, "timestamp");
       const std::string checksum = h5::read_string_attr(root, "checksum");
@@ -137,7 +145,7 @@ StoredRun RunStore::read_run_file(const std::string& path) {
         for (const auto& name : h5::link_names(series.get()))
           r.series[h5::unescape_name(name)] = h5::read_double_dataset(series.get(), name);
       }
-      if (content_checksum(run) != checksum) throw std::runtime_error("checksum mismatch (content damaged)");
+      if (content_checksum(run, format) != checksum) throw std::runtime_error("checksum mismatch (content damaged)");
       const std::string stem = fs::path(path).stem().string();
       if (stem != run.key) throw std::runtime_error("file name does not match its key '" + run.key + "'");
     }
@@ -183,21 +191,23 @@ RunStore::RunStore(const std::string& dir, bool resume) : dir_(dir) {
   }
 }
 
-std::optional<SimulationResult> RunStore::find(const SimulationRequest& request) const {
-  const std::string key = request.key();
+std::optional<SimulationResult> RunStore::find(const SimulationRequest& request, int threads) const {
+  const std::string key = request.key(threads);
   std::lock_guard lock(mutex_);
   auto it = runs_.find(key);
   if (it == runs_.end() || !it->second.result.ok) return std::nullopt;
   // The key is a 64-bit hash: compare the full request so a collision can never serve wrong data.
-  if (it->second.request != request.to_json()) return std::nullopt;
+  if (it->second.request != request.to_json() || it->second.threads != threads) return std::nullopt;
   SimulationResult r = it->second.result;
   r.from_cache = true;
   return r;
 }
 
-void RunStore::put(const SimulationRequest& request, const SimulationResult& result, const std::string& timestamp) {
+void RunStore::put(const SimulationRequest& request, const SimulationResult& result, const std::string& timestamp,
+                   int threads) {
   StoredRun run;
-  run.key = request.key();
+  run.key = request.key(threads);
+  run.threads = threads;
   run.request = request.to_json();
   run.result = result;
   run.result.from_cache = false;

@@ -4,7 +4,7 @@
 // and the provenance of every reported number.
 //
 // Layout of a store directory DIR:
-//   DIR/runs/<key>.h5            one finished run (key = SimulationRequest::key(), 16 hex digits)
+//   DIR/runs/<key>.h5            one finished run (key = SimulationRequest::key(threads), 16 hex digits)
 //   DIR/runs/.tmp-<key>-*.h5     a run being written (left over only if a writer was killed)
 //   DIR/corrupt/<key>.h5         entries found unreadable on open, moved aside (kept for a post-mortem)
 // Each run file is written under a temporary name, flushed, fsync'ed, then renamed into place
@@ -13,8 +13,11 @@
 // file to corrupt. Each entry carries a checksum over its content, verified on open.
 //
 // Run file contents (HDF5):
-//   /           attributes format=1 (int), key, simulator, solver_version, timestamp (ISO 8601 UTC),
-//               checksum (16 hex), seed (uint64), ok (int 0/1), wall_s (double)
+//   /           attributes format=2 (int), key, simulator, solver_version, timestamp (ISO 8601 UTC),
+//               checksum (16 hex), seed (uint64), ok (int 0/1), wall_s (double), threads (int: the
+//               threads the run had; its chaos depends on them). Format 1 files (written before
+//               threads were recorded) are read as 1 thread: tilth reproduce and every batch at
+//               least as large as the pool ran each simulation on one.
 //   /request_json   string dataset: SimulationRequest::to_json() (parameters, scenario, fidelity, seed)
 //   /error          string dataset (empty when ok)
 //   /parameters     group, one double attribute per parameter (for browsing; request_json is authoritative)
@@ -39,6 +42,7 @@ struct StoredRun {
   nlohmann::json request;  // SimulationRequest::to_json()
   SimulationResult result;
   std::string timestamp;   // ISO 8601 UTC, when the run finished
+  int threads = 1;         // threads the simulation ran on (part of the key)
 };
 
 class RunStore {
@@ -48,14 +52,14 @@ class RunStore {
   // their checksum are moved to DIR/corrupt/ and listed in corrupt_entries() (they will be rerun).
   RunStore(const std::string& dir, bool resume);
 
-  // A stored, successful run of exactly this request (from_cache=true), or nothing. Failed runs
-  // are kept for provenance but not served: they are retried.
-  std::optional<SimulationResult> find(const SimulationRequest& request) const;
+  // A stored, successful run of exactly this request at this thread count (from_cache=true), or
+  // nothing. Failed runs are kept for provenance but not served: they are retried.
+  std::optional<SimulationResult> find(const SimulationRequest& request, int threads = 1) const;
 
   // Records a finished run durably (written, fsync'ed and renamed before returning). Thread safe.
   // `timestamp` empty = now.
-  void put(const SimulationRequest& request, const SimulationResult& result,
-           const std::string& timestamp = "");
+  void put(const SimulationRequest& request, const SimulationResult& result, const std::string& timestamp = "",
+           int threads = 1);
 
   std::size_t size() const;                    // entries (ok and failed)
   std::vector<StoredRun> runs() const;         // all entries, sorted by key

@@ -21,8 +21,11 @@ struct SimulationRequest {
   nlohmann::json scenario;             // experiment conditions (covariates, sizes, fidelity, ...)
   std::map<std::string, double> parameters;  // physical parameter values, SI units
   std::uint64_t seed = 0;              // common random numbers: same seed → same packing
-  // Stable content hash of everything above plus the solver version: the run-store key.
-  std::string key() const;
+  // Stable content hash of everything above plus the solver version and the threads the run
+  // gets: the run-store key. A DEM run's chaos depends on its thread count (the order of the
+  // force sums), so the same request at another thread count is another run. At 1 thread the
+  // key is the one stores had before thread counts were keyed, so their entries still match.
+  std::string key(int threads_per_simulation = 1) const;
   nlohmann::json to_json() const;
   static SimulationRequest from_json(const nlohmann::json& j);
 };
