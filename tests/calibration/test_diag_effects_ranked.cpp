@@ -16,7 +16,7 @@ struct Case {
   std::map<std::string, double> strength;
 };
 
-void run_case(const Case& c, std::uint64_t seed) {
+void run_case(const Case& c, std::uint64_t seed, bool check_intervals = true) {
   diagtest::register_all();
   const auto dir = diagtest::temp_dir(c.effect);
   auto truth = diagtest::soil();
@@ -28,7 +28,7 @@ void run_case(const Case& c, std::uint64_t seed) {
   // The baseline misses: its χ² is far beyond the noise level.
   EXPECT_LT(f.fit.p_value, 1e-4) << c.effect;
   const Diagnosis d = diagnose(f.job, f.fit, *exec);
-  std::cout << diagnosis_summary_text(d);
+  if (check_intervals) std::cout << diagnosis_summary_text(d);
   ASSERT_FALSE(d.candidates.empty());
   const Candidate& top = d.candidates.front();
   EXPECT_EQ(top.effect, c.effect);
@@ -39,7 +39,7 @@ void run_case(const Case& c, std::uint64_t seed) {
   for (const auto& k : d.candidates) EXPECT_LE(k.evaluations, 2 * k.parameters.size()) << k.effect;
 
   const AddEffectResult a = add_effect(f.job, f.fit, c.effect, *exec);
-  std::cout << before_after_markdown(a);
+  if (check_intervals) std::cout << before_after_markdown(a);
   EXPECT_LE(a.after.rms, 1.5) << c.effect;
   EXPECT_LT(a.after.rms, a.before.rms);
   EXPECT_GT(a.drop_ratio, 0.5) << c.effect;
@@ -47,6 +47,7 @@ void run_case(const Case& c, std::uint64_t seed) {
   // The true strength lies within the reported intervals (these are 95% intervals: checked at a
   // generous 3.5σ-equivalent band, not a tuned one).
   for (const auto& p : a.effect_parameters) {
+    if (!check_intervals) break;
     const double truth_v = c.strength.at(p.name);
     const double half = 0.5 * (p.interval_hi - p.interval_lo) * 3.5 / 1.96;
     EXPECT_NEAR(p.value, truth_v, half) << p.name;
@@ -59,3 +60,28 @@ TEST(EffectsRanked, DampingLine) { run_case({"damping_line", {{"damping_c0", 30.
 TEST(EffectsRanked, RollingResistance) { run_case({"rolling_resistance", {{"rolling_mu_r", 0.08}}}, 102); }
 TEST(EffectsRanked, Capillary) { run_case({"capillary", {{"capillary_water", 0.06}}}, 103); }
 TEST(EffectsRanked, ToolFriction) { run_case({"tool_friction", {{"tool_mu_ratio", 1.4}}}, 104); }
+
+// Not the strengths above: unseen data come at any strength. Each effect at two or three others,
+// on three noise draws, with the same acceptance (first, p < 0.01, RMS ≤ 1.5, drop within ×2).
+// Strengths are chosen so that the baseline misses (χ² p < 1e-4); weaker ones leave nothing to
+// find. No interval check here: the capillary cohesion χ(w) = (w/0.1)e^(1−w/0.1) peaks at w = 0.1,
+// so w = 0.15 has a twin below 0.1 that fits as well (the refit finds 0.04–0.08).
+// Before BOBYQA's start was kept near a bound (optimisers.cpp, bobyqa_steps), the weak line
+// (15, −3) failed on every draw: the start c0 = 16 was moved to 30, and the refit ended at c1 −39
+// with 9% of the predicted drop.
+TEST(EffectsRanked, AcrossStrengthsAndNoiseDraws) {
+  const std::vector<Case> cases = {
+      {"damping_line", {{"damping_c0", 15.0}, {"damping_c1", -3.0}}},
+      {"damping_line", {{"damping_c0", 60.0}, {"damping_c1", -14.0}}},
+      {"damping_line", {{"damping_c0", 5.0}, {"damping_c1", 6.0}}},
+      {"rolling_resistance", {{"rolling_mu_r", 0.2}}},
+      {"capillary", {{"capillary_water", 0.15}}},
+      {"tool_friction", {{"tool_mu_ratio", 0.6}}},
+      {"tool_friction", {{"tool_mu_ratio", 2.0}}},
+  };
+  for (const Case& c : cases)
+    for (std::uint64_t seed : {11u, 12u, 13u}) {
+      SCOPED_TRACE(c.effect + " at " + std::to_string(c.strength.begin()->second) + ", seed " + std::to_string(seed));
+      run_case(c, seed, false);
+    }
+}

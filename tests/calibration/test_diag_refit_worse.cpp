@@ -3,8 +3,9 @@
 // the baseline means the optimiser failed (a chaotic objective, too small a budget, a start on
 // the wrong side of a non-linearity), and its parameters must not be read as a fit. Constructed
 // case: rolling resistance whose draft response rises up to the diagnosis's step (μ_r = 0.01) and
-// reverses beyond it, data 20% above the baseline model (more than the effect can give), so the
-// linear one-step start overshoots into the reversed branch, and a refit budget of one Jacobian.
+// reverses steeply beyond it, data 20% above the baseline model (more than the effect can give), so
+// the linear one-step start overshoots into the reversed branch (and so does the joint linearised
+// start refit_start.hpp tries next), and a refit budget of one Jacobian.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -19,7 +20,7 @@ using namespace tilth::calibration;
 
 namespace {
 
-double reversing_factor(double mu_r) { return mu_r <= 0.01 ? 1.0 + 10.0 * mu_r : 1.1 - 20.0 * (mu_r - 0.01); }
+double reversing_factor(double mu_r) { return mu_r <= 0.01 ? 1.0 + 10.0 * mu_r : 1.1 - 60.0 * (mu_r - 0.01); }
 
 SimulationResult reversing_rolling(const SimulationRequest& r, int threads) {
   SimulationRequest q = r;

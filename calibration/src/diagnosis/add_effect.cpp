@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "tilth/calibration/diagnosis/refit_start.hpp"
 #include "tilth/calibration/effects/effect.hpp"
 #include "tilth/calibration/fit/fit.hpp"
 
@@ -96,6 +97,12 @@ AddEffectResult add_effect(const Job& job, const FitResult& fit, const std::stri
   out.job.stages.clear();
   out.job.name = job.name + " + " + effect_name;
   out.job.raw["name"] = out.job.name;
+  out.start = choose_refit_start(out.job, fit, dg, c, executor);  // refit_start.hpp: why
+  if (out.start.chosen != "one_step") {
+    for (auto& s : specs)
+      if (s.free()) s.start = out.start.values.at(s.name);
+    out.job.parameters = ParameterSpace(specs);
+  }
 
   out.fit = run_fit(out.job, executor);
   out.simulations = executor.simulations_run() - sims0;
@@ -122,6 +129,7 @@ AddEffectResult add_effect(const Job& job, const FitResult& fit, const std::stri
                                      "actual drop {:.4g} vs predicted {:.4g} (ratio {:.3g})",
                                      effect_name, out.before.weighted_ss, out.after.weighted_ss, out.before.rms,
                                      out.after.rms, out.actual_drop, out.predicted_drop, out.drop_ratio));
+  if (!out.start.finding.empty()) out.findings.push_back(out.start.finding);
   if (out.rows_weigh_differently())
     out.findings.push_back(fmt::format(
         "on the {} tested rows the diagnosis weighs (series aggregated, probed scatter where measured), where the drop "
@@ -182,6 +190,10 @@ nlohmann::json before_after_json(const AddEffectResult& r, const FitResult& befo
   nlohmann::json start = nlohmann::json::object();
   for (const auto& p : r.candidate.parameters) start[p.name] = {{"one_step", num(p.one_step)}, {"start", num(p.start)}};
   j["one_step"] = start;
+  j["refit_start"] = {{"chosen", r.start.chosen},
+                      {"objective_one_step", num(r.start.objective_one_step)},
+                      {"objective_joint_step", num(r.start.objective_joint_step)},
+                      {"objective_baseline", num(r.start.objective_baseline)}};
   j["score_test"] = {{"LM", num(r.candidate.test.LM)}, {"p_value", num(r.candidate.test.p_value)},
                      {"nu", num(r.candidate.test.nu)}};
   j["effect_parameters"] = nlohmann::json::array();

@@ -53,6 +53,21 @@ OptimiserOutcome optimise_1d(StageObjective& objective, double u0, const Optimis
   return out;
 }
 
+// BOBYQA (Powell 2009) moves a start that lies closer than its initial step to a bound: to the bound
+// plus the step. A one-step start c0 = 16 in [0, 200] became c0 = 30 that way (unit 0.08 → 0.15),
+// at eight times the baseline's objective, and the refit ended in a wrong minimum. So each
+// coordinate's step is at most its distance to the nearer bound (NLopt rescales per coordinate),
+// floored at a tenth of the step so that a start a hair from a bound does not freeze that
+// coordinate; a start ON a bound keeps the full step (Powell leaves it there).
+std::vector<double> bobyqa_steps(const std::vector<double>& x, double initial_step) {
+  std::vector<double> steps(x.size(), initial_step);
+  for (std::size_t j = 0; j < x.size(); ++j) {
+    const double room = std::min(x[j], 1.0 - x[j]);
+    if (room > 0.0) steps[j] = std::clamp(room, 0.1 * initial_step, initial_step);
+  }
+  return steps;
+}
+
 OptimiserOutcome optimise_nlopt(StageObjective& objective, const std::vector<double>& u0, const OptimiserOptions& options,
                                 bool subplex, std::uint64_t seed) {
   const std::size_t p = u0.size();
@@ -64,13 +79,13 @@ OptimiserOutcome optimise_nlopt(StageObjective& objective, const std::vector<dou
   opt.set_xtol_abs(options.xtol);
   opt.set_ftol_rel(options.ftol);
   opt.set_maxeval(default_max_evaluations(options, p));
-  opt.set_initial_step(std::vector<double>(p, options.initial_step));
+  std::vector<double> x = u0;
+  for (auto& v : x) v = std::clamp(v, 0.0, 1.0);
+  opt.set_initial_step(subplex ? std::vector<double>(p, options.initial_step) : bobyqa_steps(x, options.initial_step));
   auto fn = [](const std::vector<double>& x, std::vector<double>&, void* data) {
     return static_cast<StageObjective*>(data)->evaluate_one(x).objective;
   };
   opt.set_min_objective(fn, &objective);
-  std::vector<double> x = u0;
-  for (auto& v : x) v = std::clamp(v, 0.0, 1.0);
   double fmin = 0;
   OptimiserOutcome out;
   try {

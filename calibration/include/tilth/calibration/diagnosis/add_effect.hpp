@@ -3,7 +3,8 @@
 //
 // The refit is ONE joint stage over all data sets, freeing every parameter that was free in any
 // stage of the original fit (started at θ̂) plus the effect's parameters (started at the score
-// test's one-step estimate clamped into their bounds), with the job's optimiser and seed. The
+// test's one-step estimate clamped into their bounds; refit_start.hpp says when another start is
+// taken), with the job's optimiser and seed. The
 // comparison reports the error before and after (weighted SS and RMS whitened residual over the
 // fit's points), the actual drop in weighted SS against the predicted one (both on the same tested
 // rows as the diagnosis, so series aggregation is applied to both alike), and the new parameters
@@ -16,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tilth/calibration/diagnosis/diagnosis.hpp"
+#include "tilth/calibration/diagnosis/refit_start.hpp"
 
 namespace tilth::calibration {
 
@@ -49,6 +51,7 @@ struct AddEffectResult {
   // the refitted values are not a fit.
   bool refit_worse_than_baseline() const { return actual_drop < 0.0; }
   Candidate candidate;                                // score test and one-step start
+  RefitStart start;                                   // where the refit started, and why
   std::vector<FittedParameter> effect_parameters;     // after the refit, with intervals
   std::vector<FittedParameter> before_parameters;     // the original free parameters before...
   std::vector<FittedParameter> after_parameters;      // ...and after the refit
