@@ -193,7 +193,8 @@ nlohmann::json before_after_json(const AddEffectResult& r, const FitResult& befo
   j["refit_start"] = {{"chosen", r.start.chosen},
                       {"objective_one_step", num(r.start.objective_one_step)},
                       {"objective_joint_step", num(r.start.objective_joint_step)},
-                      {"objective_baseline", num(r.start.objective_baseline)}};
+                      {"objective_baseline", num(r.start.objective_baseline)},
+                      {"one_step_failed_runs", r.start.one_step_failed_runs}};
   j["score_test"] = {{"LM", num(r.candidate.test.LM)}, {"p_value", num(r.candidate.test.p_value)},
                      {"nu", num(r.candidate.test.nu)}};
   j["effect_parameters"] = nlohmann::json::array();

@@ -44,7 +44,9 @@ RefitStart choose_refit_start(const Job& refit, const FitResult& baseline, const
   out.objective_baseline = baseline.objective;
   out.objective_joint_step = std::numeric_limits<double>::quiet_NaN();
   StageObjective objective(refit, space, {}, executor, "refit start");
-  out.objective_one_step = objective.evaluate_one(space.to_unit(out.values)).objective;
+  const auto first = objective.evaluate_one(space.to_unit(out.values));
+  out.objective_one_step = first.objective;
+  out.one_step_failed_runs = first.predictions.failed_requests;
   if (!(out.objective_one_step > out.objective_baseline)) return out;
 
   const ParameterMap joint = joint_step(out.values, baseline, diagnosis.rows, candidate, space);
@@ -56,12 +58,17 @@ RefitStart choose_refit_start(const Job& refit, const FitResult& baseline, const
   const std::string joint_text = std::isfinite(out.objective_joint_step)
                                      ? fmt::format("{:.4g}", out.objective_joint_step)
                                      : std::string("not available");
+  // A failed run (no steady state, say) scores its point with the failure marker: then the start is
+  // worse for that reason, not (only) because it counts the miss twice.
+  const std::string why =
+      out.one_step_failed_runs > 0
+          ? fmt::format("{} of its runs failed", out.one_step_failed_runs)
+          : fmt::format("re-tuning had already absorbed part of what {} explains", candidate.effect);
   out.finding = fmt::format(
       "the one-step start (the effect at its one-step estimate, the re-tuned parameters at the baseline's) has "
-      "objective {:.4g}, worse than the baseline's {:.4g}: re-tuning had already absorbed part of what {} explains; "
-      "the joint linearised step (the effect and the re-tuning together) has objective {}, and the refit starts from "
-      "{}",
-      out.objective_one_step, out.objective_baseline, candidate.effect, joint_text,
+      "objective {:.4g}, worse than the baseline's {:.4g}: {}; the joint linearised step (the effect and the "
+      "re-tuning together) has objective {}, and the refit starts from {}",
+      out.objective_one_step, out.objective_baseline, why, joint_text,
       out.chosen == "joint_step" ? "the joint step" : "the one-step start all the same");
   return out;
 }

@@ -4,10 +4,12 @@
 // The first choice is the score test's one-step estimate of the effect with the re-tuned
 // parameters left at the baseline's θ̂ (add_effect.hpp). When the effect is partly mimicked by
 // re-tuning (ν < 1), that start counts part of the miss twice: the baseline's θ̂ has already
-// absorbed what re-tuning could, and the one-step γ̂ adds the effect on top. Seen on a weak damping
-// line (c0 15, c1 −3) in analytic data: the baseline's density went up to absorb it, the start's
-// objective was 8 times the baseline's, and BOBYQA from there ended in a wrong minimum (c1 −39,
-// damping only below 1 m/s), with a drop 9% of the predicted one.
+// absorbed what re-tuning could, and the one-step γ̂ adds the effect on top. Measured on the
+// analytic data of EffectsRanked.AcrossStrengthsAndNoiseDraws: for strong rolling resistance and
+// capillary cohesion the one-step start's objective is about twice the baseline's (the bulk density
+// went up to absorb the effect), the joint step's well below it. On the DEM a run at the one-step
+// start can also fail (no steady state): its point then carries the failure marker, and the start
+// is worse than the baseline for that reason (seen on the planted rolling_baseline_probed job).
 //
 // So the one-step start is evaluated first (a run the refit makes anyway, answered by the store).
 // Only when it is worse than the baseline itself is the joint linearised step tried as well: the
@@ -33,6 +35,7 @@ struct RefitStart {
   double objective_one_step = 0.0;
   double objective_joint_step = 0.0;  // NaN when not tried
   double objective_baseline = 0.0;    // the baseline fit's objective (the effect at neutral)
+  std::size_t one_step_failed_runs = 0;  // runs at the one-step start that failed
   std::string finding;                // empty when the one-step start was kept
 };
 
