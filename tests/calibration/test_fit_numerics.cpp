@@ -115,3 +115,16 @@ TEST(Covariance, JacobianNoiseIsSubtractedFromTheInformation) {
   EXPECT_FALSE(lost.identified[0]);
   EXPECT_EQ(lost.identifiability.rank, 0);
 }
+
+// BOBYQA moves a start closer than its step to a bound; the per-coordinate steps prevent that down
+// to a tenth of the step, and a start on a bound keeps the full step (Powell leaves it there).
+TEST(BobyqaSteps, NoLargerThanTheRoomToTheNearerBoundFlooredAtATenth) {
+  const auto s = bobyqa_steps({0.5, 0.08, 0.95, 0.0, 1.0, 0.001}, 0.15);
+  ASSERT_EQ(s.size(), 6u);
+  EXPECT_DOUBLE_EQ(s[0], 0.15);   // room 0.5: the full step
+  EXPECT_DOUBLE_EQ(s[1], 0.08);   // room 0.08 (c0 = 16 in [0, 200]): the room
+  EXPECT_NEAR(s[2], 0.05, 1e-15);  // room to the upper bound
+  EXPECT_DOUBLE_EQ(s[3], 0.15);   // on the lower bound
+  EXPECT_DOUBLE_EQ(s[4], 0.15);   // on the upper bound
+  EXPECT_DOUBLE_EQ(s[5], 0.015);  // a hair from the bound: the floor
+}

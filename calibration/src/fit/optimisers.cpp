@@ -76,12 +76,19 @@ OptimiserOutcome optimise_nlopt(StageObjective& objective, const std::vector<dou
   nlopt::opt opt(subplex ? nlopt::LN_SBPLX : nlopt::LN_BOBYQA, static_cast<unsigned>(p));
   opt.set_lower_bounds(std::vector<double>(p, 0.0));
   opt.set_upper_bounds(std::vector<double>(p, 1.0));
-  opt.set_xtol_abs(options.xtol);
-  opt.set_ftol_rel(options.ftol);
-  opt.set_maxeval(default_max_evaluations(options, p));
   std::vector<double> x = u0;
   for (auto& v : x) v = std::clamp(v, 0.0, 1.0);
-  opt.set_initial_step(subplex ? std::vector<double>(p, options.initial_step) : bobyqa_steps(x, options.initial_step));
+  const std::vector<double> steps =
+      subplex ? std::vector<double>(p, options.initial_step) : bobyqa_steps(x, options.initial_step);
+  // With unequal steps NLopt rescales the coordinates and stops at max_j xtol_j / s_j: a uniform
+  // xtol would then resolve the full-step coordinates only to xtol times their step ratio (up to
+  // 10× coarser). xtol_j proportional to the step keeps every coordinate resolved to xtol or finer.
+  std::vector<double> xtols(p, options.xtol);
+  for (std::size_t j = 0; j < p; ++j) xtols[j] = options.xtol * steps[j] / options.initial_step;
+  opt.set_xtol_abs(xtols);
+  opt.set_ftol_rel(options.ftol);
+  opt.set_maxeval(default_max_evaluations(options, p));
+  opt.set_initial_step(steps);
   auto fn = [](const std::vector<double>& x, std::vector<double>&, void* data) {
     return static_cast<StageObjective*>(data)->evaluate_one(x).objective;
   };

@@ -272,6 +272,16 @@ Reproduction run_reproduction(const ReproducePlan& plan, Executor& executor, con
           if (e && e->name == r.effect) r.added.effect_parameters.push_back(p);
           else if (p.free) r.added.after_parameters.push_back(p);
         }
+        // The kept refit did not start where refit_start chose: say so, not the discarded start.
+        const std::string superseded = r.added.start.finding;
+        r.added.start.chosen = "design_restart";
+        r.added.start.finding = "the refit from the " +
+                                std::string(superseded.empty() ? "one-step start" : "chosen start") +
+                                " reached less than half the predicted drop; the refit kept is the one restarted "
+                                "from a space-filling design";
+        for (auto& f : r.added.findings)
+          if (!superseded.empty() && f == superseded) f = r.added.start.finding;
+        if (superseded.empty()) r.added.findings.push_back(r.added.start.finding);
         say(options, "the restarted refit is better (chi2 " + std::to_string(f2.chi2) + "): kept");
       }
     }

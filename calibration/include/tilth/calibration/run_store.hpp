@@ -16,8 +16,11 @@
 //   /           attributes format=2 (int), key, simulator, solver_version, timestamp (ISO 8601 UTC),
 //               checksum (16 hex), seed (uint64), ok (int 0/1), wall_s (double), threads (int: the
 //               threads the run had; its chaos depends on them). Format 1 files (written before
-//               threads were recorded) are read as 1 thread: tilth reproduce and every batch at
-//               least as large as the pool ran each simulation on one.
+//               threads were recorded) are read as 1 thread, which is true of tilth reproduce
+//               (pinned) and of every batch at least as large as the pool. Not of a smaller batch
+//               under the automatic split (a single-point BOBYQA evaluation, say): such an entry
+//               answers a 1-thread request as before this change, and the request it really ran
+//               for, now keyed by its thread count, misses and is rerun.
 //   /request_json   string dataset: SimulationRequest::to_json() (parameters, scenario, fidelity, seed)
 //   /error          string dataset (empty when ok)
 //   /parameters     group, one double attribute per parameter (for browsing; request_json is authoritative)

@@ -24,7 +24,8 @@ struct SimulationRequest {
   // Stable content hash of everything above plus the solver version and the threads the run
   // gets: the run-store key. A DEM run's chaos depends on its thread count (the order of the
   // force sums), so the same request at another thread count is another run. At 1 thread the
-  // key is the one stores had before thread counts were keyed, so their entries still match.
+  // key is the one stores had before thread counts were keyed, so their 1-thread entries still
+  // match (run_store.hpp: what that means for an old entry made on more threads).
   std::string key(int threads_per_simulation = 1) const;
   nlohmann::json to_json() const;
   static SimulationRequest from_json(const nlohmann::json& j);

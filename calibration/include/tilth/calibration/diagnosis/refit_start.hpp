@@ -11,7 +11,8 @@
 // start can also fail (no steady state): its point then carries the failure marker, and the start
 // is worse than the baseline for that reason (seen on the planted rolling_baseline_probed job).
 //
-// So the one-step start is evaluated first (a run the refit makes anyway, answered by the store).
+// So the one-step start is evaluated first (with a run store, a point the local optimisers
+// evaluate first anyway and then find in the store; otherwise one extra evaluation).
 // Only when it is worse than the baseline itself is the joint linearised step tried as well: the
 // effect at γ̂ and the re-tuned parameters at θ̂ + Δθ, Δθ = J⁺(r − Zγ̂), the least-squares
 // re-tuning that goes with γ̂ in the score test's own linearisation. The refit starts from the
@@ -30,7 +31,9 @@
 namespace tilth::calibration {
 
 struct RefitStart {
-  std::string chosen = "one_step";  // "one_step" or "joint_step"
+  // "one_step" or "joint_step"; the reproduction pipeline sets "design_restart" when it keeps a
+  // refit restarted from a space-filling design instead (pipeline.cpp).
+  std::string chosen = "one_step";
   ParameterMap values;              // start of every free parameter of the refit
   double objective_one_step = 0.0;
   double objective_joint_step = 0.0;  // NaN when not tried

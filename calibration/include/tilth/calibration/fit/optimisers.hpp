@@ -26,7 +26,9 @@ OptimiserOutcome optimise_lm(StageObjective& objective, const std::vector<double
 OptimiserOutcome optimise_global(StageObjective& objective, const std::vector<double>& u0,
                                  const OptimiserOptions& options, std::uint64_t seed, const LossOptions& loss);
 // BOBYQA's initial step per unit-box coordinate: at most the start's distance to the nearer bound,
-// so that BOBYQA does not move the start (optimisers.cpp says why).
+// floored at a tenth of `initial_step` (a start closer than that is still moved, to bound + the
+// floor), so that BOBYQA does not move the start (optimisers.cpp says why). The stopping
+// tolerance follows the steps, so no coordinate is resolved more coarsely than `xtol`.
 std::vector<double> bobyqa_steps(const std::vector<double>& x, double initial_step);
 // Bounded 1-D minimisation on [0,1] (golden section after a coarse scan), for 1-parameter stages.
 OptimiserOutcome optimise_1d(StageObjective& objective, double u0, const OptimiserOptions& options);
