@@ -5,6 +5,8 @@
 // effect (damping_line) first. One pipeline run is shared by all assertions.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <cmath>
 
 #include "test_reproduce_support.hpp"
@@ -129,6 +131,25 @@ TEST(ReproduceStandin, EachSpeedsMissIsSetAgainstItsNoiseAndTheFindingCountsThem
   if (unresolved > 0) {
     EXPECT_NE(finding.find(std::to_string(unresolved) + " beyond 4%"), std::string::npos) << finding;
   }
+}
+
+// The stand-in's first refit (from the one-step or joint start, on the clamp's flat side) reaches
+// nothing; the space-filling restart is kept. Everything the result says must then be the kept
+// refit's: before, its findings still said "weighted SS 783 -> 783", "worse than the baseline" and
+// c0 = 2.87 "not identified", beside the kept refit's c0 = 32.7.
+TEST(ReproduceStandin, AKeptRestartLeavesNothingOfTheDiscardedRefit) {
+  const auto& a = shared().r.added;
+  ASSERT_EQ(a.start.chosen, "design_restart");
+  EXPECT_FALSE(a.refit_worse_than_baseline());
+  EXPECT_DOUBLE_EQ(a.rows_ss_after, a.fit.chi2);  // scalar draft data: the tested rows are the points
+  EXPECT_DOUBLE_EQ(a.after.weighted_ss, a.fit.chi2);
+  ASSERT_FALSE(a.findings.empty());
+  EXPECT_NE(a.findings.front().find(fmt::format("-> {:.4g}", a.after.weighted_ss)), std::string::npos) << a.findings.front();
+  for (const auto& f : a.findings) EXPECT_EQ(f.find("worse than the baseline"), std::string::npos) << f;
+  bool said = false;
+  for (const auto& f : a.findings) said = said || f.find("restarted from a space-filling design") != std::string::npos;
+  EXPECT_TRUE(said);
+  for (const auto& p : a.effect_parameters) EXPECT_DOUBLE_EQ(p.value, a.fit.parameter(p.name).value);
 }
 
 TEST(ReproduceStandin, ReportFilesAreWritten) {

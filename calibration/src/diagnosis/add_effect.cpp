@@ -104,27 +104,38 @@ AddEffectResult add_effect(const Job& job, const FitResult& fit, const std::stri
     out.job.parameters = ParameterSpace(specs);
   }
 
-  out.fit = run_fit(out.job, executor);
-  out.simulations = executor.simulations_run() - sims0;
-
-  out.before = summarise(fit);
-  out.after = summarise(out.fit);
   out.rows_ss_before = dg.rss;
   out.rows_n = dg.n_rows;
   out.sigma_known = dg.sigma_known;
+  out.predicted_drop = c.test.predicted_drop;
+  Job refit_job = out.job;
+  FitResult refit = run_fit(refit_job, executor);
+  out.simulations = executor.simulations_run() - sims0;
+  adopt_refit(out, std::move(refit_job), std::move(refit), fit, options);
+  return out;
+}
+
+void adopt_refit(AddEffectResult& out, Job job, FitResult refit, const FitResult& fit, const DiagnosisOptions& options) {
+  const Effect& effect = find_effect(out.effect);
+  const std::string& effect_name = out.effect;
+  out.job = std::move(job);
+  out.fit = std::move(refit);
+  out.before = summarise(fit);
+  out.after = summarise(out.fit);
   const TestedRows after_rows = build_tested_rows(out.fit, options.aggregation);  // the drop's rows, and the generic tests'
   out.rows_ss_after = after_rows.r.squaredNorm();
   out.rows_n_after = static_cast<int>(after_rows.r.size());
-  out.predicted_drop = c.test.predicted_drop;
   out.actual_drop = out.rows_ss_before - out.rows_ss_after;
   out.drop_ratio = out.predicted_drop > 0.0 ? out.actual_drop / out.predicted_drop : 0.0;
+  out.effect_parameters.clear();
   for (const auto& p : effect.parameters) out.effect_parameters.push_back(out.fit.parameter(p.name));
   {
     ScoreTestOptions so;
-    so.sigma2 = dg.sigma_known ? 1.0 : std::max(after_rows.r.squaredNorm() / after_rows.r.size(), 1e-300);
+    so.sigma2 = out.sigma_known ? 1.0 : std::max(after_rows.r.squaredNorm() / after_rows.r.size(), 1e-300);
     so.nu_threshold = options.nu_threshold;
     out.generic_after = generic_covariate_tests(after_rows, ResidualProjector(after_rows.J), so, options.alpha);
   }
+  out.findings.clear();
   out.findings.push_back(fmt::format("adding {}: weighted SS {:.4g} -> {:.4g}, RMS whitened residual {:.3g} -> {:.3g}; "
                                      "actual drop {:.4g} vs predicted {:.4g} (ratio {:.3g})",
                                      effect_name, out.before.weighted_ss, out.after.weighted_ss, out.before.rms,
@@ -154,12 +165,14 @@ AddEffectResult add_effect(const Job& job, const FitResult& fit, const std::stri
                                        effect_name, g.sentence, g.test.p_value, g.p_bonferroni));
   }
   if (shown == 0) out.findings.push_back("with " + effect_name + " on, no generic covariate test is significant");
+  out.before_parameters.clear();
+  out.after_parameters.clear();
   for (const auto& n : fit.free_parameters) {
     out.before_parameters.push_back(fit.parameter(n));
     out.after_parameters.push_back(out.fit.parameter(n));
   }
-  return out;
 }
+
 
 nlohmann::json before_after_json(const AddEffectResult& r, const FitResult& before) {
   nlohmann::json j;

@@ -253,35 +253,13 @@ Reproduction run_reproduction(const ReproducePlan& plan, Executor& executor, con
       for (auto& st : j2.stages) restart(st.optimiser);
       const FitResult f2 = fit_stage(j2, exec, (out / "dynamic" / "restart").string(), options, "refit restart");
       if (f2.chi2 < r.added.fit.chi2) {
-        r.added.job = j2;
-        r.added.fit = f2;
-        int n = 0;
-        for (const auto& pt : f2.points) n += pt.ok ? 1 : 0;
-        r.added.after.n = n;
-        r.added.after.weighted_ss = f2.chi2;
-        r.added.after.rms = n ? std::sqrt(f2.chi2 / n) : 0.0;
-        r.added.after.chi2_p_value = f2.p_value;
-        // Scalar data (the soil-bin draft): the tested rows are the points themselves.
-        r.added.rows_ss_after = f2.chi2;
-        r.added.actual_drop = r.added.rows_ss_before - f2.chi2;
-        r.added.drop_ratio = r.added.actual_drop / r.added.predicted_drop;
-        r.added.effect_parameters.clear();
-        r.added.after_parameters.clear();
-        for (const auto& p : f2.parameters) {
-          const Effect* e = effect_owning(p.name);
-          if (e && e->name == r.effect) r.added.effect_parameters.push_back(p);
-          else if (p.free) r.added.after_parameters.push_back(p);
-        }
-        // The kept refit did not start where refit_start chose: say so, not the discarded start.
-        const std::string superseded = r.added.start.finding;
+        // The kept refit did not start where refit_start chose; everything else is derived anew.
         r.added.start.chosen = "design_restart";
         r.added.start.finding = "the refit from the " +
-                                std::string(superseded.empty() ? "one-step start" : "chosen start") +
+                                std::string(r.added.start.finding.empty() ? "one-step start" : "chosen start") +
                                 " reached less than half the predicted drop; the refit kept is the one restarted "
                                 "from a space-filling design";
-        for (auto& f : r.added.findings)
-          if (!superseded.empty() && f == superseded) f = r.added.start.finding;
-        if (superseded.empty()) r.added.findings.push_back(r.added.start.finding);
+        adopt_refit(r.added, j2, f2, r.baseline, dopt);
         say(options, "the restarted refit is better (chi2 " + std::to_string(f2.chi2) + "): kept");
       }
     }

@@ -68,6 +68,14 @@ struct AddEffectResult {
 AddEffectResult add_effect(const Job& job, const FitResult& fit, const std::string& effect, Executor& executor,
                            const DiagnosisOptions& options = {});
 
+// Makes `refit` (run from `job`) the result's refit and derives everything from it again: errors
+// before and after, the drop on the tested rows, the effect's parameters, the generic tests after,
+// the findings (with r.start's). add_effect ends with it; a caller that refits again (the
+// reproduction's space-filling restart) calls it with the refit it keeps, so nothing of the
+// discarded refit is left in the result.
+void adopt_refit(AddEffectResult& r, Job job, FitResult refit, const FitResult& baseline,
+                 const DiagnosisOptions& options = {});
+
 // Several effects each added and refitted from the same baseline, compared on what the refits
 // actually reached rather than on the score test's local prediction: the score test linearises at
 // the neutral value, and an effect that saturates (a capillary bridge force hardly depends on the
