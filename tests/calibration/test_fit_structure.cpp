@@ -175,6 +175,47 @@ TEST(RobustLoss, HuberResistsAnOutlier) {
   EXPECT_LT(std::abs(cauchy.parameter("phi_deg").value - 30), 0.5 * err_plain);
 }
 
+// The Birge ratio (uncertainty.birge_ratio) keeps the stated σ as the unit but widens the
+// intervals by √(χ²/dof) when the misfit exceeds it, and never narrows them.
+TEST(Uncertainty, BirgeRatioWidensIntervalsOnlyWhenTheMisfitExceedsTheStatedNoise) {
+  const nlohmann::json base = {{"simulator", "analytic.shear"},
+                               {"parameters",
+                                {{"cohesion_Pa", {{"bounds", {100, 2e4}}, {"scale", "log"}, {"start", 1500}}},
+                                 {"phi_deg", {{"bounds", {10, 45}}, {"start", 20}}}}}};
+  auto birge = base;
+  birge["uncertainty"] = {{"birge_ratio", true}};
+  auto ex = executor();
+  const auto stated_sigma_times = [](nlohmann::json d, double f) {
+    for (auto& p : d["points"]) p["sigma"] = p["sigma"].get<double>() * f;
+    return d;
+  };
+  // Noise of 6% stated as 2%: χ²/dof near 9.
+  const auto under = stated_sigma_times(shear_data(3000, 30, 11, 0.06), 1.0 / 3.0);
+  const FitResult plain_u = run_fit(make_job("birge_plain_u", under, base), *ex);
+  const FitResult birge_u = run_fit(make_job("birge_on_u", under, birge), *ex);
+  const double ratio = plain_u.chi2 / plain_u.dof;
+  ASSERT_GT(ratio, 3.0);
+  EXPECT_DOUBLE_EQ(plain_u.covariance_scale, 1.0);
+  EXPECT_NEAR(birge_u.covariance_scale, ratio, 1e-9 * ratio);
+  for (const char* name : {"cohesion_Pa", "phi_deg"}) {
+    EXPECT_DOUBLE_EQ(birge_u.parameter(name).value, plain_u.parameter(name).value) << name;
+    EXPECT_NEAR(birge_u.parameter(name).se / plain_u.parameter(name).se, std::sqrt(ratio), 1e-6) << name;
+  }
+  // At the stated 2% the truth falls outside φ's interval; widened, it is inside.
+  const auto& phi_plain = plain_u.parameter("phi_deg");
+  const auto& phi_birge = birge_u.parameter("phi_deg");
+  EXPECT_TRUE(phi_birge.interval_lo <= 30.0 && 30.0 <= phi_birge.interval_hi)
+      << phi_birge.interval_lo << " " << phi_birge.interval_hi << " (plain " << phi_plain.interval_lo << " "
+      << phi_plain.interval_hi << ")";
+  // Noise of 2% stated as 4%: χ²/dof near 1/4, and the intervals stay as stated.
+  const auto over = stated_sigma_times(shear_data(3000, 30, 12, 0.02), 2.0);
+  const FitResult plain_o = run_fit(make_job("birge_plain_o", over, base), *ex);
+  const FitResult birge_o = run_fit(make_job("birge_on_o", over, birge), *ex);
+  ASSERT_LT(plain_o.chi2 / plain_o.dof, 1.0);
+  EXPECT_DOUBLE_EQ(birge_o.covariance_scale, 1.0);
+  EXPECT_DOUBLE_EQ(birge_o.parameter("phi_deg").se, plain_o.parameter("phi_deg").se);
+}
+
 TEST(Failures, FailedSimulationsArePenalisedAndTheFitGoesOn) {
   const Job job = make_job("fragile", shear_data(3000, 30, 4, 0.02),
                            {{"simulator", "test.fragile_shear"},

@@ -193,6 +193,17 @@ TEST(Job, TiesStagesAndLawsChecked) {
   EXPECT_NE(job_error("loss", j).find("loss"), std::string::npos);
 }
 
+TEST(Job, UncertaintyScalingsAreExclusiveAndTyped) {
+  auto j = good_job();
+  j["uncertainty"] = {{"birge_ratio", "yes"}};
+  EXPECT_NE(job_error("birge_type", j).find("uncertainty.birge_ratio"), std::string::npos);
+  // scale_by_chi2 already scales by χ²/dof (also below 1): the two together are ambiguous.
+  j["uncertainty"] = {{"birge_ratio", true}, {"scale_by_chi2", true}};
+  EXPECT_NE(job_error("birge_both", j).find("uncertainty.birge_ratio"), std::string::npos);
+  j["uncertainty"] = {{"birge_ratio", true}};
+  EXPECT_EQ(job_error("birge_ok", j), "");
+}
+
 TEST(Job, CollectsEveryFault) {
   auto j = good_job();
   j["parameters"]["phi_deg"]["start"] = 50;

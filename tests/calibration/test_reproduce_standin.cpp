@@ -16,29 +16,14 @@ using namespace tilth::calibration;
 
 namespace {
 
-struct Shared {
-  std::filesystem::path dir;
-  Reproduction r;
-};
-Shared& shared() {
-  static Shared s = [] {
-    Shared x;
-    x.dir = reprotest::temp_dir("standin");
-    const auto plan = load_plan(reprotest::scratch_standin(x.dir));
-    auto exec = reprotest::executor((x.dir / "out" / "store").string());
-    ReproduceOptions o;
-    o.out_dir = (x.dir / "out").string();
-    o.progress.quiet = true;
-    x.r = run_reproduction(plan, *exec, o);
-    return x;
-  }();
+const reprotest::PlanRun& shared() {
+  static const reprotest::PlanRun s =
+      reprotest::run_in_temp("standin", [](const std::filesystem::path& d) { return reprotest::scratch_standin(d); });
   return s;
 }
 
 const nlohmann::json& row(const std::string& name, const std::string& stage_prefix) {
-  for (const auto& p : shared().r.report["parameters"])
-    if (p["name"] == name && p["stage"].get<std::string>().rfind(stage_prefix, 0) == 0) return p;
-  throw std::runtime_error("no report row " + name + " / " + stage_prefix);
+  return reprotest::report_row(shared().r.report, name, stage_prefix);
 }
 
 TEST(ReproduceStandin, StaticStageRecoversPlantedValuesInsideIntervals) {

@@ -12,6 +12,7 @@
 
 #include "tilth/calibration/data/dataset.hpp"
 #include "tilth/calibration/executors.hpp"
+#include "tilth/calibration/reproduce/pipeline.hpp"
 #include "tilth/calibration/reproduce/plan.hpp"
 #include "tilth/calibration/reproduce/sha256.hpp"
 #include "tilth/calibration/reproduce/standin.hpp"
@@ -57,6 +58,39 @@ inline std::string scratch_standin(const fs::path& dir) {
   fs::copy_file(source("experiments_data/reference/reproduce_standin.json"), plan);
   refresh_plan_checksums(plan);
   return plan;
+}
+
+// Runs a plan quietly with its run store and report under <dir>/out.
+inline tilth::calibration::Reproduction run_plan(const std::string& plan_path, const fs::path& dir) {
+  using namespace tilth::calibration;
+  const auto plan = load_plan(plan_path);
+  auto exec = executor((dir / "out" / "store").string());
+  ReproduceOptions o;
+  o.out_dir = (dir / "out").string();
+  o.progress.quiet = true;
+  return run_reproduction(plan, *exec, o);
+}
+
+// One pipeline run in a fresh temporary directory; `plan_in` returns the plan's path (it may
+// first write a scratch plan and data into the directory).
+struct PlanRun {
+  fs::path dir;
+  tilth::calibration::Reproduction r;
+};
+template <class PlanIn>
+PlanRun run_in_temp(const std::string& name, PlanIn plan_in) {
+  PlanRun x;
+  x.dir = temp_dir(name);
+  x.r = run_plan(plan_in(x.dir), x.dir);
+  return x;
+}
+
+// The report's row of a parameter in the first stage whose name starts with `stage_prefix`.
+inline const nlohmann::json& report_row(const nlohmann::json& report, const std::string& name,
+                                        const std::string& stage_prefix) {
+  for (const auto& p : report["parameters"])
+    if (p["name"] == name && p["stage"].get<std::string>().rfind(stage_prefix, 0) == 0) return p;
+  throw std::runtime_error("no report row " + name + " / " + stage_prefix);
 }
 
 }  // namespace reprotest

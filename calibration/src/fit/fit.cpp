@@ -261,7 +261,12 @@ void final_evaluation(const Job& job, const ParameterMap& current, const std::ve
   res.dof = static_cast<int>(n) - static_cast<int>(p);
   res.p_value = res.dof > 0 ? chi2_sf(chi2, res.dof) : kNaN;
   res.objective = centre.objective;
-  const double var_scale = job.uncertainty.scale_by_chi2 && res.dof > 0 ? chi2 / res.dof : 1.0;
+  double var_scale = 1.0;
+  if (res.dof > 0 && job.uncertainty.scale_by_chi2) var_scale = chi2 / res.dof;
+  // Birge ratio (the Particle Data Group's scale factor): the stated σ stays the unit, but a
+  // misfit beyond it widens the intervals instead of leaving them at the noise the data state.
+  if (res.dof > 0 && job.uncertainty.birge_ratio) var_scale = std::max(1.0, chi2 / res.dof);
+  res.covariance_scale = var_scale;
   const auto specs = free_specs(fs);
   std::vector<double> theta;
   for (const auto* s : specs) theta.push_back(current.at(s->name));

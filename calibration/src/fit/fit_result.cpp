@@ -96,6 +96,7 @@ nlohmann::json fit_result_to_json(const FitResult& r) {
   j["chi2"] = num(r.chi2);
   j["dof"] = r.dof;
   j["p_value"] = num(r.p_value);
+  j["covariance_scale"] = num(r.covariance_scale);
   j["n_points"] = r.n_points;
   j["objective"] = num(r.objective);
   j["simulations"] = r.simulations;
@@ -189,6 +190,7 @@ FitResult fit_result_from_json(const nlohmann::json& j) {
   r.chi2 = num(j.at("chi2"));
   r.dof = j.value("dof", 0);
   r.p_value = num(j.at("p_value"));
+  r.covariance_scale = j.value("covariance_scale", 1.0);
   r.n_points = j.value("n_points", 0);
   r.objective = num(j.at("objective"));
   r.simulations = j.value("simulations", std::size_t{0});

@@ -228,19 +228,24 @@ Job parse_job(const nlohmann::json& doc, const std::string& file, std::vector<Fa
   }
   if (doc.contains("uncertainty")) {
     const auto& u = doc.at("uncertainty");
-    if (!u.is_object()) fault("uncertainty", "expected an object {scale_by_chi2, rank_tolerance}");
+    if (!u.is_object()) fault("uncertainty", "expected an object {scale_by_chi2, birge_ratio, rank_tolerance}");
     else
       for (const auto& [k, v] : u.items()) {
         if (k == "scale_by_chi2") {
           if (!v.is_boolean()) fault("uncertainty.scale_by_chi2", "expected true or false");
           else job.uncertainty.scale_by_chi2 = v.get<bool>();
+        } else if (k == "birge_ratio") {
+          if (!v.is_boolean()) fault("uncertainty.birge_ratio", "expected true or false");
+          else job.uncertainty.birge_ratio = v.get<bool>();
         } else if (k == "rank_tolerance") {
           if (!v.is_number() || v.get<double>() <= 0 || v.get<double>() >= 1) fault("uncertainty.rank_tolerance", "expected a number in (0, 1)");
           else job.uncertainty.rank_tolerance = v.get<double>();
         } else {
-          fault("uncertainty." + k, "unknown field; expected scale_by_chi2, rank_tolerance");
+          fault("uncertainty." + k, "unknown field; expected scale_by_chi2, birge_ratio, rank_tolerance");
         }
       }
+    if (job.uncertainty.scale_by_chi2 && job.uncertainty.birge_ratio)
+      fault("uncertainty.birge_ratio", "cannot be true together with scale_by_chi2 (which already scales by chi2/dof, also below 1)");
   }
   if (doc.contains("seed")) {
     if (!doc.at("seed").is_number_unsigned()) fault("seed", "expected a non-negative integer, got " + doc.at("seed").dump());
@@ -391,7 +396,9 @@ nlohmann::json Job::to_json() const {
   j["optimiser"] = optimiser_to_json(optimiser);
   j["loss"] = {{"type", loss.type == LossType::none ? "none" : loss.type == LossType::huber ? "huber" : "cauchy"},
                {"scale", loss.scale}};
-  j["uncertainty"] = {{"scale_by_chi2", uncertainty.scale_by_chi2}, {"rank_tolerance", uncertainty.rank_tolerance}};
+  j["uncertainty"] = {{"scale_by_chi2", uncertainty.scale_by_chi2},
+                      {"birge_ratio", uncertainty.birge_ratio},
+                      {"rank_tolerance", uncertainty.rank_tolerance}};
   j["seed"] = seed;
   if (!stages.empty()) {
     nlohmann::json st = nlohmann::json::array();

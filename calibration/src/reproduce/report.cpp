@@ -248,7 +248,7 @@ nlohmann::json reproduction_json(const Reproduction& r) {
   nlohmann::json stages = nlohmann::json::array();
   for (const auto& f : fits)
     stages.push_back({{"name", f.stage}, {"chi2", num(f.fit->chi2)}, {"dof", f.fit->dof}, {"p_value", num(f.fit->p_value)},
-                      {"n_points", f.fit->n_points}, {"simulations", f.fit->simulations}, {"wall_s", f.fit->wall_s}});
+                      {"covariance_scale", num(f.fit->covariance_scale)}, {"n_points", f.fit->n_points}, {"simulations", f.fit->simulations}, {"wall_s", f.fit->wall_s}});
   j["stages"] = stages;
   const double mean = r.simulations ? r.simulation_wall_s / static_cast<double>(r.simulations) : 0.0;
   j["timing"] = {{"wall_s", r.wall_s},
@@ -401,8 +401,11 @@ void write_reproduction_report(const std::string& dir, const Reproduction& r) {
   rows.clear();
   for (const auto& s : j["stages"])
     rows.push_back({s["name"].get<std::string>(), fmt_j(s["chi2"]), s["dof"].dump(), fmt_j(s["p_value"], "%.3g"),
-                    s["n_points"].dump(), s["simulations"].dump(), fmt_j(s["wall_s"], "%.2f")});
-  doc.table({"stage", "χ²", "dof", "p-value", "points", "simulations", "wall [s]"}, rows);
+                    fmt_j(s["covariance_scale"], "%.3g"), s["n_points"].dump(), s["simulations"].dump(),
+                    fmt_j(s["wall_s"], "%.2f")});
+  // The covariance factor: 1 at the stated noise; the Birge ratio χ²/dof when the plan's
+  // uncertainty.birge_ratio widened that stage's intervals.
+  doc.table({"stage", "χ²", "dof", "p-value", "covariance factor", "points", "simulations", "wall [s]"}, rows);
   report::Context cs{doc, gnuplot, "static_"};
   doc.heading(3, "Static stage: data and model");
   report::data_section(cs, fit_result_to_json(r.static_fit));

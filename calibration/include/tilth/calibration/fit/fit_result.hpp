@@ -118,6 +118,9 @@ struct FitResult {
   std::vector<PointResult> points;
   std::vector<std::vector<double>> jacobian;  // rows = points, cols = free_parameters
   double chi2 = 0, p_value = 0, objective = 0, wall_s = 0;
+  // The factor the covariance was multiplied by (uncertainty.scale_by_chi2 / birge_ratio; 1 when
+  // neither applied).
+  double covariance_scale = 1.0;
   int dof = 0, n_points = 0;
   std::size_t simulations = 0, requests = 0, failed_simulations = 0;
   std::vector<HistoryEntry> history;

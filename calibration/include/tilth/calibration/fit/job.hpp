@@ -47,9 +47,14 @@ struct OptimiserOptions {
 
 // "uncertainty" block:
 //   scale_by_chi2   multiply the covariance by σ̂² = χ²/(n − p) (Σ not absolute)   (false)
+//   birge_ratio     multiply the covariance by max(1, χ²/(n − p)): Σ is stated, but a fit whose
+//                   misfit exceeds it (a chaotic model's scatter between neighbouring parameter
+//                   sets, a model error) widens its intervals by √(χ²/dof); never narrows them.
+//                   The diagnosis keeps σ² = 1 (the stated Σ).                      (false)
 //   rank_tolerance  relative singular value below which a direction is null        (1e-6)
 struct UncertaintyOptions {
   bool scale_by_chi2 = false;
+  bool birge_ratio = false;
   double rank_tolerance = 1e-6;
 };
 

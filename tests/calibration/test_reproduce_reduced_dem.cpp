@@ -1,0 +1,77 @@
+// The paper's calibration on the DEM itself (issue 7's CI checks): `tilth reproduce --fidelity
+// reduced` as the demo runs it, on the committed plan and data (experiments_data/reference/
+// reproduce_reduced.json; synthetic, the paper's final values with c(v) = 31.5 − 13.6 v on the
+// soil bin only). One pipeline run (about 1,500 reduced simulations, label slow) is shared by all
+// assertions; each compares a fitted value with the planted one, which the pipeline never sees.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "test_reproduce_support.hpp"
+#include "tilth/calibration/reproduce/pipeline.hpp"
+
+using namespace tilth::calibration;
+
+namespace {
+
+const reprotest::PlanRun& shared() {
+  static const reprotest::PlanRun s = reprotest::run_in_temp("reduced_dem", [](const std::filesystem::path&) {
+    register_reproduce_simulators();
+    return reprotest::source("experiments_data/reference/reproduce_reduced.json").string();
+  });
+  return s;
+}
+
+const nlohmann::json& row(const std::string& name, const std::string& stage_prefix) {
+  return reprotest::report_row(shared().r.report, name, stage_prefix);
+}
+
+double off(const nlohmann::json& p) { return p["value"].get<double>() / p["planted"].get<double>() - 1.0; }
+
+// Issue 7: E_c and τ̄ within 5% of the paper's, each inside its reported interval (μ is held at
+// the 0.6 every table of the paper states, as the paper held it).
+TEST(ReproduceReducedDem, StaticStageRecoversEcAndTauWithinFivePercentInsideTheirIntervals) {
+  for (const char* name : {"E_c", "pb_tau"}) {
+    const auto& p = row(name, "static");
+    EXPECT_LT(std::fabs(off(p)), 0.05) << p.dump();
+    EXPECT_TRUE(p["planted_in_interval"].get<bool>()) << p.dump();
+  }
+}
+
+TEST(ReproduceReducedDem, UndampedBaselineUnderPredictsTheLowSpeedDraftAndDampingRanksFirst) {
+  const auto& r = shared().r;
+  const auto& draft = r.report["draft"];
+  ASSERT_EQ(draft.size(), 6u);
+  for (std::size_t i : {0u, 1u})
+    EXPECT_LT(draft[i]["baseline"].get<double>(), draft[i]["measured"].get<double>() - 2 * draft[i]["sigma"].get<double>())
+        << draft[i].dump();
+  ASSERT_FALSE(r.diagnosis.candidates.empty());
+  EXPECT_EQ(r.diagnosis.candidates.front().effect, "damping_line");
+  EXPECT_EQ(r.diagnosis.candidates.front().rank, 1);
+  EXPECT_TRUE(r.diagnosis.candidates.front().significant);
+  EXPECT_LT(r.diagnosis.candidates.front().p_bonferroni, 0.01);
+  EXPECT_EQ(r.effect, "damping_line");
+}
+
+TEST(ReproduceReducedDem, RefitRecoversTheDampingLineAndEcInsideTheirIntervals) {
+  for (const char* name : {"damping_c0", "damping_c1", "E_c"}) {
+    const auto& p = row(name, "refit");
+    EXPECT_TRUE(p["planted_in_interval"].get<bool>()) << p.dump();
+  }
+  EXPECT_LT(std::fabs(off(row("E_c", "refit"))), 0.05);
+}
+
+TEST(ReproduceReducedDem, DraftErrorFallsToTheNoiseAndTheDropIsThePredictedOne) {
+  const auto& a = shared().r.added;
+  EXPECT_LE(a.after.rms, 1.5);
+  EXPECT_LT(a.after.rms, a.before.rms);
+  EXPECT_GT(a.drop_ratio, 0.5);
+  EXPECT_LT(a.drop_ratio, 2.0);
+  // The paper's 1–4% per speed where the noise allows it: beyond 4% only within 2 noise units.
+  for (const auto& d : shared().r.report["draft"]) {
+    const bool within = std::fabs(d["error_after"].get<double>()) <= 0.04;
+    EXPECT_TRUE(within || std::fabs(d["after_in_noise_units"].get<double>()) <= 2.0) << d.dump();
+  }
+}
+
+}  // namespace
