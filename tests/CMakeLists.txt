@@ -5,8 +5,7 @@ include(GoogleTest)
 # Named <folder>_<file>, e.g. solver_test_impact.
 # Tests listed here take minutes (DEM fits): they also carry the label "slow", so
 # `ctest -LE slow` runs the quick suite and `ctest -L slow` only these.
-set(TILTH_SLOW_TESTS apps_test_dem_twin_shear_box calibration_test_dem_soil_bin_story
-                     calibration_test_reproduce_reduced_dem)
+set(TILTH_SLOW_TESTS apps_test_dem_twin_shear_box calibration_test_reproduce_reduced_dem)
 function(tilth_test_folder folder)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
   foreach(src ${sources})
@@ -20,7 +19,8 @@ function(tilth_test_folder folder)
       # One ctest entry for the whole executable: labels are a list, which the properties of
       # gtest_discover_tests cannot carry.
       add_test(NAME ${name} COMMAND ${name})
-      set_tests_properties(${name} PROPERTIES TIMEOUT 900 LABELS "${folder};slow")
+      # 1800 s: the reduced reproduction takes ~9 min alone, and ctest -j2 runs it beside others.
+      set_tests_properties(${name} PROPERTIES TIMEOUT 1800 LABELS "${folder};slow")
     else()
       gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
                            PROPERTIES TIMEOUT 900 LABELS ${folder})
