@@ -83,8 +83,12 @@ TEST(ReproduceInputs, BadPlanNamesTheField) {
   auto doc = read_json_file(plan_path);
   doc["static"]["free"] = {"E_c", "no_such_parameter"};
   doc["datasets"][0].erase("sha256");
+  doc["uncertainty"] = {{"birge_ratio", "yes"}};
   std::ofstream(plan_path) << doc.dump(2);
   const std::string msg = what_of([&] { load_plan(plan_path); });
+  // The uncertainty block is checked with the plan (naming the plan), not first by a stage's job.
+  EXPECT_NE(msg.find("uncertainty.birge_ratio"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(plan_path), std::string::npos) << msg;
   EXPECT_NE(msg.find("static.free"), std::string::npos) << msg;
   EXPECT_NE(msg.find("no_such_parameter"), std::string::npos) << msg;
   EXPECT_NE(msg.find("datasets[0].sha256"), std::string::npos) << msg;

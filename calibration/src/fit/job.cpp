@@ -226,27 +226,8 @@ Job parse_job(const nlohmann::json& doc, const std::string& file, std::vector<Fa
       }
     }
   }
-  if (doc.contains("uncertainty")) {
-    const auto& u = doc.at("uncertainty");
-    if (!u.is_object()) fault("uncertainty", "expected an object {scale_by_chi2, birge_ratio, rank_tolerance}");
-    else
-      for (const auto& [k, v] : u.items()) {
-        if (k == "scale_by_chi2") {
-          if (!v.is_boolean()) fault("uncertainty.scale_by_chi2", "expected true or false");
-          else job.uncertainty.scale_by_chi2 = v.get<bool>();
-        } else if (k == "birge_ratio") {
-          if (!v.is_boolean()) fault("uncertainty.birge_ratio", "expected true or false");
-          else job.uncertainty.birge_ratio = v.get<bool>();
-        } else if (k == "rank_tolerance") {
-          if (!v.is_number() || v.get<double>() <= 0 || v.get<double>() >= 1) fault("uncertainty.rank_tolerance", "expected a number in (0, 1)");
-          else job.uncertainty.rank_tolerance = v.get<double>();
-        } else {
-          fault("uncertainty." + k, "unknown field; expected scale_by_chi2, birge_ratio, rank_tolerance");
-        }
-      }
-    if (job.uncertainty.scale_by_chi2 && job.uncertainty.birge_ratio)
-      fault("uncertainty.birge_ratio", "cannot be true together with scale_by_chi2 (which already scales by chi2/dof, also below 1)");
-  }
+  if (doc.contains("uncertainty"))
+    for (const auto& [field, why] : read_uncertainty_fields(doc.at("uncertainty"), job.uncertainty)) fault(field, why);
   if (doc.contains("seed")) {
     if (!doc.at("seed").is_number_unsigned()) fault("seed", "expected a non-negative integer, got " + doc.at("seed").dump());
     else job.seed = doc.at("seed").get<std::uint64_t>();
@@ -347,6 +328,26 @@ Job job_from_json(const nlohmann::json& doc, const std::string& file) {
   Job job = parse_job(doc, file, faults);
   throw_if_faults(faults);
   return job;
+}
+
+std::vector<std::pair<std::string, std::string>> read_uncertainty_fields(const nlohmann::json& u, UncertaintyOptions& out) {
+  std::vector<std::pair<std::string, std::string>> bad;
+  if (!u.is_object()) return {{"uncertainty", "expected an object {scale_by_chi2, birge_ratio, rank_tolerance}"}};
+  for (const auto& [k, v] : u.items()) {
+    if (k == "scale_by_chi2" || k == "birge_ratio") {
+      if (!v.is_boolean()) bad.push_back({"uncertainty." + k, "expected true or false"});
+      else (k == "scale_by_chi2" ? out.scale_by_chi2 : out.birge_ratio) = v.get<bool>();
+    } else if (k == "rank_tolerance") {
+      if (!v.is_number() || v.get<double>() <= 0 || v.get<double>() >= 1)
+        bad.push_back({"uncertainty.rank_tolerance", "expected a number in (0, 1)"});
+      else out.rank_tolerance = v.get<double>();
+    } else {
+      bad.push_back({"uncertainty." + k, "unknown field; expected scale_by_chi2, birge_ratio, rank_tolerance"});
+    }
+  }
+  if (out.scale_by_chi2 && out.birge_ratio)
+    bad.push_back({"uncertainty.birge_ratio", "cannot be true together with scale_by_chi2 (which already scales by chi2/dof, also below 1)"});
+  return bad;
 }
 
 std::vector<std::pair<std::string, std::string>> read_specimen_fields(const nlohmann::json& entry, int& replicates,

@@ -154,6 +154,10 @@ ReproducePlan load_plan(const std::string& path) {
   else p.parameters = doc.at("parameters");
   p.optimiser = doc.value("optimiser", nlohmann::json());
   p.uncertainty = doc.value("uncertainty", nlohmann::json());
+  if (!p.uncertainty.is_null()) {
+    UncertaintyOptions checked;  // checked here so a bad block names the plan, before any stage runs
+    for (const auto& [field, why] : read_uncertainty_fields(p.uncertainty, checked)) fault(field, why);
+  }
   p.static_stage = parse_stage(doc, "static", path, faults, ids);
   p.dynamic_stage = parse_stage(doc, "dynamic", path, faults, ids);
   if (doc.contains("diagnosis")) {

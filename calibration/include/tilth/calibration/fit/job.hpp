@@ -78,6 +78,10 @@ struct JobDataSet {
   DataSet data;
 };
 
+// The "uncertainty" block, shared by jobs and reproduction plans: valid values are stored in `out`;
+// each bad one is returned as {field, what was expected}, for the caller to report at its own path.
+std::vector<std::pair<std::string, std::string>> read_uncertainty_fields(const nlohmann::json& u, UncertaintyOptions& out);
+
 // The specimen fields of a data-set entry, shared by jobs and reproduction plans: "replicates"
 // (1 to 1000) and "scatter_probes" (0 to 100). Valid values are stored; each bad one is returned as
 // {field, what was expected}, for the caller to report at its own path.
