@@ -1,14 +1,13 @@
 // The paper's calibration on the DEM itself (issue 7's CI checks): `tilth reproduce --fidelity
 // reduced` as the demo runs it, on the committed plan and data (experiments_data/reference/
 // reproduce_reduced.json; synthetic, the paper's final values with c(v) = 31.5 − 13.6 v on the
-// soil bin only). One pipeline run (about 1,500 reduced simulations, label slow) is shared by all
+// soil bin only). One pipeline run (about 1,200 reduced simulations, label slow) is shared by all
 // assertions; each compares a fitted value with the planted one, which the pipeline never sees.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "test_reproduce_support.hpp"
-#include "tilth/calibration/reproduce/pipeline.hpp"
 
 using namespace tilth::calibration;
 
@@ -45,7 +44,17 @@ TEST(ReproduceReducedDem, UndampedBaselineUnderPredictsTheLowSpeedDraftAndDampin
   for (std::size_t i : {0u, 1u})
     EXPECT_LT(draft[i]["baseline"].get<double>(), draft[i]["measured"].get<double>() - 2 * draft[i]["sigma"].get<double>())
         << draft[i].dump();
+  // The baseline's own fit (what the retired DemSoilBinStory checked): beyond 3σ and more than
+  // 10% low at 0.8 and 1.1 m/s (c = 20.6 and 16.5 Ns/m there); above 2.32 m/s the line is clamped
+  // at zero, so the undamped model has nothing to miss at 2.8 and 4.1 m/s.
+  ASSERT_EQ(r.baseline.points.size(), 6u);
+  for (std::size_t i : {0u, 1u}) {
+    EXPECT_GT(r.baseline.points[i].residual, 3.0) << r.baseline.points[i].label;
+    EXPECT_LT(r.baseline.points[i].prediction, 0.9 * r.baseline.points[i].measured) << r.baseline.points[i].label;
+  }
+  for (std::size_t i : {4u, 5u}) EXPECT_LT(std::fabs(r.baseline.points[i].residual), 2.0) << r.baseline.points[i].label;
   ASSERT_FALSE(r.diagnosis.candidates.empty());
+  EXPECT_GT(r.diagnosis.candidates.front().parameters.at(0).one_step, 0.0) << "the one-step c0 switches damping on";
   EXPECT_EQ(r.diagnosis.candidates.front().effect, "damping_line");
   EXPECT_EQ(r.diagnosis.candidates.front().rank, 1);
   EXPECT_TRUE(r.diagnosis.candidates.front().significant);
