@@ -31,7 +31,7 @@ void run_case(const Case& c, std::uint64_t seed, bool check_intervals = true) {
   if (check_intervals) std::cout << diagnosis_summary_text(d);
   ASSERT_FALSE(d.candidates.empty());
   const Candidate& top = d.candidates.front();
-  EXPECT_EQ(top.effect, c.effect);
+  EXPECT_EQ(top.effect, c.effect) << diagnosis_summary_text(d);
   EXPECT_EQ(top.rank, 1);
   EXPECT_LT(top.test.p_value, 0.01);
   EXPECT_TRUE(top.significant);

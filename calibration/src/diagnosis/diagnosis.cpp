@@ -11,6 +11,7 @@
 #include "tilth/calibration/diagnosis/distributions.hpp"
 #include "tilth/calibration/diagnosis/encompassing.hpp"
 #include "tilth/calibration/diagnosis/signature.hpp"
+#include "tilth/calibration/diagnosis/trial_step.hpp"
 #include "tilth/calibration/effects/effect.hpp"
 #include "tilth/calibration/models/evaluate.hpp"
 
@@ -295,6 +296,7 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
     return false;
   });
   promote_encompassing(d.candidates, rows, so, opt.alpha);  // encompassing.hpp
+  if (opt.trial_steps && batch_error.empty()) d.simulations += rank_by_trial_steps(d, job, fit, executor);
   int rank = 0;
   for (auto& c : d.candidates)
     if (c.status == "ranked") c.rank = ++rank;
@@ -311,6 +313,7 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
   F.push_back(fmt::format("baseline fit: weighted SS {:.4g} over {} tested rows ({} free parameters), RMS whitened "
                           "residual {:.3g}, chi2 p = {}",
                           d.rss, d.n_rows, d.n_free, d.rms, p_text(d.chi2_p_value)));
+  F.insert(F.end(), d.trial_findings.begin(), d.trial_findings.end());
   if (best && !best->encompasses.empty()) {
     // Encompassing (the displaced one explains nothing beyond) or outweighing (less, but
     // significant: both may be missing); encompassing.hpp.

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "tilth/calibration/diagnosis/diagnosis.hpp"
+#include "tilth/calibration/diagnosis/trial_step.hpp"
 
 namespace tilth::calibration {
 
@@ -88,7 +89,11 @@ nlohmann::json diagnosis_to_json(const Diagnosis& d) {
                 {"multiple_testing", "Bonferroni over the registered candidates tested; generic tests a separate family"},
                 {"family_size", d.family_size},
                 {"nu_threshold", d.options.nu_threshold},
-                {"ranking", "predicted delta BIC = -LM + q ln n (most negative first)"},
+                {"ranking", "predicted delta BIC = -LM + q ln n (most negative first); two or more significant "
+                            "candidates then by min(predicted, realised delta BIC), realised at a run at each one's joint "
+                            "linearised step"},
+                {"trial_steps", d.options.trial_steps},
+                {"trial_reranked", d.trial_reranked},
                 {"steady_fraction", d.options.aggregation.steady_fraction},
                 {"max_batches", d.options.aggregation.max_batches}};
   nlohmann::json cands = nlohmann::json::array();
@@ -110,6 +115,12 @@ nlohmann::json diagnosis_to_json(const Diagnosis& d) {
       cj["encompasses"] = {{"effect", c.encompasses},
                            {"p_beyond_it", num(c.p_encompassing[0])},
                            {"p_it_beyond", num(c.p_encompassing[1])}};
+    if (c.trial.run)
+      cj["trial"] = {{"point", c.trial.point},
+                     {"weighted_ss", num(c.trial.weighted_ss)},
+                     {"predicted_weighted_ss", num(d.rss - c.test.predicted_drop)},
+                     {"delta_bic", num(c.trial.delta_bic)},
+                     {"ranking_delta_bic", num(ranking_delta_bic(c))}};
     if (c.tested_against_best)
       cj["against_best"] = {{"p_beyond_best", num(c.p_beyond_best)},
                             {"p_best_beyond", num(c.p_best_beyond)},

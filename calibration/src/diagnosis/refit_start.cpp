@@ -6,35 +6,11 @@
 
 #include <fmt/format.h>
 
+#include "tilth/calibration/diagnosis/trial_step.hpp"
 #include "tilth/calibration/fit/objective.hpp"
 
 namespace tilth::calibration {
 
-namespace {
-// θ̂ + Δθ with Δθ = J⁺(r − Zγ̂): the re-tuning that goes with γ̂ in the score test's linearisation
-// (r ≈ JΔθ + Zγ). J is in the physical units of θ (fit.json's), Z in those of γ. Empty when the
-// shapes do not match (nothing to step).
-ParameterMap joint_step(const ParameterMap& one_step, const FitResult& baseline, const TestedRows& rows,
-                        const Candidate& c, const ParameterSpace& space) {
-  const Eigen::Index q = static_cast<Eigen::Index>(c.parameters.size());
-  const Eigen::Index p = static_cast<Eigen::Index>(baseline.free_parameters.size());
-  if (p == 0 || rows.J.cols() != p || c.Z.cols() != q || c.Z.rows() != rows.r.size()) return {};
-  Eigen::VectorXd gamma(q);
-  for (Eigen::Index j = 0; j < q; ++j) {
-    const CandidateParameter& cp = c.parameters[static_cast<std::size_t>(j)];
-    gamma(j) = cp.start - cp.neutral;
-  }
-  const Eigen::VectorXd dtheta = rows.J.completeOrthogonalDecomposition().solve(rows.r - c.Z * gamma);
-  if (!dtheta.allFinite()) return {};
-  ParameterMap out = one_step;
-  for (Eigen::Index k = 0; k < p; ++k) {
-    const std::string& name = baseline.free_parameters[static_cast<std::size_t>(k)];
-    const ParameterSpec& s = space.spec(name);
-    out[name] = std::clamp(baseline.parameter(name).value + dtheta(k), s.lower, s.upper);
-  }
-  return out;
-}
-}  // namespace
 
 RefitStart choose_refit_start(const Job& refit, const FitResult& baseline, const Diagnosis& diagnosis,
                               const Candidate& candidate, Executor& executor) {
@@ -49,7 +25,10 @@ RefitStart choose_refit_start(const Job& refit, const FitResult& baseline, const
   out.one_step_failed_runs = first.predictions.failed_requests;
   if (!(out.objective_one_step > out.objective_baseline)) return out;
 
-  const ParameterMap joint = joint_step(out.values, baseline, diagnosis.rows, candidate, space);
+  // With nothing re-tuned the joint step is the one-step start itself: nothing else to try.
+  const ParameterMap joint = baseline.free_parameters.empty()
+                                 ? ParameterMap{}
+                                 : joint_linearised_step(out.values, baseline, diagnosis.rows, candidate, space);
   if (!joint.empty()) out.objective_joint_step = objective.evaluate_one(space.to_unit(joint)).objective;
   if (std::isfinite(out.objective_joint_step) && out.objective_joint_step < out.objective_one_step) {
     out.chosen = "joint_step";

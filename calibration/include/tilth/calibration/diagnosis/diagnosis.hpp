@@ -53,6 +53,9 @@ struct DiagnosisOptions {
   // Measure a one-sided difference that is within its noise once more at a longer step
   // (signature.hpp). Off: every difference at the effect's registered step (for comparison).
   bool enlarge_weak_steps = true;
+  // Order two or more significant candidates by a run at each one's linearised step
+  // (trial_step.hpp). Off: by the score test's predicted ΔBIC alone (for comparison).
+  bool trial_steps = true;
 };
 
 struct CandidateParameter {
@@ -93,6 +96,13 @@ struct Candidate {
   // p-values {this beyond it, it beyond this}; the second < alpha marks outweighing.
   std::string encompasses;
   std::array<double, 2> p_encompassing{1.0, 1.0};
+  // The model run at this candidate's joint linearised step, when significant candidates were
+  // ordered by trial steps (trial_step.hpp): weighted SS on the tested rows and the realised ΔBIC.
+  struct Trial {
+    bool run = false;
+    ParameterMap point;  // every parameter of the trial run (the effect's and the re-tuned ones)
+    double weighted_ss = 0.0, delta_bic = 0.0;
+  } trial;
   Eigen::MatrixXd Z;                // whitened sensitivities on the tested rows (not serialised)
   SensitivityNoise Z_noise;         // whitened noise of Z's rows (empty: exact; not serialised)
 };
@@ -125,6 +135,9 @@ struct Diagnosis {
   // Why the second batch (enlarged steps, signature.hpp) failed, if it did; those columns keep
   // the registered step.
   std::string step_enlargement_error;
+  // Trial steps (trial_step.hpp): whether they changed the first, and what they found.
+  bool trial_reranked = false;
+  std::vector<std::string> trial_findings;
   double wall_s = 0;
   TestedRows rows;                         // what was tested (not serialised)
 };

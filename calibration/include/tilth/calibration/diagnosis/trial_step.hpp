@@ -1,0 +1,54 @@
+#pragma once
+// Trial steps: each significant candidate's linearised step run once, so that the order of two or
+// more significant candidates rests on what the model reaches there, not on the linearisation.
+//
+// Why: the score test measures each signature at a small step from the neutral value and ranks by
+// the drop that a straight line through it predicts. A law that is far from straight over the range
+// the data ask for is misjudged. Measured on the capillary-planted DEM data
+// (experiments_data/README.md, planted/): the bridge force saturates once a bridge forms, so the
+// signature at w = 0.005 is a poor guide to w = 0.01–0.06. The score test predicted a drop of 130 for
+// capillary against 206 for rolling resistance and ranked rolling first, but refitted, capillary
+// reached weighted SS 21.2 and rolling 47.8 (baseline 277). Run at their one-step starts, the two
+// already came out in the refits' order (objective 26.0 against 49.9).
+//
+// The trial point is the joint linearised step of the augmented model: the effect at its one-step
+// estimate γ̂ (clamped into its bounds), the re-tuned parameters at θ̂ + Δθ with Δθ = J⁺(r − Zγ̂), the
+// least-squares re-tuning that goes with γ̂ in the score test's own linearisation. There the
+// linearisation predicts weighted SS rss − predicted_drop; the run says what the model really
+// gives. Its realised ΔBIC is (SS_trial − rss)/σ² + q ln n on the diagnosis's tested rows (σ
+// unknown: n ln(SS_trial/rss) + q ln n). The significant candidates are ordered among themselves by
+// the better of the predicted and the realised ΔBIC (ranking_delta_bic, and why in trial_step.cpp);
+// the rest of the ranking is left as it was.
+//
+// When: only with two or more significant candidates (with one, there is nothing to order), and
+// only when each of them has room left in the budget of issue 6: at most 2 evaluations per
+// parameter beyond the fit, its sensitivity runs included. The trials are one batch, on the fit's
+// own seeds (the same random numbers as the baseline, so SS_trial − rss is a like-for-like change;
+// with a run store, `--add` later finds its joint-step start there). A trial with a failed point,
+// or a batch that fails, leaves the order as the score test gave it, and a finding says why.
+#include <string>
+
+#include "tilth/calibration/diagnosis/diagnosis.hpp"
+#include "tilth/calibration/executors.hpp"
+#include "tilth/calibration/fit/fit_result.hpp"
+#include "tilth/calibration/fit/job.hpp"
+
+namespace tilth::calibration {
+
+// θ̂ + Δθ beside the effect's values in `one_step` (the fit's parameters with the effect at its
+// start): Δθ = J⁺(r − Zγ̂), each re-tuned parameter clamped into its bounds in `space`. Empty when
+// the shapes do not match (nothing to step). J is in the physical units of θ (fit.json's), Z in
+// those of γ.
+ParameterMap joint_linearised_step(const ParameterMap& one_step, const FitResult& baseline, const TestedRows& rows,
+                                   const Candidate& c, const ParameterSpace& space);
+
+// The key the significant candidates are ordered by: min(realised, predicted ΔBIC) with a trial,
+// the predicted ΔBIC without.
+double ranking_delta_bic(const Candidate& c);
+
+// Runs the trials and reorders the significant candidates of `d` (already sorted and promoted) by
+// their realised ΔBIC. Sets Candidate::trial on those run, d.trial_reranked when the first changed,
+// and appends its finding to d.trial_findings. Returns the simulations it ran.
+std::size_t rank_by_trial_steps(Diagnosis& d, const Job& job, const FitResult& fit, Executor& executor);
+
+}  // namespace tilth::calibration

@@ -1,0 +1,175 @@
+#include "tilth/calibration/diagnosis/trial_step.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "tilth/calibration/models/evaluate.hpp"
+
+namespace tilth::calibration {
+
+ParameterMap joint_linearised_step(const ParameterMap& one_step, const FitResult& baseline, const TestedRows& rows,
+                                   const Candidate& c, const ParameterSpace& space) {
+  const Eigen::Index q = static_cast<Eigen::Index>(c.parameters.size());
+  const Eigen::Index p = static_cast<Eigen::Index>(baseline.free_parameters.size());
+  if (rows.J.cols() != p || c.Z.cols() != q || c.Z.rows() != rows.r.size()) return {};
+  ParameterMap out = one_step;
+  if (p == 0) return out;  // nothing is re-tuned: the joint step is the one-step start
+  Eigen::VectorXd gamma(q);
+  for (Eigen::Index j = 0; j < q; ++j) {
+    const CandidateParameter& cp = c.parameters[static_cast<std::size_t>(j)];
+    gamma(j) = cp.start - cp.neutral;
+  }
+  const Eigen::VectorXd dtheta = rows.J.completeOrthogonalDecomposition().solve(rows.r - c.Z * gamma);
+  if (!dtheta.allFinite()) return {};
+  for (Eigen::Index k = 0; k < p; ++k) {
+    const std::string& name = baseline.free_parameters[static_cast<std::size_t>(k)];
+    const ParameterSpec& s = space.spec(name);
+    out[name] = std::clamp(baseline.parameter(name).value + dtheta(k), s.lower, s.upper);
+  }
+  return out;
+}
+
+namespace {
+
+// Realised ΔBIC of a trial, in the score test's units (score_test.cpp: −LM + q ln n).
+double realised_delta_bic(const Diagnosis& d, double ss_trial, std::size_t q) {
+  const double n = static_cast<double>(d.n_rows);
+  const double fit_term = d.sigma_known ? (ss_trial - d.rss) / d.sigma2
+                                        : n * std::log(std::max(ss_trial, 1e-300) / std::max(d.rss, 1e-300));
+  return fit_term + static_cast<double>(q) * std::log(n);
+}
+
+}  // namespace
+
+double ranking_delta_bic(const Candidate& c) {
+  return c.trial.run ? std::min(c.trial.delta_bic, c.test.delta_bic) : c.test.delta_bic;
+}
+
+std::size_t rank_by_trial_steps(Diagnosis& d, const Job& job, const FitResult& fit, Executor& executor) {
+  std::vector<std::size_t> significant;
+  for (std::size_t i = 0; i < d.candidates.size(); ++i)
+    if (d.candidates[i].significant) significant.push_back(i);
+  if (significant.size() < 2) return 0;
+
+  // Which candidates can afford a trial (2 evaluations per parameter in all), and where it runs.
+  ParameterMap theta = fit.values();
+  std::vector<std::size_t> tried;
+  std::vector<ParameterMap> maps;
+  std::vector<std::string> no_room;
+  for (std::size_t i : significant) {
+    const Candidate& c = d.candidates[i];
+    if (c.evaluations + 1 > 2 * c.parameters.size()) {
+      no_room.push_back(c.effect);
+      continue;
+    }
+    ParameterMap start = theta;
+    for (const auto& cp : c.parameters) start[cp.name] = cp.start;
+    ParameterMap point = joint_linearised_step(start, fit, d.rows, c, job.parameters);
+    if (point.empty()) {
+      no_room.push_back(c.effect);
+      continue;
+    }
+    tried.push_back(i);
+    maps.push_back(std::move(point));
+  }
+  if (tried.size() < 2) {
+    d.trial_findings.push_back(fmt::format(
+        "the significant candidates keep the score test's order: {} of them had no room for a trial run "
+        "within 2 evaluations per parameter (trial_step.hpp)",
+        significant.size() - tried.size()));
+    return 0;
+  }
+
+  const std::size_t sims0 = executor.simulations_run();
+  std::vector<Predictions> preds;
+  try {
+    preds = evaluate_batch(job, maps, executor);
+  } catch (const std::exception& ex) {
+    d.trial_findings.push_back(std::string("the trial runs failed (") + ex.what() +
+                               "); the significant candidates keep the score test's order");
+    return executor.simulations_run() - sims0;
+  }
+  const std::size_t sims = executor.simulations_run() - sims0;
+
+  // Weighted SS of each trial on the tested rows: r_trial = r − W(f_trial − f̂), W the rows' own
+  // (linear) whitening and aggregation, so the trial is weighed exactly as the baseline was.
+  std::set<std::size_t> tested;
+  for (const auto& row : d.rows.rows) tested.insert(row.members.begin(), row.members.end());
+  for (std::size_t k = 0; k < tried.size(); ++k) {
+    const Predictions& p = preds[k];
+    Candidate& c = d.candidates[tried[k]];
+    if (p.points.size() != fit.points.size()) {
+      d.trial_findings.push_back(fmt::format("the trial run of {} gave {} predictions, the fit has {} points; the "
+                                             "significant candidates keep the score test's order",
+                                             c.effect, p.points.size(), fit.points.size()));
+      return sims;
+    }
+    Eigen::MatrixXd change = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(fit.points.size()), 1);
+    for (std::size_t i : tested) {
+      if (!p.points[i].ok) {
+        d.trial_findings.push_back(fmt::format("the trial run of {} failed at {} ({}): {}; the significant candidates "
+                                               "keep the score test's order",
+                                               c.effect, fit.points[i].label, fit.points[i].dataset, p.points[i].error));
+        return sims;
+      }
+      change(static_cast<Eigen::Index>(i), 0) = p.points[i].value - fit.points[i].prediction;
+    }
+    const Eigen::VectorXd r_trial = d.rows.r - d.rows.whiten(change).col(0);
+    c.trial.run = true;
+    ++c.evaluations;
+    c.trial.point = maps[k];
+    c.trial.weighted_ss = r_trial.squaredNorm();
+    c.trial.delta_bic = realised_delta_bic(d, c.trial.weighted_ss, c.parameters.size());
+  }
+
+  // Reorder the significant candidates among their own places, each by the better of its
+  // predicted and its realised ΔBIC. A realised SS is a point the model with the effect reaches:
+  // the effect explains at least that much, so a trial that beats the prediction (a law the straight
+  // line under-states) counts. A trial that falls short of it proves less: one Gauss-Newton step
+  // can overshoot a curved law that a refit still fits (measured: rolling resistance planted
+  // strong on the analytic soil bin, predicted SS 40.8, reached 162 at the step, 135 and less when
+  // refitted), so the prediction stands. One without a trial keeps its prediction.
+  const std::string first_before = d.candidates[significant.front()].effect;
+  std::vector<Candidate> block;
+  for (std::size_t i : significant) block.push_back(std::move(d.candidates[i]));
+  const auto key = [](const Candidate& c) { return ranking_delta_bic(c); };
+  std::stable_sort(block.begin(), block.end(), [&](const Candidate& a, const Candidate& b) { return key(a) < key(b); });
+  for (std::size_t k = 0; k < significant.size(); ++k) d.candidates[significant[k]] = std::move(block[k]);
+  const Candidate& first = d.candidates[significant.front()];
+  d.trial_reranked = first.effect != first_before;
+  // An encompassing or outweighing verdict was a reason to move a candidate to first within the
+  // linearisation; the trial runs supersede it.
+  if (d.trial_reranked)
+    for (std::size_t i : significant) d.candidates[i].encompasses.clear();
+
+  std::string each;
+  for (std::size_t i : significant) {
+    const Candidate& c = d.candidates[i];
+    if (!c.trial.run) {
+      each += fmt::format("; {}: no trial (predicted delta BIC {:.4g} kept)", c.effect, c.test.delta_bic);
+      continue;
+    }
+    each += fmt::format("; {}: weighted SS {:.4g} there (predicted {:.4g}), delta BIC {:.4g} (predicted {:.4g})",
+                        c.effect, c.trial.weighted_ss, d.rss - c.test.predicted_drop, c.trial.delta_bic,
+                        c.test.delta_bic);
+  }
+  d.trial_findings.push_back(fmt::format(
+      "trial steps: each significant candidate was run once at its joint linearised step (the effect at its "
+      "one-step estimate, the fitted parameters re-tuned as the linearisation says), against the baseline's "
+      "weighted SS {:.4g}{}; {}",
+      d.rss, each,
+      d.trial_reranked
+          ? fmt::format("each ranks by the better of the two (what its model reached is at least what it can "
+                        "explain): {} is first, where the score test's straight-line prediction put {} first",
+                        first.effect, first_before)
+          : fmt::format("each ranks by the better of the two (what its model reached is at least what it can "
+                        "explain): {} stays first",
+                        first.effect)));
+  return sims;
+}
+
+}  // namespace tilth::calibration

@@ -1,0 +1,93 @@
+// Issue 6's acceptance for the capillary effect on the DEM itself (label slow): the committed
+// planted data (experiments_data/planted/: reduced soil bin and shear box, the paper's final values
+// WITH liquid bridges at water content 0.06, 2% noise; synthetic), the undamped baseline job
+// (experiments_data/planted/jobs/capillary_baseline_plain.json, E_c re-tuned), `tilth fit` →
+// `tilth diagnose` → `--add capillary` in process, with a run store as the CLI has.
+//
+// The data ask the score test for more than its straight line gives: the bridge force saturates
+// once a bridge forms, and the capillary signature at w = 0.005 predicts a drop of 130 against
+// rolling resistance's 206. The trial steps (trial_step.hpp) run each significant candidate once at
+// its linearised step; capillary's run reaches weighted SS 104, rolling's 152 (baseline 277), so
+// capillary ranks first. Measured with this build (17 Dec 2026): fit + diagnosis + refit ≈ 8 min
+// on 2 cores.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "test_diag_support.hpp"
+#include "tilth/calibration/diagnosis/add_effect.hpp"
+#include "tilth/calibration/diagnosis/diagnosis.hpp"
+
+using namespace tilth::calibration;
+
+namespace {
+
+struct Run {
+  diagtest::Fitted f;
+  Diagnosis d;
+  AddEffectResult added;
+};
+
+const Run& shared() {
+  static const Run run = [] {
+    diagtest::register_all();
+    const auto dir = diagtest::temp_dir("planted_capillary_dem");
+    ExecutorOptions o;
+    o.threads = 2;
+    o.quiet = true;
+    o.store_path = (dir / "store").string();
+    auto exec = make_executor(o);
+    Run r;
+    const std::string job =
+        (std::filesystem::path(TILTH_SOURCE_DIR) / "experiments_data/planted/jobs/capillary_baseline_plain.json").string();
+    r.f = diagtest::fit_job(job, *exec);
+    r.d = diagnose(r.f.job, r.f.fit, *exec);
+    r.added = add_effect(r.f.job, r.f.fit, "capillary", *exec);
+    std::cout << diagnosis_summary_text(r.d) << before_after_markdown(r.added);
+    std::filesystem::remove_all(dir);
+    return r;
+  }();
+  return run;
+}
+
+}  // namespace
+
+TEST(PlantedCapillaryDem, BaselineMissesAndCapillaryRanksFirstWithPBelowOnePercent) {
+  const Run& r = shared();
+  EXPECT_LT(r.f.fit.p_value, 1e-4) << "the baseline must miss the planted bridges";
+  ASSERT_FALSE(r.d.candidates.empty());
+  const Candidate& top = r.d.candidates.front();
+  EXPECT_EQ(top.effect, "capillary");
+  EXPECT_EQ(top.rank, 1);
+  EXPECT_TRUE(top.significant);
+  EXPECT_LT(top.p_bonferroni, 0.01);
+  // The one-step estimate switches the bridges on.
+  EXPECT_GT(top.parameters.at(0).one_step, 0.0);
+  // Cost: at most 2 evaluations per parameter of each candidate, the trial runs included.
+  for (const auto& c : r.d.candidates) EXPECT_LE(c.evaluations, 2 * c.parameters.size()) << c.effect;
+}
+
+TEST(PlantedCapillaryDem, TrialStepsRanOnEverySignificantCandidateAndOrderThem) {
+  const Run& r = shared();
+  double previous = -INFINITY;
+  for (const auto& c : r.d.candidates) {
+    if (!c.significant) continue;
+    ASSERT_TRUE(c.trial.run) << c.effect;
+    EXPECT_TRUE(std::isfinite(c.trial.weighted_ss)) << c.effect;
+    // Ordered by the better of predicted and realised ΔBIC.
+    const double key = std::min(c.trial.delta_bic, c.test.delta_bic);
+    EXPECT_GE(key, previous) << c.effect;
+    previous = key;
+  }
+}
+
+TEST(PlantedCapillaryDem, AddingCapillaryBringsTheErrorToTheNoiseWithTheDropNearThePredictedOne) {
+  const AddEffectResult& a = shared().added;
+  EXPECT_LE(a.after.rms, 1.5);
+  EXPECT_LT(a.after.rms, a.before.rms);
+  EXPECT_GT(a.drop_ratio, 0.5);
+  EXPECT_LT(a.drop_ratio, 2.0);
+  ASSERT_EQ(a.effect_parameters.size(), 1u);
+  EXPECT_GT(a.effect_parameters[0].value, 0.0);
+}
