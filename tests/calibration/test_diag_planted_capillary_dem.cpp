@@ -23,14 +23,14 @@ using namespace tilth::calibration;
 
 namespace {
 
-struct Run {
+struct PlantedRun {
   diagtest::Fitted f;
   Diagnosis d;
   AddEffectResult added;
 };
 
-const Run& shared() {
-  static const Run run = [] {
+const PlantedRun& shared() {
+  static const PlantedRun run = [] {
     diagtest::register_all();
     const auto dir = diagtest::temp_dir("planted_capillary_dem");
     ExecutorOptions o;
@@ -38,7 +38,7 @@ const Run& shared() {
     o.quiet = true;
     o.store_path = (dir / "store").string();
     auto exec = make_executor(o);
-    Run r;
+    PlantedRun r;
     const std::string job =
         (std::filesystem::path(TILTH_SOURCE_DIR) / "experiments_data/planted/jobs/capillary_baseline_plain.json").string();
     r.f = diagtest::fit_job(job, *exec);
@@ -54,7 +54,7 @@ const Run& shared() {
 }  // namespace
 
 TEST(PlantedCapillaryDem, BaselineMissesAndCapillaryRanksFirstWithPBelowOnePercent) {
-  const Run& r = shared();
+  const PlantedRun& r = shared();
   EXPECT_LT(r.f.fit.p_value, 1e-4) << "the baseline must miss the planted bridges";
   ASSERT_FALSE(r.d.candidates.empty());
   const Candidate& top = r.d.candidates.front();
@@ -69,7 +69,7 @@ TEST(PlantedCapillaryDem, BaselineMissesAndCapillaryRanksFirstWithPBelowOnePerce
 }
 
 TEST(PlantedCapillaryDem, TrialStepsRanOnEverySignificantCandidateAndOrderThem) {
-  const Run& r = shared();
+  const PlantedRun& r = shared();
   double previous = -INFINITY;
   for (const auto& c : r.d.candidates) {
     if (!c.significant) continue;
