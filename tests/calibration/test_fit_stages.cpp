@@ -131,3 +131,49 @@ TEST(Stages, PerSpeedLevelThenLineRecoversPlantedLine) {
   }
   EXPECT_LT(r.chi2, 3.0 * r.n_points);
 }
+
+// A staged job's per-stage errors follow the job's uncertainty rule on each stage's own χ²: with
+// the Birge ratio, se × √max(1, χ²/dof) of that stage (before, they were always at the stated
+// noise while the final covariance carried the factor). Data with 6% noise stated as 2%, so
+// χ²/dof ≈ 9 in both stages.
+TEST(Stages, StageErrorsCarryTheBirgeRatioOfTheirOwnStage) {
+  register_builtin_simulators();
+  const auto dir = temp_dir("stages_birge");
+  const std::map<std::string, double> truth = {{"phi_deg", 30}, {"cohesion_Pa", 3000}, {"gamma_kg_m3", 1800}, {"delta_deg", 20}};
+  for (const auto& [file, seed] : {std::pair<std::string, std::uint64_t>{"a.json", 31}, {"b.json", 32}}) {
+    auto d = draft_dataset(truth, seed, 0.06);
+    for (auto& p : d["points"]) p["sigma"] = p["sigma"].get<double>() / 3.0;
+    write_json(dir / file, d);
+  }
+  const auto run = [&](bool birge) {
+    nlohmann::json job = {
+        {"datasets", {{{"file", "a.json"}, {"id", "a"}, {"simulator", "analytic.draft"}},
+                      {{"file", "b.json"}, {"id", "b"}, {"simulator", "analytic.draft"}}}},
+        {"parameters",
+         {{"phi_deg", {{"bounds", {15, 45}}, {"start", 25}}},
+          {"gamma_kg_m3", {{"bounds", {600, 3000}}, {"scale", "log"}, {"start", 1200}}},
+          {"cohesion_Pa", 3000.0},
+          {"delta_deg", 20.0}}},
+        {"uncertainty", {{"birge_ratio", birge}}},
+        {"stages",
+         {{{"name", "first"}, {"datasets", {"a"}}, {"free", {"phi_deg"}}},
+          {{"name", "second"}, {"datasets", {"b"}}, {"free", {"gamma_kg_m3"}}}}}};
+    write_json(dir / "job.json", job);
+    auto ex = executor();
+    return run_fit(load_job((dir / "job.json").string()), *ex);
+  };
+  const FitResult plain = run(false), birge = run(true);
+  ASSERT_EQ(plain.stages.size(), 2u);
+  ASSERT_EQ(birge.stages.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const auto& s0 = plain.stages[k];
+    const auto& s1 = birge.stages[k];
+    ASSERT_EQ(s0.free.size(), 1u);
+    const std::string& name = s0.free[0];
+    EXPECT_DOUBLE_EQ(s0.values.at(name), s1.values.at(name)) << "the factor must not move the fit";
+    const double chi2 = 2.0 * s1.objective;
+    const int dof = 12 - 1;  // 3 depths × 4 speeds, one free parameter
+    EXPECT_GT(chi2 / dof, 3.0) << "the stated noise must be too small for this test";
+    EXPECT_NEAR(s1.se.at(name) / s0.se.at(name), std::sqrt(chi2 / dof), 1e-9 * std::sqrt(chi2 / dof)) << s0.name;
+  }
+}

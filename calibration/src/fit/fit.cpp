@@ -58,15 +58,18 @@ void hook_progress(StageObjective& obj, const FitOptions& options, const std::st
   };
 }
 
-// Standard errors of a stage's free parameters from its own Jacobian.
-std::map<std::string, double> stage_errors(StageObjective& obj, const std::vector<double>& u, const Job& job,
-                                           const OptimiserOptions& opt) {
+// Standard errors of a stage's free parameters from its own Jacobian, scaled by the job's
+// uncertainty rule on the stage's own χ² (= 2 × its objective at u) and degrees of freedom.
+std::map<std::string, double> stage_errors(StageObjective& obj, const std::vector<double>& u, double objective,
+                                           const Job& job, const OptimiserOptions& opt) {
   const auto J = unit_jacobian(obj, u, opt.diff_step);
   const auto specs = free_specs(obj.space());
   std::vector<double> theta;
   const auto phys = obj.physical(u);
   for (const auto* s : specs) theta.push_back(phys.at(s->name));
-  const auto cov = covariance_from_jacobian(J, specs, theta, job.uncertainty.rank_tolerance, 1.0);
+  const int dof = static_cast<int>(J.size()) - static_cast<int>(specs.size());
+  const double factor = job.uncertainty.covariance_factor(2.0 * objective, dof);
+  const auto cov = covariance_from_jacobian(J, specs, theta, job.uncertainty.rank_tolerance, factor);
   std::map<std::string, double> se;
   for (std::size_t j = 0; j < specs.size(); ++j) se[specs[j]->name] = cov.se[j];
   return se;
@@ -112,7 +115,7 @@ StageResult run_per_point_then_line(const Job& job, const Stage& stage, const Pa
     hook_progress(obj, options, name, default_max_evaluations(stage.optimiser, 1));
     const auto out = optimise_1d(obj, ss.to_unit(ss.start_values())[0], stage.optimiser);
     const double c = ss.expand(out.u).at(stage.intercept);
-    const auto se = stage_errors(obj, out.u, sub, stage.optimiser).at(stage.intercept);
+    const auto se = stage_errors(obj, out.u, out.objective, sub, stage.optimiser).at(stage.intercept);
     tally.absorb(obj);
     sr.evaluations += obj.evaluations();
     sr.objective += out.objective;
@@ -261,11 +264,7 @@ void final_evaluation(const Job& job, const ParameterMap& current, const std::ve
   res.dof = static_cast<int>(n) - static_cast<int>(p);
   res.p_value = res.dof > 0 ? chi2_sf(chi2, res.dof) : kNaN;
   res.objective = centre.objective;
-  double var_scale = 1.0;
-  if (res.dof > 0 && job.uncertainty.scale_by_chi2) var_scale = chi2 / res.dof;
-  // Birge ratio (the Particle Data Group's scale factor): the stated σ stays the unit, but a
-  // misfit beyond it widens the intervals instead of leaving them at the noise the data state.
-  if (res.dof > 0 && job.uncertainty.birge_ratio) var_scale = std::max(1.0, chi2 / res.dof);
+  const double var_scale = job.uncertainty.covariance_factor(chi2, res.dof);
   res.covariance_scale = var_scale;
   const auto specs = free_specs(fs);
   std::vector<double> theta;
@@ -407,7 +406,7 @@ FitResult run_fit(const Job& job, Executor& executor, const FitOptions& options)
       sr.values[n] = current.at(n);
       note_free(n);
     }
-    if (stages.size() > 1) sr.se = stage_errors(obj, out.u, job, stage.optimiser);
+    if (stages.size() > 1) sr.se = stage_errors(obj, out.u, out.objective, job, stage.optimiser);
     sr.objective = out.objective;
     sr.evaluations = obj.evaluations();
     tally.absorb(obj);

@@ -1,6 +1,8 @@
 // Job files: parse, validate (every fault, with file and field) and write back resolved.
 #include "tilth/calibration/fit/job.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <set>
 
@@ -328,6 +330,15 @@ Job job_from_json(const nlohmann::json& doc, const std::string& file) {
   Job job = parse_job(doc, file, faults);
   throw_if_faults(faults);
   return job;
+}
+
+double UncertaintyOptions::covariance_factor(double chi2, int dof) const {
+  if (dof <= 0 || !std::isfinite(chi2)) return 1.0;
+  if (scale_by_chi2) return chi2 / dof;
+  // Birge ratio (the Particle Data Group's scale factor): the stated σ stays the unit, but a
+  // misfit beyond it widens the intervals instead of leaving them at the noise the data state.
+  if (birge_ratio) return std::max(1.0, chi2 / dof);
+  return 1.0;
 }
 
 std::vector<std::pair<std::string, std::string>> read_uncertainty_fields(const nlohmann::json& u, UncertaintyOptions& out) {

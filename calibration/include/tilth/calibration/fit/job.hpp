@@ -56,6 +56,8 @@ struct UncertaintyOptions {
   bool scale_by_chi2 = false;
   bool birge_ratio = false;
   double rank_tolerance = 1e-6;
+  // The factor these rules put on a covariance from χ² on dof degrees of freedom (1 when dof ≤ 0).
+  double covariance_factor(double chi2, int dof) const;
 };
 
 struct JobDataSet {
