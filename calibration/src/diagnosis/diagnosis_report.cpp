@@ -158,13 +158,14 @@ nlohmann::json diagnosis_to_json(const Diagnosis& d) {
 std::string diagnosis_summary_text(const Diagnosis& d) {
   std::string s = fmt::format("diagnosis of '{}': {} rows, weighted SS {:.4g}, RMS {:.3g} (chi2 p = {})\n", d.job_name,
                               d.n_rows, d.rss, d.rms, fmt_p(d.chi2_p_value));
-  s += fmt::format("{:<4} {:<20} {:<12} {:>10} {:>10} {:>10} {:>12} {:>8} {:>10}\n", "rank", "effect", "status", "LM",
-                   "p", "p_bonf", "pred. drop", "nu", "dBIC");
+  s += fmt::format("{:<4} {:<20} {:<12} {:>10} {:>10} {:>10} {:>12} {:>8} {:>10} {:>11}\n", "rank", "effect", "status", "LM",
+                   "p", "p_bonf", "pred. drop", "nu", "dBIC", "trial dBIC");
   for (const auto& c : d.candidates) {
     if (c.status == "ranked" || c.status == "confounded")
-      s += fmt::format("{:<4} {:<20} {:<12} {:>10.4g} {:>10} {:>10} {:>12.4g} {:>8.3g} {:>10.4g}\n",
+      s += fmt::format("{:<4} {:<20} {:<12} {:>10.4g} {:>10} {:>10} {:>12.4g} {:>8.3g} {:>10.4g} {:>11}\n",
                        c.rank ? std::to_string(c.rank) : "-", c.effect, c.status, c.test.LM, fmt_p(c.test.p_value),
-                       fmt_p(c.p_bonferroni), c.test.predicted_drop, c.test.nu, c.test.delta_bic);
+                       fmt_p(c.p_bonferroni), c.test.predicted_drop, c.test.nu, c.test.delta_bic,
+                       c.trial.run ? fmt::format("{:.4g}", c.trial.delta_bic) : std::string("-"));
     else
       s += fmt::format("{:<4} {:<20} {:<12} {}\n", "-", c.effect, c.status, c.reason);
   }
@@ -183,20 +184,24 @@ std::string diagnosis_markdown(const Diagnosis& d) {
   s += "## Findings\n\n";
   for (const auto& f : d.findings) s += "- " + f + "\n";
   s += fmt::format("\n## Candidate effects\n\nSignificance: Bonferroni-adjusted p < {} over {} tested candidates; "
-                   "confounded when nu < {}; ranked by predicted delta BIC.\n\n",
+                   "confounded when nu < {}; ranked by predicted delta BIC; two or more significant ones then by the "
+                   "better of predicted and realised delta BIC (trial: a run at the linearised step).\n\n",
                    d.options.alpha, d.family_size, d.options.nu_threshold);
-  s += "| rank | effect | status | LM | p | Bonferroni p | F | p(F) | predicted drop | nu | delta AIC | delta BIC | one-step |\n"
-       "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  s += "| rank | effect | status | LM | p | Bonferroni p | F | p(F) | predicted drop | nu | delta AIC | delta BIC | trial SS "
+       "(delta BIC) | one-step |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : d.candidates) {
     if (c.status == "ranked" || c.status == "confounded") {
       std::string os;
       for (const auto& p : c.parameters) os += (os.empty() ? "" : ", ") + fmt::format("{} = {:.4g}", p.name, p.one_step);
-      s += fmt::format("| {} | {} | {} | {:.4g} | {} | {} | {:.4g} | {} | {:.4g} | {:.3g} | {:.4g} | {:.4g} | {} |\n",
+      const std::string trial =
+          c.trial.run ? fmt::format("{:.4g} ({:.4g})", c.trial.weighted_ss, c.trial.delta_bic) : std::string("-");
+      s += fmt::format("| {} | {} | {} | {:.4g} | {} | {} | {:.4g} | {} | {:.4g} | {:.3g} | {:.4g} | {:.4g} | {} | {} |\n",
                        c.rank ? std::to_string(c.rank) : "-", c.effect, c.status, c.test.LM, fmt_p(c.test.p_value),
                        fmt_p(c.p_bonferroni), c.test.F, fmt_p(c.test.p_value_F), c.test.predicted_drop, c.test.nu,
-                       c.test.delta_aic, c.test.delta_bic, os);
+                       c.test.delta_aic, c.test.delta_bic, trial, os);
     } else {
-      s += fmt::format("| - | {} | {} | {} |  |  |  |  |  |  |  |  |  |\n", c.effect, c.status, c.reason);
+      s += fmt::format("| - | {} | {} | {} |  |  |  |  |  |  |  |  |  |  |\n", c.effect, c.status, c.reason);
     }
   }
   if (!d.generic.empty()) {
