@@ -77,10 +77,12 @@ std::size_t rank_by_trial_steps(Diagnosis& d, const Job& job, const FitResult& f
     maps.push_back(std::move(point));
   }
   if (tried.size() < 2) {
+    std::string names;
+    for (const auto& n : no_room) names += (names.empty() ? "" : ", ") + n;
     d.trial_findings.push_back(fmt::format(
-        "the significant candidates keep the score test's order: {} of them had no room for a trial run "
-        "within 2 evaluations per parameter (trial_step.hpp)",
-        significant.size() - tried.size()));
+        "the significant candidates keep the score test's order: no trial run for {} (its sensitivities already "
+        "took 2 evaluations per parameter, the budget, or it has no linearised step; trial_step.hpp)",
+        names));
     return 0;
   }
 
