@@ -21,7 +21,8 @@ function(tilth_test_folder folder)
       # gtest_discover_tests cannot carry.
       add_test(NAME ${name} COMMAND ${name})
       # 1800 s: the reduced reproduction takes ~9 min alone, and ctest -j2 runs it beside others.
-      set_tests_properties(${name} PROPERTIES TIMEOUT 1800 LABELS "${folder};slow")
+      # COST: ctest -j starts the costliest first, so no long test is left to run alone at the end.
+      set_tests_properties(${name} PROPERTIES TIMEOUT 1800 COST 600 LABELS "${folder};slow")
     else()
       gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
                            PROPERTIES TIMEOUT 900 LABELS ${folder})
