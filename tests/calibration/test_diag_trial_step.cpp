@@ -1,0 +1,154 @@
+// Trial steps (trial_step.hpp) on a case built so that the score test's straight line misleads.
+//
+// The soil bin's analytic draft plus two test-only effects, in units of 2% of the baseline draft
+// (about the data's σ), along sign patterns over the 6 × 5 grid of speeds and depths that each sum
+// to zero (u1, u2 over speed, u3 over depth):
+//   test_curved (the truth):  a u1 + G a²/(a² + a0²) u2, G = 20, a0 = 0.5: a switch that turns on
+//                             (a Hill law, like a bridge that forms and then saturates). At the
+//                             registered step a = 0.002 its difference is u1 + 0.16 u2, mostly u1;
+//                             at the planted a = 2 the u2 term is 19 times larger, and beyond it
+//                             hardly grows, so an overshooting one-step estimate does no harm;
+//   test_mimic:               b (u2 + 0.7 u3): linear, and along most of the planted miss.
+// The score test therefore predicts a far larger drop for the mimic and ranks it first; the curved
+// law's run at its one-step estimate leaves only a small part of the baseline's weighted SS, which
+// puts the truth first. Measured: baseline weighted SS 9,226; predicted drops 758 (curved) and 5,335
+// (mimic); the runs reach 1,988 (curved, against 8,468 predicted) and 3,933 (mimic, 3,891
+// predicted). Without the trial steps (DiagnosisOptions::trial_steps = false) the same
+// data keep the mimic first.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "test_diag_support.hpp"
+#include "tilth/calibration/diagnosis/diagnosis.hpp"
+#include "tilth/calibration/diagnosis/trial_step.hpp"
+#include "tilth/calibration/simulation.hpp"
+
+using namespace tilth::calibration;
+
+namespace {
+
+constexpr double kG = 20.0, kA0 = 0.5, kPlantedA = 2.0;
+
+double param(const SimulationRequest& r, const std::string& name) {
+  const auto it = r.parameters.find(name);
+  return it == r.parameters.end() ? 0.0 : it->second;
+}
+
+std::size_t index_of(const std::vector<double>& grid, double x) {
+  std::size_t best = 0;
+  for (std::size_t k = 1; k < grid.size(); ++k)
+    if (std::fabs(grid[k] - x) < std::fabs(grid[best] - x)) best = k;
+  return best;
+}
+
+// Sign patterns over the speeds (u1, u2) and depths (u3) of diagtest's grid; each sums to zero.
+double u1(std::size_t k) { return k % 2 == 0 ? 1.0 : -1.0; }
+double u2(std::size_t k) {
+  constexpr double p[6] = {1, 1, -1, -1, 0, 0};
+  return p[k];
+}
+double u3(std::size_t j) {
+  constexpr double p[5] = {1, -1, 0, -1, 1};
+  return p[j];
+}
+
+SimulationResult curved_draft(const SimulationRequest& r, int threads) {
+  SimulationRequest q = r;
+  q.simulator = "analytic.draft";
+  q.parameters.erase("test_curved_a");
+  q.parameters.erase("test_mimic_b");
+  SimulationResult res = simulator("analytic.draft")(q, threads);
+  if (!res.ok) return res;
+  const std::size_t k = index_of(diagtest::kSpeeds, r.scenario.at("speed_m_s").get<double>());
+  const std::size_t j = index_of(diagtest::kDepths, r.scenario.at("depth_m").get<double>());
+  const double a = param(r, "test_curved_a"), b = param(r, "test_mimic_b");
+  auto& draft = res.observables.at("draft_N");
+  const double sigma = 0.02 * draft.value;
+  draft.value += sigma * (a * u1(k) + kG * a * a / (a * a + kA0 * kA0) * u2(k) + b * (u2(k) + 0.7 * u3(j)));
+  return res;
+}
+
+void register_test_effect(const std::string& name, const std::string& parameter, double upper, double step) {
+  if (has_effect(name)) return;
+  Effect e;
+  e.name = name;
+  e.description = "test only (tests/calibration/test_diag_trial_step.cpp)";
+  e.citation = "none: a constructed law";
+  EffectParameter p;
+  p.name = parameter;
+  p.unit = "-";
+  p.lower = 0.0;
+  p.upper = upper;
+  p.neutral = 0.0;
+  p.fd_step = step;
+  p.meaning = "strength";
+  e.parameters = {p};
+  e.covariates = {"speed_m_s", "depth_m"};
+  register_effect(std::move(e));
+}
+
+struct Outcome {
+  Diagnosis with, without;
+};
+
+Outcome diagnose_both() {
+  diagtest::register_all();
+  register_simulator("test.curved_draft", curved_draft);
+  register_test_effect("test_curved", "test_curved_a", 10.0, 0.002);
+  register_test_effect("test_mimic", "test_mimic_b", 100.0, 0.5);
+  const auto dir = diagtest::temp_dir("trial_step");
+  auto truth = diagtest::soil();
+  truth["test_curved_a"] = kPlantedA;
+  const auto data = diagtest::write_draft_data(dir, truth, 8101, 0.02, diagtest::registered("test.curved_draft"));
+  const auto job = diagtest::write_job(dir, data, {"gamma_kg_m3"}, "test.curved_draft");
+  auto exec = diagtest::executor();
+  const auto f = diagtest::fit_job(job, *exec);
+  DiagnosisOptions on;
+  on.effects = {"test_curved", "test_mimic"};
+  on.generic_tests = false;
+  DiagnosisOptions off = on;
+  off.trial_steps = false;
+  Outcome o{diagnose(f.job, f.fit, *exec, on), diagnose(f.job, f.fit, *exec, off)};
+  std::filesystem::remove_all(dir);
+  return o;
+}
+
+}  // namespace
+
+TEST(TrialSteps, ALawTheStraightLineUnderStatesIsRankedByWhatItsRunReaches) {
+  const Outcome o = diagnose_both();
+  // The score test alone is misled: both significant, the mimic first.
+  ASSERT_EQ(o.without.candidates.size(), 2u);
+  EXPECT_EQ(o.without.candidates[0].effect, "test_mimic") << diagnosis_summary_text(o.without);
+  for (const auto& c : o.without.candidates) {
+    EXPECT_TRUE(c.significant) << c.effect;
+    EXPECT_FALSE(c.trial.run) << c.effect;
+  }
+  const Candidate& curved = candidate(o.with, "test_curved");
+  const Candidate& mimic = candidate(o.with, "test_mimic");
+  EXPECT_GT(mimic.test.predicted_drop, 3 * curved.test.predicted_drop);
+
+  // With the trials: the truth first, and the reasons recorded.
+  ASSERT_EQ(o.with.candidates.size(), 2u);
+  EXPECT_EQ(o.with.candidates[0].effect, "test_curved") << diagnosis_summary_text(o.with);
+  EXPECT_EQ(o.with.candidates[0].rank, 1);
+  std::cout << diagnosis_summary_text(o.with);
+  EXPECT_TRUE(o.with.trial_reranked);
+  ASSERT_TRUE(curved.trial.run);
+  ASSERT_TRUE(mimic.trial.run);
+  // The curved law's run reaches far below its straight-line prediction; the linear mimic's lands on it.
+  EXPECT_LT(curved.trial.weighted_ss, 0.5 * (o.with.rss - curved.test.predicted_drop));
+  EXPECT_NEAR(mimic.trial.weighted_ss, o.with.rss - mimic.test.predicted_drop, 0.05 * o.with.rss);
+  EXPECT_LT(curved.trial.weighted_ss, mimic.trial.weighted_ss);
+  EXPECT_DOUBLE_EQ(ranking_delta_bic(curved), std::min(curved.trial.delta_bic, curved.test.delta_bic));
+  // The trial point is the effect at its clamped one-step estimate.
+  EXPECT_DOUBLE_EQ(curved.trial.point.at("test_curved_a"), curved.parameters[0].start);
+  // Cost: the sensitivity run and the trial, 2 evaluations for the one parameter.
+  EXPECT_LE(curved.evaluations, 2u);
+  EXPECT_LE(mimic.evaluations, 2u);
+  bool said = false;
+  for (const auto& f : o.with.findings) said = said || f.find("trial steps") != std::string::npos;
+  EXPECT_TRUE(said);
+}
