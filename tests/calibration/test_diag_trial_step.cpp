@@ -70,6 +70,18 @@ SimulationResult curved_draft(const SimulationRequest& r, int threads) {
   return res;
 }
 
+// The same model, but a run with the curved effect beyond a = 1 fails, as a DEM cut that finds no
+// steady state does: the sensitivity run at the step works, the trial run does not.
+SimulationResult curved_draft_failing_beyond_one(const SimulationRequest& r, int threads) {
+  if (param(r, "test_curved_a") > 1.0) {
+    SimulationResult res;
+    res.ok = false;
+    res.error = "no steady state (test)";
+    return res;
+  }
+  return curved_draft(r, threads);
+}
+
 void register_test_effect(const std::string& name, const std::string& parameter, double upper, double step) {
   if (has_effect(name)) return;
   Effect e;
@@ -93,16 +105,17 @@ struct Outcome {
   Diagnosis with, without;
 };
 
-Outcome diagnose_both() {
+Outcome diagnose_both(const std::string& fit_simulator = "test.curved_draft") {
   diagtest::register_all();
   register_simulator("test.curved_draft", curved_draft);
+  register_simulator("test.curved_draft_failing", curved_draft_failing_beyond_one);
   register_test_effect("test_curved", "test_curved_a", 10.0, 0.002);
   register_test_effect("test_mimic", "test_mimic_b", 100.0, 0.5);
   const auto dir = diagtest::temp_dir("trial_step");
   auto truth = diagtest::soil();
   truth["test_curved_a"] = kPlantedA;
   const auto data = diagtest::write_draft_data(dir, truth, 8101, 0.02, diagtest::registered("test.curved_draft"));
-  const auto job = diagtest::write_job(dir, data, {"gamma_kg_m3"}, "test.curved_draft");
+  const auto job = diagtest::write_job(dir, data, {"gamma_kg_m3"}, fit_simulator);
   auto exec = diagtest::executor();
   const auto f = diagtest::fit_job(job, *exec);
   DiagnosisOptions on;
@@ -151,4 +164,23 @@ TEST(TrialSteps, ALawTheStraightLineUnderStatesIsRankedByWhatItsRunReaches) {
   bool said = false;
   for (const auto& f : o.with.findings) said = said || f.find("trial steps") != std::string::npos;
   EXPECT_TRUE(said);
+}
+
+// A trial run that fails leaves the score test's order, with every candidate's trial unset, and a
+// finding that names the failed run; the ranking still comes out.
+TEST(TrialSteps, AFailedTrialRunKeepsTheScoreTestsOrderAndSaysWhy) {
+  const Outcome o = diagnose_both("test.curved_draft_failing");
+  ASSERT_EQ(o.with.candidates.size(), 2u);
+  EXPECT_EQ(o.with.candidates[0].effect, "test_mimic");
+  EXPECT_EQ(o.with.candidates[0].rank, 1);
+  EXPECT_FALSE(o.with.trial_reranked);
+  for (const auto& c : o.with.candidates) {
+    EXPECT_FALSE(c.trial.run) << c.effect;
+    EXPECT_LE(c.evaluations, 2u) << c.effect;
+  }
+  bool said = false;
+  for (const auto& f : o.with.findings)
+    said = said || (f.find("trial run of test_curved failed") != std::string::npos &&
+                    f.find("no steady state (test)") != std::string::npos);
+  EXPECT_TRUE(said) << diagnosis_summary_text(o.with);
 }

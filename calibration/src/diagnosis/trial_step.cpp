@@ -87,6 +87,8 @@ std::size_t rank_by_trial_steps(Diagnosis& d, const Job& job, const FitResult& f
   }
 
   const std::size_t sims0 = executor.simulations_run();
+  // The runs are made (and counted against each candidate's budget) whatever comes of them.
+  for (std::size_t i : tried) ++d.candidates[i].evaluations;
   std::vector<Predictions> preds;
   try {
     preds = evaluate_batch(job, maps, executor);
@@ -98,12 +100,14 @@ std::size_t rank_by_trial_steps(Diagnosis& d, const Job& job, const FitResult& f
   const std::size_t sims = executor.simulations_run() - sims0;
 
   // Weighted SS of each trial on the tested rows: r_trial = r − W(f_trial − f̂), W the rows' own
-  // (linear) whitening and aggregation, so the trial is weighed exactly as the baseline was.
+  // (linear) whitening and aggregation, so the trial is weighed exactly as the baseline was. All
+  // or none: a trial that cannot be weighed leaves every candidate without one (no mixed order).
   std::set<std::size_t> tested;
   for (const auto& row : d.rows.rows) tested.insert(row.members.begin(), row.members.end());
+  std::vector<double> ss(tried.size(), 0.0);
   for (std::size_t k = 0; k < tried.size(); ++k) {
     const Predictions& p = preds[k];
-    Candidate& c = d.candidates[tried[k]];
+    const Candidate& c = d.candidates[tried[k]];
     if (p.points.size() != fit.points.size()) {
       d.trial_findings.push_back(fmt::format("the trial run of {} gave {} predictions, the fit has {} points; the "
                                              "significant candidates keep the score test's order",
@@ -120,12 +124,14 @@ std::size_t rank_by_trial_steps(Diagnosis& d, const Job& job, const FitResult& f
       }
       change(static_cast<Eigen::Index>(i), 0) = p.points[i].value - fit.points[i].prediction;
     }
-    const Eigen::VectorXd r_trial = d.rows.r - d.rows.whiten(change).col(0);
+    ss[k] = (d.rows.r - d.rows.whiten(change).col(0)).squaredNorm();
+  }
+  for (std::size_t k = 0; k < tried.size(); ++k) {
+    Candidate& c = d.candidates[tried[k]];
     c.trial.run = true;
-    ++c.evaluations;
     c.trial.point = maps[k];
-    c.trial.weighted_ss = r_trial.squaredNorm();
-    c.trial.delta_bic = realised_delta_bic(d, c.trial.weighted_ss, c.parameters.size());
+    c.trial.weighted_ss = ss[k];
+    c.trial.delta_bic = realised_delta_bic(d, ss[k], c.parameters.size());
   }
 
   // Reorder the significant candidates among their own places, each by the better of its
