@@ -18,26 +18,12 @@ namespace {
 // Two test-only effects with one signature: each scales the soil's cohesion by (1 + k).
 void register_cohesion_twins() {
   for (const std::string name : {"test_cohesion_twin_a", "test_cohesion_twin_b"}) {
-    if (has_effect(name)) continue;
-    Effect e;
-    e.name = name;
-    e.description = "test only: cohesion x (1 + k), the same signature as its twin";
-    e.citation = "registered by tests/calibration/test_diag_against_best.cpp";
-    EffectParameter k;
-    k.name = name + "_k";
-    k.unit = "-";
-    k.lower = 0.0;
-    k.upper = 2.0;
-    k.neutral = 0.0;
-    k.fd_step = 0.05;
-    k.meaning = "relative cohesion gain";
-    e.parameters = {k};
-    e.covariates = {"depth_m"};
-    const std::string pname = k.name;
-    e.analytic_surrogate = [pname](SurrogateContext& ctx) {
-      ctx.base["cohesion_Pa"] *= 1.0 + effect_parameter(ctx.request, pname);
-    };
-    register_effect(std::move(e));
+    diagtest::OneParameter o{name, name + "_k", "tests/calibration/test_diag_against_best.cpp: cohesion x (1 + k), the "
+                             "same signature as its twin", 0.0, 2.0, 0.0, 0.05};
+    o.covariates = {"depth_m"};
+    const std::string pname = o.parameter;
+    o.surrogate = [pname](SurrogateContext& ctx) { ctx.base["cohesion_Pa"] *= 1.0 + effect_parameter(ctx.request, pname); };
+    diagtest::register_one_parameter_effect(o);
   }
 }
 

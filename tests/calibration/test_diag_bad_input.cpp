@@ -80,20 +80,12 @@ TEST(DiagnosisBadInput, EffectAlreadyFreeInTheFit) {
 TEST(DiagnosisBadInput, FailingSensitivityRunsLeaveTheCandidateUntested) {
   // An effect without an analytic surrogate: analytic.draft_effects fails every run that switches
   // it on, with the reason.
-  if (!has_effect("test_no_surrogate")) {
-    Effect e;
-    e.name = "test_no_surrogate";
-    e.description = "an effect the analytic model cannot represent (test only)";
-    e.citation = "none: test fixture";
-    EffectParameter p;
-    p.name = "test_no_surrogate_k";
-    p.unit = "-";
-    p.lower = 0.0;
-    p.upper = 1.0;
-    p.neutral = 0.0;
-    e.parameters = {p};
-    e.covariates = {"speed_m_s"};
-    register_effect(e);
+  {
+    diagtest::OneParameter o{"test_no_surrogate", "test_no_surrogate_k",
+                             "tests/calibration/test_diag_bad_input.cpp: an effect the analytic model cannot represent",
+                             0.0, 1.0, 0.0, 0.0};
+    o.covariates = {"speed_m_s"};
+    diagtest::register_one_parameter_effect(o);
   }
   auto s = setup("untested", {"gamma_kg_m3"}, {{"damping_c0", 30.0}});
   const Diagnosis d = diagnose(s.f.job, s.f.fit, *s.exec);

@@ -129,6 +129,38 @@ inline std::string write_job(const std::filesystem::path& dir, const std::string
   return path.string();
 }
 
+// A test-only effect with one parameter (registered once; a second call is a no-op). `source`
+// names the test file that registers it, for `tilth effects` and the findings.
+struct OneParameter {
+  std::string name, parameter, source;
+  double lower = 0.0, upper = 1.0, neutral = 0.0, step = 0.05;
+  tilth::calibration::StepRule rule = tilth::calibration::StepRule::Auto;
+  std::vector<std::string> covariates = {"speed_m_s", "depth_m"};
+  tilth::calibration::AnalyticSurrogate surrogate;  // optional
+  std::string citation;                             // optional: the law it follows
+};
+inline void register_one_parameter_effect(const OneParameter& o) {
+  using namespace tilth::calibration;
+  if (has_effect(o.name)) return;
+  Effect e;
+  e.name = o.name;
+  e.description = "test only (" + o.source + ")";
+  e.citation = o.citation.empty() ? "none: a constructed law (" + o.source + ")" : o.citation;
+  EffectParameter p;
+  p.name = o.parameter;
+  p.unit = "-";
+  p.lower = o.lower;
+  p.upper = o.upper;
+  p.neutral = o.neutral;
+  p.fd_step = o.step;
+  p.step_rule = o.rule;
+  p.meaning = "strength";
+  e.parameters = {p};
+  e.covariates = o.covariates;
+  e.analytic_surrogate = o.surrogate;
+  register_effect(std::move(e));
+}
+
 inline std::unique_ptr<tilth::calibration::Executor> executor() {
   tilth::calibration::ExecutorOptions o;
   o.threads = 2;

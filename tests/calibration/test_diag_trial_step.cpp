@@ -83,22 +83,7 @@ SimulationResult curved_draft_failing_beyond_one(const SimulationRequest& r, int
 }
 
 void register_test_effect(const std::string& name, const std::string& parameter, double upper, double step) {
-  if (has_effect(name)) return;
-  Effect e;
-  e.name = name;
-  e.description = "test only (tests/calibration/test_diag_trial_step.cpp)";
-  e.citation = "none: a constructed law";
-  EffectParameter p;
-  p.name = parameter;
-  p.unit = "-";
-  p.lower = 0.0;
-  p.upper = upper;
-  p.neutral = 0.0;
-  p.fd_step = step;
-  p.meaning = "strength";
-  e.parameters = {p};
-  e.covariates = {"speed_m_s", "depth_m"};
-  register_effect(std::move(e));
+  diagtest::register_one_parameter_effect({name, parameter, "tests/calibration/test_diag_trial_step.cpp", 0.0, upper, 0.0, step});
 }
 
 struct Outcome {

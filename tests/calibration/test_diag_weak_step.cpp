@@ -25,25 +25,15 @@ namespace {
 constexpr double kPlantedBeta = 1.0, kRegisteredStep = 0.04;
 
 void register_rate_cohesion_effect() {
-  if (has_effect("test_rate_cohesion")) return;
-  Effect e;
-  e.name = "test_rate_cohesion";
-  e.description = "test only: cohesion grows with loading rate, x (1 + beta ln(1 + v / 1 m/s))";
-  e.citation = "Dieterich (1979), as in the README tutorial; registered by tests/calibration/test_diag_weak_step.cpp";
-  EffectParameter beta;
-  beta.name = "test_rate_beta";
-  beta.unit = "-";
-  beta.lower = 0.0;
-  beta.upper = 3.0;
-  beta.neutral = 0.0;
-  beta.fd_step = kRegisteredStep;
-  beta.meaning = "cohesion gain per e-fold of loading rate";
-  e.parameters = {beta};
-  e.covariates = {"speed_m_s", "depth_m"};
-  e.analytic_surrogate = [](SurrogateContext& ctx) {
+  diagtest::OneParameter o{"test_rate_cohesion", "test_rate_beta",
+                           "tests/calibration/test_diag_weak_step.cpp: cohesion grows with loading rate, x (1 + beta "
+                           "ln(1 + v / 1 m/s))",
+                           0.0, 3.0, 0.0, kRegisteredStep};
+  o.citation = "Dieterich (1979), as in the README tutorial";
+  o.surrogate = [](SurrogateContext& ctx) {
     ctx.base["cohesion_Pa"] *= 1.0 + effect_parameter(ctx.request, "test_rate_beta") * std::log1p(ctx.speed_m_s);
   };
-  register_effect(std::move(e));
+  diagtest::register_one_parameter_effect(o);
 }
 
 constexpr double kScatter = 0.01;

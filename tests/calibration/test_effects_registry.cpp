@@ -32,7 +32,7 @@ TEST(EffectsRegistry, StepRulesFollowTheBounds) {
   // c0 = 0 on its lower bound: forward. c1 = 0 is interior but the clamp has a kink there: forward.
   EXPECT_EQ(find_effect("damping_line").parameter("damping_c0").resolved_step_rule(), StepRule::Forward);
   EXPECT_EQ(find_effect("damping_line").parameter("damping_c1").resolved_step_rule(), StepRule::Forward);
-  EXPECT_EQ(find_effect("tool_friction").parameter("tool_mu_ratio").resolved_step_rule(), StepRule::Central);
+  EXPECT_EQ(find_effect("tool_friction").parameter("tool_mu_ratio").resolved_step_rule(), StepRule::BackwardFirst);
   EXPECT_EQ(find_effect("capillary").parameter("capillary_water").resolved_step_rule(), StepRule::Forward);
 }
 

@@ -51,9 +51,11 @@ std::string join(const std::vector<std::string>& v, const std::string& sep = ", 
 // p-values far in the tail underflow to 0 in double; say so instead of printing "p = 0".
 std::string p_text(double p) { return p < 1e-300 ? std::string("< 1e-300") : fmt::format("{:.3g}", p); }
 
-std::string one_step_text(const Candidate& c) {
+// The one-step estimate as the straight line gives it, or (admissible) where the test admits it.
+std::string one_step_text(const Candidate& c, bool admissible = false) {
   std::string s;
-  for (const auto& p : c.parameters) s += (s.empty() ? "" : ", ") + fmt::format("{} = {:.4g}", p.name, p.one_step);
+  for (const auto& p : c.parameters)
+    s += (s.empty() ? "" : ", ") + fmt::format("{} = {:.4g}", p.name, admissible ? p.start : p.one_step);
   return s;
 }
 }  // namespace
@@ -136,7 +138,8 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
         const EffectParameter& p = e.parameters[j];
         const StepRule rule = p.resolved_step_rule();
         for (int sign : {+1, -1}) {
-          if ((sign > 0 && rule == StepRule::Backward) || (sign < 0 && rule == StepRule::Forward)) continue;
+          const bool backward_only = rule == StepRule::Backward || rule == StepRule::BackwardFirst;
+          if ((sign > 0 && backward_only) || (sign < 0 && rule == StepRule::Forward)) continue;
           ParameterMap m = theta;
           for (const auto& q : e.parameters) m[q.name] = q.neutral;
           m[p.name] = p.neutral + sign * p.step();
@@ -201,24 +204,33 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
   // step (signature.hpp: the rule, and why), all such columns in a second batch.
   std::vector<ParameterMap> maps2;
   std::vector<SensitivityRun> runs2;
-  if (batch_error.empty() && opt.enlarge_weak_steps) {
+  if (batch_error.empty()) {
     for (std::size_t ci = 0; ci < d.candidates.size(); ++ci) {
       Candidate& c = d.candidates[ci];
       if (c.status == "in_model") continue;
       const Effect& e = find_effect(c.effect);
       const Signature s = measure_signature(e, ci, runs, reference, fit, tested);
       if (2 * s.without.size() > tested.size()) continue;  // untested below
-      for (const WeakColumn& w : weak_columns(e, s, rows)) {
-        const EffectParameter& p = e.parameters[w.parameter];
-        const int sign = p.resolved_step_rule() == StepRule::Forward ? +1 : -1;
+      const auto second_run = [&](std::size_t j, int sign, double step) {
         ParameterMap m = theta;
         for (const auto& q : e.parameters) m[q.name] = q.neutral;
-        m[p.name] = p.neutral + sign * w.enlarged_step;
+        m[e.parameters[j].name] = e.parameters[j].neutral + sign * step;
         maps2.push_back(std::move(m));
-        runs2.push_back({ci, w.parameter, sign, w.enlarged_step, nullptr});
+        runs2.push_back({ci, j, sign, step, nullptr});
         ++c.evaluations;
+      };
+      std::set<std::size_t> second;
+      for (const WeakColumn& w : opt.enlarge_weak_steps ? weak_columns(e, s, rows) : std::vector<WeakColumn>{}) {
+        second_run(w.parameter, s.sides[w.parameter], w.enlarged_step);
         c.parameters[w.parameter].first_signal_to_noise = w.signal_to_noise;
+        second.insert(w.parameter);
       }
+      // A backward-first column whose estimate asks for the other side is measured there too.
+      for (std::size_t j : other_side_columns(e, s, rows, M, so))
+        if (!second.count(j)) {
+          second_run(j, +1, e.parameters[j].step());
+          c.parameters[j].other_side_measured = true;
+        }
     }
   }
   std::vector<Predictions> preds2;
@@ -233,6 +245,8 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
     } catch (const std::exception& ex) {
       batch2_error = ex.what();
       d.step_enlargement_error = batch2_error;
+      for (auto& c : d.candidates)
+        for (auto& p : c.parameters) p.other_side_measured = false;  // the first runs stand
     }
   }
   d.simulations = executor.simulations_run() - sims_before;
@@ -247,7 +261,10 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
     }
     const Effect& e = find_effect(c.effect);
     const Signature s = measure_signature(e, ci, runs, reference, fit, tested);
-    for (std::size_t j = 0; j < c.parameters.size(); ++j) c.parameters[j].step = s.steps[j];
+    for (std::size_t j = 0; j < c.parameters.size(); ++j) {
+      c.parameters[j].step = s.steps[j];
+      c.parameters[j].step_rule = s.sides[j] == 0 ? "central" : s.sides[j] > 0 ? "forward" : "backward";
+    }
     // A DEM cut now and then finds no steady state. One such run leaves its point without a
     // sensitivity (its row of Z is 0: no evidence either way), not the whole candidate untested;
     // with more than half of the points lost the candidate is untested.
@@ -271,13 +288,17 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
       continue;
     }
     if (s.any_noise) c.Z_noise = rows.whiten_noise(s.noise);
-    c.test = score_test(rows.r, M, c.Z, so, c.Z_noise);
+    c.restriction = admissible_region(e, s);
+    c.test = score_test(rows.r, M, c.Z, so, c.Z_noise, c.restriction);
     c.status = c.test.confounded ? "confounded" : "ranked";
     c.mimicked_by = absorbing_parameters(rows.J, c.Z, fit.free_parameters);
     for (std::size_t j = 0; j < c.parameters.size(); ++j) {
       CandidateParameter& cp = c.parameters[j];
-      cp.one_step = cp.neutral + c.test.gamma_one_step(static_cast<Eigen::Index>(j));
-      cp.start = std::clamp(cp.one_step, cp.lower, cp.upper);
+      // one_step: the estimate as the straight line gives it; start: the admissible one (the
+      // restricted test's, inside the bounds) where --add and the trial step begin.
+      const Eigen::Index jj = static_cast<Eigen::Index>(j);
+      cp.one_step = cp.neutral + (c.test.restricted ? c.test.gamma_unrestricted(jj) : c.test.gamma_one_step(jj));
+      cp.start = std::clamp(cp.neutral + c.test.gamma_one_step(jj), cp.lower, cp.upper);
     }
   }
 
@@ -333,7 +354,7 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
     F.push_back(fmt::format("{} explains the misfit best: predicted drop in weighted SS {:.4g} (LM = {:.4g}, p = {}, "
                             "Bonferroni p = {}), one-step estimate {}; refit with `tilth diagnose DIR --add {}`",
                             best->effect, best->test.predicted_drop, best->test.LM, p_text(best->test.p_value),
-                            p_text(best->p_bonferroni), one_step_text(*best), best->effect));
+                            p_text(best->p_bonferroni), one_step_text(*best, best->test.restricted), best->effect));
     for (std::size_t i = 1; i < d.candidates.size(); ++i)
       if (d.candidates[i].significant) {
         F.push_back(fmt::format("{} is also significant (Bonferroni p = {}, delta BIC {:.4g} vs {:.4g})",
@@ -370,9 +391,21 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
                                 c.effect, p.name, p.neutral + (p.step_rule == "backward" ? -1 : 1) * p.registered_step,
                                 p.first_signal_to_noise, kMinSignalToNoise,
                                 p.neutral + (p.step_rule == "backward" ? -1 : 1) * p.step));
+  for (const auto& c : d.candidates) {
+    for (const auto& p : c.parameters)
+      if (p.other_side_measured)
+        F.push_back(fmt::format("{}: the backward difference at {} = {:.4g} asked for {} above {:.4g}, the side it did "
+                                "not measure; measured again at {:.4g}, and tested on that side",
+                                c.effect, p.name, p.neutral - p.registered_step, p.name, p.neutral, p.neutral + p.step));
+    if (c.test.restricted && (c.status == "ranked" || c.status == "confounded"))
+      F.push_back(fmt::format("{}: its one-step estimate ({}) breaks {}; tested one-sided, inside them: LM {:.4g} "
+                              "(unrestricted {:.4g}), predicted drop {:.4g} (unrestricted {:.4g})",
+                              c.effect, one_step_text(c), join(c.test.binding, "; "), c.test.LM,
+                              c.test.LM_unrestricted, c.test.predicted_drop, c.test.predicted_drop_unrestricted));
+  }
   if (!d.step_enlargement_error.empty())
-    F.push_back("the runs at enlarged steps failed (" + d.step_enlargement_error +
-                "); those differences keep the registered step");
+    F.push_back("the second batch of sensitivity runs (enlarged steps, other sides) failed (" + d.step_enlargement_error +
+                "); those differences keep the registered step and side");
   for (const auto& f : d.reference_fallbacks)
     F.push_back("the sensitivity run at the fitted parameters failed at " + f +
                 "; one-sided differences there use the fit's own prediction");

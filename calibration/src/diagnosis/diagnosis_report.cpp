@@ -14,6 +14,17 @@ namespace tilth::calibration {
 namespace {
 nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
+// The one-sided test's unrestricted values, when the estimate left the admissible region (else null).
+nlohmann::json restricted_json(const ScoreTest& t) {
+  if (!t.restricted) return nullptr;
+  nlohmann::json g = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < t.gamma_unrestricted.size(); ++i) g.push_back(num(t.gamma_unrestricted(i)));
+  return {{"binding", t.binding},
+          {"LM_unrestricted", num(t.LM_unrestricted)},
+          {"predicted_drop_unrestricted", num(t.predicted_drop_unrestricted)},
+          {"gamma_unrestricted", g}};
+}
+
 nlohmann::json test_json(const ScoreTest& t) {
   nlohmann::json g = nlohmann::json::array();
   for (Eigen::Index i = 0; i < t.gamma_one_step.size(); ++i) g.push_back(num(t.gamma_one_step(i)));
@@ -32,7 +43,8 @@ nlohmann::json test_json(const ScoreTest& t) {
           {"nu_min", num(t.nu_min)},
           {"confounded", t.confounded},
           {"delta_aic", num(t.delta_aic)},
-          {"delta_bic", num(t.delta_bic)}};
+          {"delta_bic", num(t.delta_bic)},
+          {"restricted", restricted_json(t)}};
 }
 
 }  // namespace
@@ -104,7 +116,7 @@ nlohmann::json diagnosis_to_json(const Diagnosis& d) {
                     {"neutral", p.neutral}, {"step", p.step}, {"registered_step", p.registered_step},
                     {"step_enlarged", p.step_enlarged()},
                     {"first_signal_to_noise", p.step_enlarged() ? num(p.first_signal_to_noise) : nlohmann::json()},
-                    {"step_rule", p.step_rule},
+                    {"step_rule", p.step_rule}, {"other_side_measured", p.other_side_measured},
                     {"one_step", num(p.one_step)}, {"start", num(p.start)}});
     nlohmann::json cj = {{"effect", c.effect},       {"status", c.status},     {"reason", c.reason},
                          {"rank", c.rank},           {"significant", c.significant},

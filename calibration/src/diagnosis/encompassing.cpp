@@ -46,7 +46,7 @@ ConditionalTest conditional_test(const TestedRows& rows, const Candidate& given,
   const Eigen::MatrixXd Z = w.asDiagonal() * tested.Z;
   SensitivityNoise noise = tested.Z_noise;
   for (std::size_t k = 0; k < noise.size(); ++k) noise[k] *= w(static_cast<Eigen::Index>(k)) * w(static_cast<Eigen::Index>(k));
-  const ScoreTest t = score_test(r, ResidualProjector(J), Z, so, noise);
+  const ScoreTest t = score_test(r, ResidualProjector(J), Z, so, noise, tested.restriction);
   if (t.confounded) return {};
   return {t.p_value, minus_log_p(t.p_value, t.LM, t.q_effective)};
 }

@@ -12,6 +12,58 @@ namespace tilth::calibration {
 
 namespace {
 bool all_finite(const Eigen::MatrixXd& X) { return X.allFinite(); }
+
+// The rows of R that γ breaks.
+std::vector<std::string> broken(const Restriction& R, const Eigen::VectorXd& g) {
+  std::vector<std::string> out;
+  for (Eigen::Index i = 0; i < R.G.rows(); ++i)
+    if (R.G.row(i).dot(g) < R.h(i) - 1e-9 * (1.0 + std::abs(R.h(i)) + R.G.row(i).norm() * g.norm()))
+      out.push_back(R.why[static_cast<std::size_t>(i)]);
+  return out;
+}
+
+// The one-sided test (score_test.hpp, ScoreTest::restricted). Each statistic is a maximum of a
+// concave quadratic in γ over all γ; restricted, the same maximum over the admissible γ:
+//  - S (exact metric): 2bᵀγ − γᵀAγ, the linearised drop of the weighted SS at γ;
+//  - LM with sensitivity noise: its score metric, 2(AW⁺b)ᵀγ − γᵀAW⁺Aγ, as the share of its own
+//    unrestricted maximum it keeps (so LM ≤ its unrestricted value in every case);
+//  - predicted drop and one-step γ with noise: the errors-in-variables A − N in place of A.
+void restrict_to(const Restriction& R, const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::MatrixXd& W_pinv,
+                 const Eigen::MatrixXd& Ac, double drop_cap, double sigma2, ScoreTest& t) {
+  const Eigen::VectorXd gamma_exact = Eigen::MatrixXd(A).completeOrthogonalDecomposition().pseudoInverse() * b;
+  std::vector<std::string> why = broken(R, t.gamma_one_step);
+  for (const auto& w : broken(R, gamma_exact))
+    if (std::find(why.begin(), why.end(), w) == why.end()) why.push_back(w);
+  if (why.empty()) return;
+  t.restricted = true;
+  t.binding = why;
+  t.LM_unrestricted = t.LM;
+  t.predicted_drop_unrestricted = t.predicted_drop;
+  t.gamma_unrestricted = t.gamma_one_step;
+  double S_r = 0.0;
+  const Eigen::VectorXd g_exact = maximise_restricted_gain(A, b, R, S_r);
+  t.S = std::max(0.0, S_r);
+  t.LM_exact = t.S / sigma2;
+  if (W_pinv.size() == 0) {
+    t.LM = t.LM_exact;
+    t.predicted_drop = t.S;
+    t.gamma_one_step = g_exact;
+    return;
+  }
+  const Eigen::MatrixXd H = A * W_pinv * A;
+  const Eigen::VectorXd f = A * W_pinv * b;
+  double full = 0.0, kept = 0.0;
+  maximise_restricted_gain(H, f, Restriction{}, full);
+  maximise_restricted_gain(H, f, R, kept);
+  const double share = full > 0.0 ? std::clamp(kept / full, 0.0, 1.0) : 0.0;
+  t.LM = std::min(t.LM_exact, t.LM_unrestricted * share);
+  double drop = 0.0;
+  const Eigen::VectorXd g_c = maximise_restricted_gain(Ac, b, R, drop);
+  // Shrinking towards γ = 0 keeps γ admissible (the region is convex and holds 0).
+  const double shrink = drop > drop_cap && drop > 0.0 ? drop_cap / drop : 1.0;
+  t.gamma_one_step = shrink * g_c;
+  t.predicted_drop = std::max(0.0, std::min(drop, drop_cap));
+}
 }  // namespace
 
 ResidualProjector::ResidualProjector(const Eigen::MatrixXd& J, double rel_tol) : n_(J.rows()) {
@@ -36,7 +88,7 @@ Eigen::MatrixXd ResidualProjector::apply(const Eigen::MatrixXd& X) const {
 }
 
 ScoreTest score_test(const Eigen::VectorXd& r, const ResidualProjector& M, const Eigen::MatrixXd& Z,
-                     const ScoreTestOptions& options, const SensitivityNoise& z_noise) {
+                     const ScoreTestOptions& options, const SensitivityNoise& z_noise, const Restriction& restriction) {
   if (r.size() != M.rows())
     throw std::invalid_argument("score test: r has " + std::to_string(r.size()) + " entries, J has " +
                                 std::to_string(M.rows()) + " rows");
@@ -54,6 +106,9 @@ ScoreTest score_test(const Eigen::VectorXd& r, const ResidualProjector& M, const
     if (C.rows() != Z.cols() || C.cols() != Z.cols() || !C.allFinite())
       throw std::invalid_argument("score test: each row's sensitivity noise must be a finite " + std::to_string(Z.cols()) +
                                   "×" + std::to_string(Z.cols()) + " covariance");
+  if (!restriction.empty() && restriction.G.cols() != Z.cols())
+    throw std::invalid_argument("score test: the restriction constrains " + std::to_string(restriction.G.cols()) +
+                                " parameters, Z has " + std::to_string(Z.cols()));
 
   ScoreTest t;
   const Eigen::Index n = r.size();
@@ -97,6 +152,8 @@ ScoreTest score_test(const Eigen::VectorXd& r, const ResidualProjector& M, const
 
   t.LM_exact = t.LM = t.S / options.sigma2;
   t.predicted_drop = t.S;
+  Eigen::MatrixXd W_pinv, Ac;  // with sensitivity noise: the score's metric (σ²A + V)⁺ and A − N
+  double drop_cap = 0.0;
   if (!z_noise.empty() && t.q_effective > 0) {
     const Eigen::VectorXd Mr = M.apply(r);
     Eigen::MatrixXd V = Eigen::MatrixXd::Zero(Z.cols(), Z.cols());
@@ -110,6 +167,7 @@ ScoreTest score_test(const Eigen::VectorXd& r, const ResidualProjector& M, const
       if (wl(i) > wcut) winv(i) = 1.0 / wl(i);
     const Eigen::VectorXd y = ew.eigenvectors().transpose() * b;
     t.LM = std::min(t.LM_exact, std::max(0.0, y.dot(winv.asDiagonal() * y)));
+    W_pinv = ew.eigenvectors() * winv.asDiagonal() * ew.eigenvectors().transpose();
     const double ta = options.sigma2 * A.trace();
     t.sensitivity_noise = ta > 0.0 ? V.trace() / ta : 0.0;
 
@@ -149,7 +207,17 @@ ScoreTest score_test(const Eigen::VectorXd& r, const ResidualProjector& M, const
     t.reliability = rho_min;
     t.gamma_one_step = shrink * gamma_c;
     t.predicted_drop = std::max(0.0, std::min(drop_c, cap));
+    drop_cap = cap;
+    {
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> ec(G * inv_rho.asDiagonal() * G.transpose());
+      Eigen::VectorXd cinv = Eigen::VectorXd::Zero(ec.eigenvalues().size());
+      const double ccut = options.rel_tol * std::max(ec.eigenvalues().maxCoeff(), 0.0) + 1e-300;
+      for (Eigen::Index i = 0; i < cinv.size(); ++i)
+        if (ec.eigenvalues()(i) > ccut) cinv(i) = 1.0 / ec.eigenvalues()(i);
+      Ac = ec.eigenvectors() * cinv.asDiagonal() * ec.eigenvectors().transpose();
+    }
   }
+  if (!restriction.empty() && t.q_effective > 0) restrict_to(restriction, A, b, W_pinv, Ac, drop_cap, options.sigma2, t);
   // The score that counts as evidence, in weighted-SS units (S itself stays the predicted drop).
   const double S_evidence = t.LM * options.sigma2;
   if (t.q_effective > 0) {

@@ -47,6 +47,8 @@ void validate(const Effect& e) {
       throw std::invalid_argument(pw + ": forward step leaves the bounds");
     if (p.step_rule == StepRule::Backward && p.neutral - p.step() < p.lower)
       throw std::invalid_argument(pw + ": backward step leaves the bounds");
+    if (p.step_rule == StepRule::BackwardFirst && (p.neutral - p.step() < p.lower || p.neutral + p.step() > p.upper))
+      throw std::invalid_argument(pw + ": a backward-first step needs neutral ± fd_step inside the bounds");
   }
 }
 }  // namespace
@@ -64,6 +66,7 @@ const char* to_string(StepRule rule) {
     case StepRule::Forward: return "forward";
     case StepRule::Backward: return "backward";
     case StepRule::Central: return "central";
+    case StepRule::BackwardFirst: return "backward-first";
   }
   return "auto";
 }

@@ -30,7 +30,15 @@ void register_tool_friction_effect() {
   p.lower = 0.2;
   p.upper = 2.5;
   p.neutral = 1.0;
-  p.fd_step = 0.05;
+  // Backward first, and far: measured with `tilth synthesize` on the planted soil-bin spec
+  // (experiments_data/README.md, planted tool friction), a tool 4 times smoother (ratio 0.25)
+  // lowers the DEM draft by 13–19% and halves the vertical force, while a rougher one (2.5)
+  // changes the draft by −5% to +3%, within the scatter: on a rough tool the balls stick and roll
+  // instead of sliding, so the response has a kink at neutral. A central ±0.05 straddles it and
+  // was within the noise (LM 0.2 on the planted set). The rougher side is measured only when the
+  // smoother side's estimate asks for it (StepRule::BackwardFirst).
+  p.fd_step = 0.5;
+  p.step_rule = StepRule::BackwardFirst;
   p.meaning = "ball-tool friction as a multiple of the ball-ball friction mu";
   e.parameters = {p};
   e.covariates = {"depth_m", "speed_m_s"};

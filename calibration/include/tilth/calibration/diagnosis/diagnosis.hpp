@@ -64,7 +64,8 @@ struct CandidateParameter {
   double step = 0;             // the step its difference used
   double registered_step = 0;  // the effect's own step (EffectParameter::step()); step differs when enlarged
   double first_signal_to_noise = 0;  // ‖Z_j‖²/noise at the registered step, when that was too weak (signature.hpp)
-  std::string step_rule;     // forward | backward | central
+  std::string step_rule;     // forward | backward | central: the difference the test used
+  bool other_side_measured = false;  // a backward-first parameter measured forward as well (effect.hpp)
   bool step_enlarged() const { return step != registered_step; }
   double one_step = 0;       // neutral + γ̂₁ (unclamped)
   double start = 0;          // one-step clamped into the bounds: where --add starts
@@ -105,6 +106,7 @@ struct Candidate {
   } trial;
   Eigen::MatrixXd Z;                // whitened sensitivities on the tested rows (not serialised)
   SensitivityNoise Z_noise;         // whitened noise of Z's rows (empty: exact; not serialised)
+  Restriction restriction;          // the γ its test admits (bounds, measured side; not serialised)
 };
 
 struct ResidualEntry {

@@ -6,9 +6,11 @@
 // beyond what re-tuning the fitted parameters already can. Everything works through the projector
 // M = I − J J⁺ built from an SVD, so a rank-deficient J (non-identifiable combination) is handled
 // by its pseudo-inverse instead of failing.
+#include <string>
 #include <vector>
 
 #include "tilth/calibration/diagnosis/eigen.hpp"
+#include "tilth/calibration/diagnosis/restriction.hpp"
 
 namespace tilth::calibration {
 
@@ -44,6 +46,15 @@ struct ScoreTest {
   bool confounded = false;  // nu < threshold (or Z ≡ 0): not ranked
   double delta_aic = 0.0;  // −LM + 2 q_eff
   double delta_bic = 0.0;  // −LM + q_eff ln n
+  // One-sided (restricted) test, Silvapulle & Silvapulle (1995): when the unrestricted one-step
+  // estimate leaves the Restriction, LM, S, predicted_drop and gamma_one_step above are those of the
+  // best admissible γ (the statistic is LM − min over admissible γ of the score's distance to Aγ in
+  // its own metric), and the unrestricted values stay here. The p-value keeps χ²(q_eff), which
+  // bounds the chi-bar-squared law of the restricted statistic from above: conservative.
+  bool restricted = false;
+  std::vector<std::string> binding;  // why of each constraint the estimate would have broken
+  double LM_unrestricted = 0.0, predicted_drop_unrestricted = 0.0;
+  Eigen::VectorXd gamma_unrestricted;
 };
 
 // The residual-maker M = I − J J⁺, applied without forming the n×n matrix.
@@ -71,7 +82,8 @@ using SensitivityNoise = std::vector<Eigen::MatrixXd>;  // per row of Z: q×q co
 
 // Throws std::invalid_argument on mismatched sizes or non-finite input.
 ScoreTest score_test(const Eigen::VectorXd& r, const ResidualProjector& M, const Eigen::MatrixXd& Z,
-                     const ScoreTestOptions& options = {}, const SensitivityNoise& z_noise = {});
+                     const ScoreTestOptions& options = {}, const SensitivityNoise& z_noise = {},
+                     const Restriction& restriction = {});
 ScoreTest score_test(const Eigen::VectorXd& r, const Eigen::MatrixXd& J, const Eigen::MatrixXd& Z,
                      const ScoreTestOptions& options = {});
 

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "tilth/calibration/diagnosis/eigen.hpp"
+#include "tilth/calibration/diagnosis/score_test.hpp"
 #include "tilth/calibration/diagnosis/tested_rows.hpp"
 #include "tilth/calibration/effects/effect.hpp"
 #include "tilth/calibration/fit/fit_result.hpp"
@@ -33,6 +34,9 @@ namespace tilth::calibration {
 inline constexpr double kMinSignalToNoise = 4.0;
 inline constexpr double kStepGrowth = 5.0;
 
+// The side a parameter's first difference measures: 0 central, +1 forward, −1 backward.
+int side_of(StepRule rule);
+
 // One finite-difference run: parameter `parameter` of candidate `candidate` at neutral + sign·step.
 struct SensitivityRun {
   std::size_t candidate = 0, parameter = 0;
@@ -45,6 +49,7 @@ struct Signature {
   Eigen::MatrixXd D;                   // difference quotients, fit points × parameters (0 where `without`)
   std::vector<Eigen::MatrixXd> noise;  // per fit point: q×q covariance of its row of D
   std::vector<double> steps;           // the step each column used (the last run of it)
+  std::vector<int> sides;              // per column: 0 central, +1 forward, −1 backward (the run used)
   std::set<std::size_t> without;       // tested points where one of the used runs failed
   std::string first_failure;
   bool any_noise = false;
@@ -63,5 +68,15 @@ struct WeakColumn {
   double step = 0.0, enlarged_step = 0.0;
 };
 std::vector<WeakColumn> weak_columns(const Effect& effect, const Signature& s, const TestedRows& rows);
+
+// Backward-first columns (StepRule::BackwardFirst) measured backward only, whose one-step estimate
+// in the unrestricted score test of this signature points above neutral: the side the straight
+// line did not see. Their second run is neutral + h (the budget's second run of the parameter).
+std::vector<std::size_t> other_side_columns(const Effect& effect, const Signature& s, const TestedRows& rows,
+                                            const ResidualProjector& M, const ScoreTestOptions& so);
+
+// The γ (from neutral) a candidate's score test admits: each parameter within its bounds, and a
+// backward-first parameter on the side its difference measured.
+Restriction admissible_region(const Effect& effect, const Signature& s);
 
 }  // namespace tilth::calibration

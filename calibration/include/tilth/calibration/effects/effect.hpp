@@ -26,6 +26,12 @@ enum class StepRule {
   Forward,   // neutral + h only (e.g. a kink at neutral: the clamped damping line)
   Backward,  // neutral − h only
   Central,   // neutral ± h (neutral must be interior)
+  // A law that may act on one side of neutral only (tool friction: a smoother tool lets the balls
+  // slide along it, a rougher one makes them stick and roll, and the DEM draft does not move):
+  // neutral − h first; when the one-step estimate points above neutral, neutral + h as the
+  // parameter's second run, and the test then uses that side's difference. Either way the test is
+  // one-sided, towards the side measured last (a straight line says nothing about the other).
+  BackwardFirst,
 };
 
 struct EffectParameter {
