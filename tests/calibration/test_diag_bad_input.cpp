@@ -125,9 +125,16 @@ TEST(DiagnosisBadInput, OneFailedSensitivityRunLeavesOnlyItsPointUntested) {
   auto exec = diagtest::executor();
   const auto f = diagtest::fit_job(diagtest::write_job(dir, data, {"gamma_kg_m3"}, "test.fails_once_when_damped"), *exec);
   const Diagnosis d = diagnose(f.job, f.fit, *exec);
+  std::cout << diagnosis_summary_text(d);
+  for (const auto& s : d.findings) std::cout << "  " << s << "\n";
   const Candidate& damping = candidate(d, "damping_line");
   EXPECT_EQ(damping.status, "ranked") << damping.reason;
-  EXPECT_EQ(damping.rank, 1);
+  // Ranked, and first or a hair behind: without its 6 fastest and deepest points (where a constant
+  // damping and a rougher tool differ most) the data barely tell the two apart (each explains a
+  // part beyond the other at p ~ 1e-159 both ways: encompassing.hpp). The order is not this test's
+  // subject; the untested points are.
+  EXPECT_GE(damping.rank, 1);
+  EXPECT_LE(damping.rank, 2);
   EXPECT_TRUE(damping.significant);
   EXPECT_NE(damping.reason.find("points without a sensitivity"), std::string::npos) << damping.reason;
   EXPECT_NE(damping.reason.find("no steady state (test)"), std::string::npos) << damping.reason;

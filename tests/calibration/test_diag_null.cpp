@@ -11,7 +11,7 @@ TEST(DiagnosisNull, FalsePositiveRateIsConsistentWithTheLevel) {
   diagtest::register_all();
   auto exec = diagtest::executor();
   const int seeds = 40;
-  int family_rejections = 0, raw_rejections = 0, tests = 0, generic_family_rejections = 0;
+  int family_rejections = 0, raw_rejections = 0, tests = 0, generic_family_rejections = 0, restricted = 0, inside = 0;
   double p_sum = 0.0;
   for (int s = 0; s < seeds; ++s) {
     const auto dir = diagtest::temp_dir("null");
@@ -22,9 +22,19 @@ TEST(DiagnosisNull, FalsePositiveRateIsConsistentWithTheLevel) {
     for (const auto& c : d.candidates) {
       if (c.status != "ranked") continue;
       ++tests;
-      p_sum += c.test.p_value;
       if (c.test.p_value < 0.01) ++raw_rejections;
       if (c.significant) any = true;
+      // Every builtin is tested one-sided (restriction.hpp): an estimate outside the admissible
+      // region gets its restricted statistic, mostly 0 and p = 1, so the raw p-values are not
+      // uniform as a whole. Those of estimates inside are: given the score's direction, its length
+      // in its own metric is still χ²(q) under the null, so their p = P(χ²(q) > LM) is uniform.
+      if (c.test.restricted) {
+        ++restricted;
+        EXPECT_LE(c.test.LM, c.test.LM_unrestricted + 1e-12) << c.effect;
+        continue;
+      }
+      ++inside;
+      p_sum += c.test.p_value;
     }
     for (const auto& g : d.generic)
       if (g.significant) any_generic = true;
@@ -34,15 +44,16 @@ TEST(DiagnosisNull, FalsePositiveRateIsConsistentWithTheLevel) {
   }
   std::cout << "family-wise rejections " << family_rejections << "/" << seeds << ", raw p<0.01: " << raw_rejections
             << "/" << tests << ", generic family-wise " << generic_family_rejections << "/" << seeds
-            << ", mean p " << p_sum / tests << "\n";
+            << ", restricted " << restricted << ", mean p inside " << p_sum / inside << "\n";
   EXPECT_EQ(tests, 4 * seeds);  // every registered effect is testable on this design
   // Family-wise level 1%: Binomial(40, ≤ 0.01) ≥ 3 has probability < 0.008.
   EXPECT_LE(family_rejections, 2);
   EXPECT_LE(generic_family_rejections, 2);
   // Per test 1%: Binomial(160, 0.01) has mean 1.6; ≥ 7 has probability < 0.002.
   EXPECT_LE(raw_rejections, 6);
-  // Raw p-values of a valid test are uniform under the null: mean 0.5 (sd of the mean ≈ 0.023
+  // Raw p-values of a valid test are uniform under the null: mean 0.5 (sd of the mean ≈ 0.03
   // for independent tests; the candidates share data, so allow a wide band).
-  EXPECT_GT(p_sum / tests, 0.35);
-  EXPECT_LT(p_sum / tests, 0.65);
+  ASSERT_GT(inside, tests / 4);
+  EXPECT_GT(p_sum / inside, 0.35);
+  EXPECT_LT(p_sum / inside, 0.65);
 }

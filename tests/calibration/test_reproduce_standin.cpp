@@ -118,22 +118,29 @@ TEST(ReproduceStandin, EachSpeedsMissIsSetAgainstItsNoiseAndTheFindingCountsThem
   }
 }
 
-// The stand-in's first refit (from the one-step or joint start, on the clamp's flat side) reaches
-// nothing; the space-filling restart is kept. Everything the result says must then be the kept
-// refit's: before, its findings still said "weighted SS 783 -> 783", "worse than the baseline" and
-// c0 = 2.87 "not identified", beside the kept refit's c0 = 32.7.
-TEST(ReproduceStandin, AKeptRestartLeavesNothingOfTheDiscardedRefit) {
-  const auto& a = shared().r.added;
-  ASSERT_EQ(a.start.chosen, "design_restart");
+// Before the one-sided test (session 13), the stand-in's one-step start sat on the clamp's flat
+// side (c0 = 2.87 with c(v) < 0 at every tested speed), its first refit reached nothing and a
+// space-filling restart had to be kept. The damping line's domain (c(v) >= 0 at the slowest tested
+// speed, damping_line.cpp) now keeps the start on the live side: the first refit reaches the
+// predicted drop, and what the result says is that refit's.
+TEST(ReproduceStandin, TheAdmissibleOneStepStartNeedsNoRestart) {
+  const auto& r = shared().r;
+  const Candidate& damping = candidate(r.diagnosis, "damping_line");
+  double c0 = 0, c1 = 0;
+  for (const auto& p : damping.parameters) (p.name == "damping_c0" ? c0 : c1) = p.start;
+  std::cout << "one-step start c0 = " << c0 << ", c1 = " << c1 << "; refit drop ratio " << r.added.drop_ratio << "\n";
+  EXPECT_GE(c0, 0.0);
+  EXPECT_GE(c0 + c1 * 0.8, -1e-9);  // on at the slowest speed
+  const auto& a = r.added;
+  EXPECT_NE(a.start.chosen, "design_restart");
+  EXPECT_GE(a.drop_ratio, 0.5);
+  EXPECT_LE(a.drop_ratio, 2.0);
   EXPECT_FALSE(a.refit_worse_than_baseline());
   EXPECT_DOUBLE_EQ(a.rows_ss_after, a.fit.chi2);  // scalar draft data: the tested rows are the points
   EXPECT_DOUBLE_EQ(a.after.weighted_ss, a.fit.chi2);
   ASSERT_FALSE(a.findings.empty());
   EXPECT_NE(a.findings.front().find(fmt::format("-> {:.4g}", a.after.weighted_ss)), std::string::npos) << a.findings.front();
-  for (const auto& f : a.findings) EXPECT_EQ(f.find("worse than the baseline"), std::string::npos) << f;
-  bool said = false;
-  for (const auto& f : a.findings) said = said || f.find("restarted from a space-filling design") != std::string::npos;
-  EXPECT_TRUE(said);
+  for (const auto& f : a.findings) EXPECT_EQ(f.find("restarted from a space-filling design"), std::string::npos) << f;
   for (const auto& p : a.effect_parameters) EXPECT_DOUBLE_EQ(p.value, a.fit.parameter(p.name).value);
 }
 

@@ -288,7 +288,7 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
       continue;
     }
     if (s.any_noise) c.Z_noise = rows.whiten_noise(s.noise);
-    c.restriction = admissible_region(e, s);
+    c.restriction = admissible_region(e, s, rows);
     c.test = score_test(rows.r, M, c.Z, so, c.Z_noise, c.restriction);
     c.status = c.test.confounded ? "confounded" : "ranked";
     c.mimicked_by = absorbing_parameters(rows.J, c.Z, fit.free_parameters);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <stdexcept>
 #include <tuple>
 
 #include <fmt/format.h>
@@ -159,7 +160,7 @@ std::vector<std::size_t> other_side_columns(const Effect& e, const Signature& s,
   return out;
 }
 
-Restriction admissible_region(const Effect& e, const Signature& s) {
+Restriction admissible_region(const Effect& e, const Signature& s, const TestedRows& rows) {
   Restriction R;
   const Eigen::Index q = static_cast<Eigen::Index>(e.parameters.size());
   for (Eigen::Index j = 0; j < q; ++j) {
@@ -172,6 +173,26 @@ Restriction admissible_region(const Effect& e, const Signature& s) {
       R.add(-unit, 0.0, fmt::format("{} <= {:.4g} (the side its difference measured)", p.name, p.neutral));
     else
       R.add(unit, 0.0, fmt::format("{} >= {:.4g} (the side its difference measured)", p.name, p.neutral));
+  }
+  if (!e.domain) return R;
+  CovariateRanges ranges;
+  for (const auto& row : rows.rows)
+    for (const auto& [name, v] : row.covariates) {
+      auto [it, fresh] = ranges.try_emplace(name, v, v);
+      if (!fresh) it->second = {std::min(it->second.first, v), std::max(it->second.second, v)};
+    }
+  for (const DomainConstraint& c : e.domain(ranges)) {
+    if (static_cast<Eigen::Index>(c.a.size()) != q)
+      throw std::invalid_argument(fmt::format("effect {}: a domain constraint has {} coefficients, the effect {} parameters",
+                                              e.name, c.a.size(), q));
+    // Σ a_j (neutral_j + γ_j) ≥ bound  ⇔  aᵀγ ≥ bound − aᵀneutral.
+    Eigen::RowVectorXd a(q);
+    double at_neutral = 0.0;
+    for (Eigen::Index j = 0; j < q; ++j) {
+      a(j) = c.a[static_cast<std::size_t>(j)];
+      at_neutral += a(j) * e.parameters[static_cast<std::size_t>(j)].neutral;
+    }
+    R.add(a, c.bound - at_neutral, c.why);
   }
   return R;
 }

@@ -2,6 +2,8 @@
 // dashpots in parallel with every contact and bond, normal and shear.
 #include <algorithm>
 
+#include <fmt/format.h>
+
 #include "tilth/calibration/effects/builtin.hpp"
 #include "tilth/calibration/effects/effect.hpp"
 
@@ -59,6 +61,18 @@ void register_damping_line_effect() {
   e.parameters = {c0, c1};
   e.covariates = {"speed_m_s", "depth_m"};
   e.analytic_surrogate = damping_surrogate;
+  // A line with c(v) < 0 at the slowest tested speed (and c0 ≥ 0, its bound) is negative at every
+  // tested speed: the clamp switches it off and the model does not move, whatever the linearised
+  // model says. Lines that cross zero within the range (the paper's, at 2.3 m/s) stay admissible.
+  e.domain = [](const CovariateRanges& ranges) {
+    std::vector<DomainConstraint> out;
+    const auto it = ranges.find("speed_m_s");
+    if (it == ranges.end()) return out;
+    const double v = it->second.first;
+    out.push_back({{1.0, v}, 0.0, fmt::format("c0 + c1 v >= 0 at the slowest tested speed v = {:.3g} m/s (below, "
+                                              "the clamped line is off at every tested speed)", v)});
+    return out;
+  };
   register_effect(std::move(e));
 }
 

@@ -26,8 +26,9 @@
 //    one's the more significant; encompassing.hpp).
 //  - σ² = 1 (Σ stated by the data); rᵀr/n when the job's uncertainty.scale_by_chi2 says Σ is
 //    only relative.
-//  - a boundary-neutral parameter is tested two-sided with χ²(q): conservative (the exact
-//    boundary law is the mixture ½χ²₀ + ½χ²₁, whose tail is half as heavy).
+//  - one-sided: an estimate outside the effect's bounds, measured side or domain is tested at the
+//    best admissible point (restriction.hpp), with the χ²(q) tail: conservative (the exact
+//    boundary law is a chi-bar-squared mixture such as ½χ²₀ + ½χ²₁, whose tail is lighter).
 #include <array>
 #include <string>
 #include <vector>

@@ -75,8 +75,9 @@ std::vector<WeakColumn> weak_columns(const Effect& effect, const Signature& s, c
 std::vector<std::size_t> other_side_columns(const Effect& effect, const Signature& s, const TestedRows& rows,
                                             const ResidualProjector& M, const ScoreTestOptions& so);
 
-// The γ (from neutral) a candidate's score test admits: each parameter within its bounds, and a
-// backward-first parameter on the side its difference measured.
-Restriction admissible_region(const Effect& effect, const Signature& s);
+// The γ (from neutral) a candidate's score test admits: each parameter within its bounds, a
+// backward-first parameter on the side its difference measured, and the effect's own domain
+// (Effect::domain) over the covariate ranges of the tested rows.
+Restriction admissible_region(const Effect& effect, const Signature& s, const TestedRows& rows);
 
 }  // namespace tilth::calibration

@@ -64,6 +64,16 @@ struct SurrogateContext {
 // the statistics only; it is not the DEM implementation.
 using AnalyticSurrogate = std::function<void(SurrogateContext&)>;
 
+// The range of each covariate over the points a diagnosis tests: name → {min, max}.
+using CovariateRanges = std::map<std::string, std::pair<double, double>>;
+// A linear condition on an effect's parameter VALUES, Σ_j a_j·value_j ≥ bound (a in the order of
+// Effect::parameters), outside which the effect's law does not act as its straight line says.
+struct DomainConstraint {
+  std::vector<double> a;
+  double bound = 0.0;
+  std::string why;  // a phrase for the findings
+};
+
 struct Effect {
   std::string name;         // e.g. "damping_line"
   std::string description;  // what physics it adds
@@ -72,6 +82,10 @@ struct Effect {
   std::map<std::string, double> constants;   // optional fixed inputs with defaults (never freed)
   std::vector<std::string> covariates;       // covariates it acts along, e.g. {"speed_m_s"}
   AnalyticSurrogate analytic_surrogate;      // optional
+  // Optional: where the law acts, beyond the bounds, given the tested covariate ranges; the
+  // diagnosis tests only the alternatives inside (diagnosis/restriction.hpp). The neutral values
+  // must satisfy it.
+  std::function<std::vector<DomainConstraint>(const CovariateRanges&)> domain;
 
   const EffectParameter& parameter(const std::string& name) const;  // throws if absent
   // The parameters at neutral: merged into a request, they switch the effect off explicitly.
