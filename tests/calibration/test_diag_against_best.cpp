@@ -40,9 +40,7 @@ Diagnosis diagnose_planted(const std::map<std::string, double>& strength, std::u
   const auto f = diagtest::fit_job(job, *exec);
   DiagnosisOptions opt;
   opt.effects = effects;
-  Diagnosis d = diagnose(f.job, f.fit, *exec, opt);
-  std::cout << diagnosis_summary_text(d);
-  for (const auto& s : d.findings) std::cout << "  " << s << "\n";
+  Diagnosis d = diagtest::diagnose_printed(f, *exec, opt);
   std::filesystem::remove_all(dir);
   return d;
 }

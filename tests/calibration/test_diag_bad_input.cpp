@@ -124,9 +124,7 @@ TEST(DiagnosisBadInput, OneFailedSensitivityRunLeavesOnlyItsPointUntested) {
   const auto data = diagtest::write_draft_data(dir, truth, 9);
   auto exec = diagtest::executor();
   const auto f = diagtest::fit_job(diagtest::write_job(dir, data, {"gamma_kg_m3"}, "test.fails_once_when_damped"), *exec);
-  const Diagnosis d = diagnose(f.job, f.fit, *exec);
-  std::cout << diagnosis_summary_text(d);
-  for (const auto& s : d.findings) std::cout << "  " << s << "\n";
+  const Diagnosis d = diagtest::diagnose_printed(f, *exec, {});
   const Candidate& damping = candidate(d, "damping_line");
   EXPECT_EQ(damping.status, "ranked") << damping.reason;
   // Ranked, and first or a hair behind: without its 6 fastest and deepest points (where a constant

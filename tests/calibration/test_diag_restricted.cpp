@@ -126,12 +126,6 @@ double param(const SimulationRequest& r, const std::string& name, double fallbac
   const auto it = r.parameters.find(name);
   return it == r.parameters.end() ? fallback : it->second;
 }
-std::size_t speed_index(double v) {
-  std::size_t best = 0;
-  for (std::size_t k = 1; k < diagtest::kSpeeds.size(); ++k)
-    if (std::fabs(diagtest::kSpeeds[k] - v) < std::fabs(diagtest::kSpeeds[best] - v)) best = k;
-  return best;
-}
 double u1(std::size_t k) { return k % 2 == 0 ? 1.0 : -1.0; }
 double u2(std::size_t k) {
   constexpr double p[6] = {1, 1, -1, -1, 0, 0};
@@ -140,13 +134,9 @@ double u2(std::size_t k) {
 
 // `extra_u1`, `extra_u2`: a miss planted outside the registry, in units of 2% of the draft.
 SimulationResult kinked(const SimulationRequest& r, int threads, double extra_u1, double extra_u2) {
-  SimulationRequest q = r;
-  q.simulator = "analytic.draft";
-  q.parameters.erase("test_kink_a");
-  q.parameters.erase("test_positive_b");
-  SimulationResult res = simulator("analytic.draft")(q, threads);
+  SimulationResult res = diagtest::analytic_draft_without(r, threads, {"test_kink_a", "test_positive_b"});
   if (!res.ok) return res;
-  const std::size_t k = speed_index(r.scenario.at("speed_m_s").get<double>());
+  const std::size_t k = diagtest::index_of(diagtest::kSpeeds, r.scenario.at("speed_m_s").get<double>());
   const double a = param(r, "test_kink_a", 1.0), b = param(r, "test_positive_b", 0.0);
   auto& draft = res.observables.at("draft_N");
   draft.value *= 1.0 + kKinkGain * std::min(0.0, a - 1.0) * u1(k) + 0.02 * (b * u2(k) + extra_u1 * u1(k) + extra_u2 * u2(k));
@@ -178,9 +168,7 @@ Diagnosis diagnose_planted(const std::map<std::string, double>& strength, double
   DiagnosisOptions opt;
   opt.effects = {"test_kink", "test_positive"};
   opt.generic_tests = false;
-  Diagnosis d = diagnose(f.job, f.fit, *exec, opt);
-  std::cout << diagnosis_summary_text(d);
-  for (const auto& s : d.findings) std::cout << "  " << s << "\n";
+  Diagnosis d = diagtest::diagnose_printed(f, *exec, opt);
   std::filesystem::remove_all(dir);
   return d;
 }

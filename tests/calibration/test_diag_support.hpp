@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <random>
 #include <string>
@@ -14,12 +15,14 @@
 #include <nlohmann/json.hpp>
 
 #include "tilth/calibration/builtin_simulators.hpp"
+#include "tilth/calibration/diagnosis/diagnosis.hpp"
 #include "tilth/calibration/effects/analytic_surrogate.hpp"
 #include "tilth/calibration/effects/effect.hpp"
 #include "tilth/calibration/executors.hpp"
 #include "tilth/calibration/fit/fit.hpp"
 #include "tilth/calibration/fit/fit_result.hpp"
 #include "tilth/calibration/fit/job.hpp"
+#include "tilth/calibration/simulation.hpp"
 
 namespace diagtest {
 
@@ -161,6 +164,24 @@ inline void register_one_parameter_effect(const OneParameter& o) {
   register_effect(std::move(e));
 }
 
+// For test models built on the analytic draft: the analytic.draft result of `r` with the test-only
+// parameters `own` taken out (they are the test model's, not the analytic model's).
+inline tilth::calibration::SimulationResult analytic_draft_without(const SimulationRequest& r, int threads,
+                                                                   const std::vector<std::string>& own) {
+  SimulationRequest q = r;
+  q.simulator = "analytic.draft";
+  for (const auto& name : own) q.parameters.erase(name);
+  return tilth::calibration::simulator("analytic.draft")(q, threads);
+}
+
+// The index of the grid value nearest x (a scenario's speed or depth in kSpeeds / kDepths).
+inline std::size_t index_of(const std::vector<double>& grid, double x) {
+  std::size_t best = 0;
+  for (std::size_t k = 1; k < grid.size(); ++k)
+    if (std::fabs(grid[k] - x) < std::fabs(grid[best] - x)) best = k;
+  return best;
+}
+
 inline std::unique_ptr<tilth::calibration::Executor> executor() {
   tilth::calibration::ExecutorOptions o;
   o.threads = 2;
@@ -176,6 +197,15 @@ inline Fitted fit_job(const std::string& job_path, tilth::calibration::Executor&
   Fitted f{tilth::calibration::load_job(job_path), {}};
   f.fit = tilth::calibration::run_fit(f.job, exec);
   return f;
+}
+
+// The diagnosis of a fit, with its ranking and findings printed for the test log.
+inline tilth::calibration::Diagnosis diagnose_printed(const Fitted& f, tilth::calibration::Executor& exec,
+                                                      const tilth::calibration::DiagnosisOptions& opt) {
+  tilth::calibration::Diagnosis d = tilth::calibration::diagnose(f.job, f.fit, exec, opt);
+  std::cout << tilth::calibration::diagnosis_summary_text(d);
+  for (const auto& s : d.findings) std::cout << "  " << s << "\n";
+  return d;
 }
 
 }  // namespace diagtest

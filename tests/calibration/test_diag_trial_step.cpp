@@ -36,12 +36,6 @@ double param(const SimulationRequest& r, const std::string& name) {
   return it == r.parameters.end() ? 0.0 : it->second;
 }
 
-std::size_t index_of(const std::vector<double>& grid, double x) {
-  std::size_t best = 0;
-  for (std::size_t k = 1; k < grid.size(); ++k)
-    if (std::fabs(grid[k] - x) < std::fabs(grid[best] - x)) best = k;
-  return best;
-}
 
 // Sign patterns over the speeds (u1, u2) and depths (u3) of diagtest's grid; each sums to zero.
 double u1(std::size_t k) { return k % 2 == 0 ? 1.0 : -1.0; }
@@ -55,14 +49,10 @@ double u3(std::size_t j) {
 }
 
 SimulationResult curved_draft(const SimulationRequest& r, int threads) {
-  SimulationRequest q = r;
-  q.simulator = "analytic.draft";
-  q.parameters.erase("test_curved_a");
-  q.parameters.erase("test_mimic_b");
-  SimulationResult res = simulator("analytic.draft")(q, threads);
+  SimulationResult res = diagtest::analytic_draft_without(r, threads, {"test_curved_a", "test_mimic_b"});
   if (!res.ok) return res;
-  const std::size_t k = index_of(diagtest::kSpeeds, r.scenario.at("speed_m_s").get<double>());
-  const std::size_t j = index_of(diagtest::kDepths, r.scenario.at("depth_m").get<double>());
+  const std::size_t k = diagtest::index_of(diagtest::kSpeeds, r.scenario.at("speed_m_s").get<double>());
+  const std::size_t j = diagtest::index_of(diagtest::kDepths, r.scenario.at("depth_m").get<double>());
   const double a = param(r, "test_curved_a"), b = param(r, "test_mimic_b");
   auto& draft = res.observables.at("draft_N");
   const double sigma = 0.02 * draft.value;
