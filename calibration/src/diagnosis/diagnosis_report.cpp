@@ -44,7 +44,8 @@ nlohmann::json test_json(const ScoreTest& t) {
           {"confounded", t.confounded},
           {"delta_aic", num(t.delta_aic)},
           {"delta_bic", num(t.delta_bic)},
-          {"restricted", restricted_json(t)}};
+          {"restricted", restricted_json(t)},
+          {"chi_bar_weights", t.chi_bar_weights}};
 }
 
 }  // namespace

@@ -5,9 +5,18 @@
 #include <limits>
 #include <stdexcept>
 
+#include "tilth/calibration/diagnosis/distributions.hpp"
+
 namespace tilth::calibration {
 
-void Restriction::add(const Eigen::RowVectorXd& g, double bound, std::string reason) {
+Restriction Restriction::without_evidence_only() const {
+  Restriction out;
+  for (Eigen::Index i = 0; i < G.rows(); ++i)
+    if (!evidence_only[static_cast<std::size_t>(i)]) out.add(G.row(i), h(i), why[static_cast<std::size_t>(i)]);
+  return out;
+}
+
+void Restriction::add(const Eigen::RowVectorXd& g, double bound, std::string reason, bool evidence_only_row) {
   if (G.rows() > 0 && g.size() != G.cols())
     throw std::invalid_argument("restriction: a constraint on " + std::to_string(g.size()) + " parameters added to one on " +
                                 std::to_string(G.cols()));
@@ -17,6 +26,7 @@ void Restriction::add(const Eigen::RowVectorXd& g, double bound, std::string rea
   h.conservativeResize(h.size() + 1);
   h(h.size() - 1) = bound;
   why.push_back(std::move(reason));
+  evidence_only.push_back(evidence_only_row);
 }
 
 namespace {
@@ -96,6 +106,67 @@ Eigen::VectorXd maximise_restricted_gain(const Eigen::MatrixXd& H, const Eigen::
     }
   }
   return best;
+}
+
+std::vector<double> chi_bar_weights(const Eigen::MatrixXd& H, const Restriction& R) {
+  const Eigen::Index q = H.rows();
+  std::vector<double> w(static_cast<std::size_t>(q + 1), 0.0);
+  w[static_cast<std::size_t>(q)] = 1.0;
+  std::vector<Eigen::Index> active;
+  for (Eigen::Index i = 0; i < R.G.rows(); ++i)
+    if (std::abs(R.h(i)) <= 1e-12 * (1.0 + R.G.row(i).norm()) && R.G.row(i).norm() > 0.0) active.push_back(i);
+  if (active.empty() || q > 2 || q == 0) return w;
+  // u = H^{1/2} γ makes the statistic's metric Euclidean; a constraint gᵀγ ≥ 0 becomes nᵀu ≥ 0
+  // with n = H^{-1/2} g.
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(H);
+  const Eigen::VectorXd& lam = eig.eigenvalues();
+  if (!(lam.minCoeff() > 1e-12 * std::max(lam.maxCoeff(), 0.0)) || !(lam.maxCoeff() > 0.0)) return w;
+  const Eigen::MatrixXd H_inv_half = eig.eigenvectors() * lam.cwiseSqrt().cwiseInverse().asDiagonal() * eig.eigenvectors().transpose();
+  std::vector<Eigen::VectorXd> normals;
+  for (Eigen::Index i : active) normals.push_back(H_inv_half * R.G.row(i).transpose());
+  w.assign(w.size(), 0.0);
+  if (q == 1) {
+    bool up = false, down = false;
+    for (const auto& n : normals) (n(0) > 0 ? up : down) = true;
+    if (up && down) w[0] = 1.0;  // only γ = 0 is admissible: T ≡ 0
+    else w[0] = w[1] = 0.5;
+    return w;
+  }
+  // q = 2: the cone's angle θ, measured over directions on the unit circle (fine enough that the
+  // weights are good to 1e-4; a polyhedral cone in the plane is one arc).
+  constexpr int kDirections = 20000;
+  constexpr double kPi = 3.14159265358979323846;
+  int inside = 0;
+  for (int k = 0; k < kDirections; ++k) {
+    const double a = 2.0 * kPi * (k + 0.5) / kDirections;
+    const Eigen::Vector2d u(std::cos(a), std::sin(a));
+    bool ok = true;
+    for (const auto& n : normals) ok = ok && n.dot(u) >= 0.0;
+    inside += ok;
+  }
+  const double theta = 2.0 * kPi * inside / kDirections;
+  if (theta <= 0.0) {
+    // A line (opposite normals): T is the square of a one-dimensional projection, χ²(1); a ray
+    // has ½χ²₀ + ½χ²₁, a lighter tail, so χ²(1) is conservative for both.
+    w[1] = 1.0;
+    return w;
+  }
+  w[2] = theta / (2.0 * kPi);
+  w[1] = 0.5;
+  w[0] = std::max(0.0, 0.5 - w[2]);
+  if (theta > kPi) {  // not convex (cannot happen for intersections of half-planes); be conservative
+    w.assign(w.size(), 0.0);
+    w[2] = 1.0;
+  }
+  return w;
+}
+
+double chi_bar_upper_tail(double t, const std::vector<double>& weights) {
+  if (!(t > 0.0)) return 1.0;
+  double p = 0.0;
+  for (std::size_t i = 1; i < weights.size(); ++i)
+    if (weights[i] > 0.0) p += weights[i] * chi2_upper_tail(t, static_cast<double>(i));
+  return std::min(1.0, p);
 }
 
 }  // namespace tilth::calibration

@@ -27,7 +27,8 @@ std::vector<std::string> broken(const Restriction& R, const Eigen::VectorXd& g) 
 //  - S (exact metric): 2bᵀγ − γᵀAγ, the linearised drop of the weighted SS at γ;
 //  - LM with sensitivity noise: its score metric, 2(AW⁺b)ᵀγ − γᵀAW⁺Aγ, as the share of its own
 //    unrestricted maximum it keeps (so LM ≤ its unrestricted value in every case);
-//  - predicted drop and one-step γ with noise: the errors-in-variables A − N in place of A.
+//  - predicted drop and one-step γ (with noise: the errors-in-variables A − N in place of A)
+//    over the region without its evidence-only rows.
 void restrict_to(const Restriction& R, const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::MatrixXd& W_pinv,
                  const Eigen::MatrixXd& Ac, double drop_cap, double sigma2, ScoreTest& t) {
   const Eigen::VectorXd gamma_exact = Eigen::MatrixXd(A).completeOrthogonalDecomposition().pseudoInverse() * b;
@@ -41,13 +42,15 @@ void restrict_to(const Restriction& R, const Eigen::MatrixXd& A, const Eigen::Ve
   t.predicted_drop_unrestricted = t.predicted_drop;
   t.gamma_unrestricted = t.gamma_one_step;
   double S_r = 0.0;
-  const Eigen::VectorXd g_exact = maximise_restricted_gain(A, b, R, S_r);
+  maximise_restricted_gain(A, b, R, S_r);
   t.S = std::max(0.0, S_r);
   t.LM_exact = t.S / sigma2;
+  const Restriction Rp = R.without_evidence_only();  // bounds the prediction and the start
   if (W_pinv.size() == 0) {
     t.LM = t.LM_exact;
-    t.predicted_drop = t.S;
-    t.gamma_one_step = g_exact;
+    double drop = 0.0;
+    t.gamma_one_step = maximise_restricted_gain(A, b, Rp, drop);
+    t.predicted_drop = std::max(0.0, drop);
     return;
   }
   const Eigen::MatrixXd H = A * W_pinv * A;
@@ -58,7 +61,7 @@ void restrict_to(const Restriction& R, const Eigen::MatrixXd& A, const Eigen::Ve
   const double share = full > 0.0 ? std::clamp(kept / full, 0.0, 1.0) : 0.0;
   t.LM = std::min(t.LM_exact, t.LM_unrestricted * share);
   double drop = 0.0;
-  const Eigen::VectorXd g_c = maximise_restricted_gain(Ac, b, R, drop);
+  const Eigen::VectorXd g_c = maximise_restricted_gain(Ac, b, Rp, drop);
   // Shrinking towards γ = 0 keeps γ admissible (the region is convex and holds 0).
   const double shrink = drop > drop_cap && drop > 0.0 ? drop_cap / drop : 1.0;
   t.gamma_one_step = shrink * g_c;
@@ -221,7 +224,14 @@ ScoreTest score_test(const Eigen::VectorXd& r, const ResidualProjector& M, const
   // The score that counts as evidence, in weighted-SS units (S itself stays the predicted drop).
   const double S_evidence = t.LM * options.sigma2;
   if (t.q_effective > 0) {
-    t.p_value = chi2_upper_tail(t.LM, t.q_effective);
+    if (!restriction.empty() && t.q_effective == t.q) {
+      // The weights in the statistic's own metric: A/σ² exact, A W⁺ A with sensitivity noise.
+      const Eigen::MatrixXd H = W_pinv.size() ? Eigen::MatrixXd(A * W_pinv * A) : A;
+      t.chi_bar_weights = chi_bar_weights(H, restriction);
+      t.p_value = chi_bar_upper_tail(t.LM, t.chi_bar_weights);
+    } else {
+      t.p_value = chi2_upper_tail(t.LM, t.q_effective);
+    }
     const double rr = r.squaredNorm();
     const double dof = static_cast<double>(n - M.rank() - t.q_effective);
     const double rest = rr - t.S;

@@ -192,7 +192,7 @@ Restriction admissible_region(const Effect& e, const Signature& s, const TestedR
       a(j) = c.a[static_cast<std::size_t>(j)];
       at_neutral += a(j) * e.parameters[static_cast<std::size_t>(j)].neutral;
     }
-    R.add(a, c.bound - at_neutral, c.why);
+    R.add(a, c.bound - at_neutral, c.why, c.evidence_only);
   }
   return R;
 }

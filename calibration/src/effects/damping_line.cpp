@@ -61,16 +61,27 @@ void register_damping_line_effect() {
   e.parameters = {c0, c1};
   e.covariates = {"speed_m_s", "depth_m"};
   e.analytic_surrogate = damping_surrogate;
-  // A line with c(v) < 0 at the slowest tested speed (and c0 ≥ 0, its bound) is negative at every
-  // tested speed: the clamp switches it off and the model does not move, whatever the linearised
-  // model says. Lines that cross zero within the range (the paper's, at 2.3 m/s) stay admissible.
+  // Where the straight line is the model: c(v) ≥ 0 at every tested speed (with c0 ≥ 0, its
+  // bound, c0 + c1 v ≥ 0 at the fastest suffices). There each speed's draft responds to c(v)
+  // itself, linearly in (c0, c1), as the differences measured; beyond it the clamp switches the
+  // dashpots off at the fast speeds and the linearised model predicts a change the DEM does not
+  // make (measured: on the planted tool-friction set with probed shear-box scatter, a line with
+  // c(0.8) = 0 and c1 = −11, off at every tested speed, "explained" 58 of a weighted SS of 85).
+  // So the evidence (LM, p) is counted there only. A line that crosses zero inside the range (the
+  // paper's, at 2.3 m/s) is piecewise: the refit may go there, so the predicted drop and the
+  // start only need the line on at the slowest speed (below that it is off everywhere).
   e.domain = [](const CovariateRanges& ranges) {
     std::vector<DomainConstraint> out;
     const auto it = ranges.find("speed_m_s");
     if (it == ranges.end()) return out;
-    const double v = it->second.first;
-    out.push_back({{1.0, v}, 0.0, fmt::format("c0 + c1 v >= 0 at the slowest tested speed v = {:.3g} m/s (below, "
-                                              "the clamped line is off at every tested speed)", v)});
+    const auto [slow, fast] = it->second;
+    out.push_back({{1.0, slow}, 0.0,
+                   fmt::format("c0 + c1 v >= 0 at the slowest tested speed v = {:.3g} m/s (below, the clamped line is "
+                               "off at every tested speed)", slow)});
+    out.push_back({{1.0, fast}, 0.0,
+                   fmt::format("c0 + c1 v >= 0 at the fastest tested speed v = {:.3g} m/s, for the evidence (where "
+                               "the clamped line is linear at every tested speed)", fast),
+                   true});
     return out;
   };
   register_effect(std::move(e));

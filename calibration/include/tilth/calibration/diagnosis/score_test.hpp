@@ -49,12 +49,15 @@ struct ScoreTest {
   // One-sided (restricted) test, Silvapulle & Silvapulle (1995): when the unrestricted one-step
   // estimate leaves the Restriction, LM, S, predicted_drop and gamma_one_step above are those of the
   // best admissible γ (the statistic is LM − min over admissible γ of the score's distance to Aγ in
-  // its own metric), and the unrestricted values stay here. The p-value keeps χ²(q_eff), which
-  // bounds the chi-bar-squared law of the restricted statistic from above: conservative.
+  // its own metric), and the unrestricted values stay here. With a restriction the p-value is the
+  // chi-bar-squared tail of the restricted statistic (exact for q ≤ 2; χ²(q) beyond, conservative).
   bool restricted = false;
   std::vector<std::string> binding;  // why of each constraint the estimate would have broken
   double LM_unrestricted = 0.0, predicted_drop_unrestricted = 0.0;
   Eigen::VectorXd gamma_unrestricted;
+  // The null law of the one-sided statistic, Σ w_i χ²(i) (restriction.hpp): p_value is its tail.
+  // Empty: no restriction, or one the weights are not computed for; p_value is then χ²(q_eff)'s.
+  std::vector<double> chi_bar_weights;
 };
 
 // The residual-maker M = I − J J⁺, applied without forming the n×n matrix.

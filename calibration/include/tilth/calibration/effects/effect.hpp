@@ -72,6 +72,8 @@ struct DomainConstraint {
   std::vector<double> a;
   double bound = 0.0;
   std::string why;  // a phrase for the findings
+  // Bounds the evidence only, not the predicted drop and the start (diagnosis/restriction.hpp).
+  bool evidence_only = false;
 };
 
 struct Effect {
