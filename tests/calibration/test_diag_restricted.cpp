@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "test_diag_support.hpp"
 #include "tilth/calibration/diagnosis/diagnosis.hpp"
@@ -224,4 +225,59 @@ TEST(RestrictedScoreTest, AnEffectAskedToBeNegativeBelowItsBoundIsNotSignificant
   const Diagnosis up = diagnose_planted({{"test_positive_b", 4.0}}, 0.0, 0.0, 9103);
   EXPECT_TRUE(candidate(up, "test_positive").significant);
   EXPECT_FALSE(candidate(up, "test_positive").test.restricted);
+}
+
+// Chi-bar-squared weights against their closed forms (Shapiro 1985): the quarter plane in a
+// Euclidean metric has w = (¼, ½, ¼); with H = [[1, ρ], [ρ, 1]] the estimate γ̂ = H⁻¹f has
+// correlation r = −ρ, and the orthant's w₂ = (π − arccos r)/2π = arccos(ρ)/2π, w₀ = ½ − w₂.
+// One bound in one dimension: (½, ½).
+TEST(ChiBarWeights, MatchTheClosedFormsOfTheOrthant) {
+  const Restriction R2 = lower_bounds(Eigen::Vector2d(0.0, 0.0));
+  const std::vector<double> w = chi_bar_weights(Eigen::Matrix2d::Identity(), R2);
+  ASSERT_EQ(w.size(), 3u);
+  EXPECT_NEAR(w[0], 0.25, 1e-3);
+  EXPECT_NEAR(w[1], 0.5, 1e-12);
+  EXPECT_NEAR(w[2], 0.25, 1e-3);
+  const double rho = 0.6;
+  Eigen::Matrix2d H;
+  H << 1.0, rho, rho, 1.0;
+  const std::vector<double> wc = chi_bar_weights(H, R2);
+  constexpr double kPi = 3.14159265358979323846;
+  EXPECT_NEAR(wc[2], std::acos(rho) / (2 * kPi), 1e-3);
+  EXPECT_NEAR(wc[0], 0.5 - std::acos(rho) / (2 * kPi), 1e-3);
+  const std::vector<double> w1 = chi_bar_weights(Eigen::MatrixXd::Identity(1, 1), lower_bounds(Eigen::VectorXd::Zero(1)));
+  EXPECT_DOUBLE_EQ(w1[0], 0.5);
+  EXPECT_DOUBLE_EQ(w1[1], 0.5);
+  // A bound away from neutral is not active there: the ordinary χ²(q).
+  const std::vector<double> far = chi_bar_weights(Eigen::Matrix2d::Identity(), lower_bounds(Eigen::Vector2d(-5.0, -5.0)));
+  EXPECT_DOUBLE_EQ(far[2], 1.0);
+  // The tail: ½ P(χ²(1) > t) for the half line; 1 at t = 0.
+  EXPECT_NEAR(chi_bar_upper_tail(3.84145882, w1), 0.025, 1e-6);
+  EXPECT_EQ(chi_bar_upper_tail(0.0, w1), 1.0);
+}
+
+// The whole chain under the null, by simulation: f ~ N(0, H) (the score of an absent effect in
+// its own metric), T the restricted maximum over the orthant, p its chi-bar tail. A calibrated
+// test has P(p < α) = α for α below 1 − w₀.
+TEST(ChiBarWeights, TheRestrictedStatisticsTailHoldsItsLevelBySimulation) {
+  Eigen::Matrix2d H;
+  H << 2.0, 0.9, 0.9, 1.0;
+  const Restriction R = lower_bounds(Eigen::Vector2d(0.0, 0.0));
+  const std::vector<double> w = chi_bar_weights(H, R);
+  const Eigen::Matrix2d L = H.llt().matrixL();
+  std::mt19937_64 rng(20261217);
+  std::normal_distribution<double> N(0.0, 1.0);
+  const int draws = 20000;
+  int below_005 = 0, below_02 = 0;
+  for (int k = 0; k < draws; ++k) {
+    const Eigen::Vector2d f = L * Eigen::Vector2d(N(rng), N(rng));
+    double T = 0.0;
+    maximise_restricted_gain(H, f, R, T);
+    const double p = chi_bar_upper_tail(T, w);
+    below_005 += p < 0.05;
+    below_02 += p < 0.2;
+  }
+  // Binomial SDs: 31 and 57 draws.
+  EXPECT_NEAR(below_005, 0.05 * draws, 4 * 31);
+  EXPECT_NEAR(below_02, 0.2 * draws, 4 * 57);
 }

@@ -27,8 +27,7 @@
 //  - σ² = 1 (Σ stated by the data); rᵀr/n when the job's uncertainty.scale_by_chi2 says Σ is
 //    only relative.
 //  - one-sided: an estimate outside the effect's bounds, measured side or domain is tested at the
-//    best admissible point (restriction.hpp), with the χ²(q) tail: conservative (the exact
-//    boundary law is a chi-bar-squared mixture such as ½χ²₀ + ½χ²₁, whose tail is lighter).
+//    best admissible point (restriction.hpp), with the chi-bar-squared tail of that statistic.
 #include <array>
 #include <string>
 #include <vector>
