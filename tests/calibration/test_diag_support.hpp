@@ -10,6 +10,7 @@
 #include <map>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -135,6 +136,10 @@ inline std::string write_job(const std::filesystem::path& dir, const std::string
 // A test-only effect with one parameter (registered once; a second call is a no-op). `source`
 // names the test file that registers it, for `tilth effects` and the findings.
 struct OneParameter {
+  OneParameter(std::string name_, std::string parameter_, std::string source_, double lower_, double upper_,
+               double neutral_, double step_, tilth::calibration::StepRule rule_ = tilth::calibration::StepRule::Auto)
+      : name(std::move(name_)), parameter(std::move(parameter_)), source(std::move(source_)), lower(lower_),
+        upper(upper_), neutral(neutral_), step(step_), rule(rule_) {}
   std::string name, parameter, source;
   double lower = 0.0, upper = 1.0, neutral = 0.0, step = 0.05;
   tilth::calibration::StepRule rule = tilth::calibration::StepRule::Auto;
