@@ -235,19 +235,34 @@ TEST(ChiBarWeights, MatchTheClosedFormsOfTheOrthant) {
   const Restriction R2 = lower_bounds(Eigen::Vector2d(0.0, 0.0));
   const std::vector<double> w = chi_bar_weights(Eigen::Matrix2d::Identity(), R2);
   ASSERT_EQ(w.size(), 3u);
-  EXPECT_NEAR(w[0], 0.25, 1e-3);
+  EXPECT_NEAR(w[0], 0.25, 1e-12);
   EXPECT_NEAR(w[1], 0.5, 1e-12);
-  EXPECT_NEAR(w[2], 0.25, 1e-3);
+  EXPECT_NEAR(w[2], 0.25, 1e-12);
   const double rho = 0.6;
   Eigen::Matrix2d H;
   H << 1.0, rho, rho, 1.0;
   const std::vector<double> wc = chi_bar_weights(H, R2);
   constexpr double kPi = 3.14159265358979323846;
-  EXPECT_NEAR(wc[2], std::acos(rho) / (2 * kPi), 1e-3);
-  EXPECT_NEAR(wc[0], 0.5 - std::acos(rho) / (2 * kPi), 1e-3);
+  EXPECT_NEAR(wc[2], std::acos(rho) / (2 * kPi), 1e-12);
+  EXPECT_NEAR(wc[0], 0.5 - std::acos(rho) / (2 * kPi), 1e-12);
   const std::vector<double> w1 = chi_bar_weights(Eigen::MatrixXd::Identity(1, 1), lower_bounds(Eigen::VectorXd::Zero(1)));
   EXPECT_DOUBLE_EQ(w1[0], 0.5);
   EXPECT_DOUBLE_EQ(w1[1], 0.5);
+  // Cones that are not orthants. One half-plane: w = (0, ½, ½). Three normals 120° apart hold
+  // no half-circle, so only γ = 0 is admissible: T ≡ 0. Opposite normals leave a line: χ²(1).
+  Restriction half;
+  half.add(Eigen::RowVector2d(1.0, 1.0), 0.0, "a + b >= 0");
+  const std::vector<double> wh = chi_bar_weights(Eigen::Matrix2d::Identity(), half);
+  EXPECT_NEAR(wh[0], 0.0, 1e-12);
+  EXPECT_NEAR(wh[2], 0.5, 1e-12);
+  Restriction none_left;
+  for (int k = 0; k < 3; ++k)
+    none_left.add(Eigen::RowVector2d(std::cos(2 * kPi * k / 3), std::sin(2 * kPi * k / 3)), 0.0, "normal " + std::to_string(k));
+  EXPECT_DOUBLE_EQ(chi_bar_weights(Eigen::Matrix2d::Identity(), none_left)[0], 1.0);
+  Restriction line;
+  line.add(Eigen::RowVector2d(1.0, -2.0), 0.0, "a >= 2b");
+  line.add(Eigen::RowVector2d(-1.0, 2.0), 0.0, "a <= 2b");
+  EXPECT_DOUBLE_EQ(chi_bar_weights(Eigen::Matrix2d::Identity(), line)[1], 1.0);
   // A bound away from neutral is not active there: the ordinary χ²(q).
   const std::vector<double> far = chi_bar_weights(Eigen::Matrix2d::Identity(), lower_bounds(Eigen::Vector2d(-5.0, -5.0)));
   EXPECT_DOUBLE_EQ(far[2], 1.0);

@@ -132,32 +132,30 @@ std::vector<double> chi_bar_weights(const Eigen::MatrixXd& H, const Restriction&
     else w[0] = w[1] = 0.5;
     return w;
   }
-  // q = 2: the cone's angle θ, measured over directions on the unit circle (fine enough that the
-  // weights are good to 1e-4; a polyhedral cone in the plane is one arc).
-  constexpr int kDirections = 20000;
+  // q = 2: the cone is the intersection of the half-planes nᵀu ≥ 0, one arc of the unit circle.
+  // Its angle is π minus the smallest arc that holds every normal's direction (2π minus the
+  // widest gap between neighbouring normals); when no half-circle holds them all, only u = 0
+  // is admissible.
   constexpr double kPi = 3.14159265358979323846;
-  int inside = 0;
-  for (int k = 0; k < kDirections; ++k) {
-    const double a = 2.0 * kPi * (k + 0.5) / kDirections;
-    const Eigen::Vector2d u(std::cos(a), std::sin(a));
-    bool ok = true;
-    for (const auto& n : normals) ok = ok && n.dot(u) >= 0.0;
-    inside += ok;
+  std::vector<double> angle;
+  for (const auto& n : normals) angle.push_back(std::atan2(n(1), n(0)));
+  std::sort(angle.begin(), angle.end());
+  double widest_gap = 2.0 * kPi - (angle.back() - angle.front());
+  for (std::size_t k = 1; k < angle.size(); ++k) widest_gap = std::max(widest_gap, angle[k] - angle[k - 1]);
+  const double spread = 2.0 * kPi - widest_gap;
+  if (spread > kPi + 1e-12) {  // T ≡ 0
+    w[0] = 1.0;
+    return w;
   }
-  const double theta = 2.0 * kPi * inside / kDirections;
-  if (theta <= 0.0) {
-    // A line (opposite normals): T is the square of a one-dimensional projection, χ²(1); a ray
-    // has ½χ²₀ + ½χ²₁, a lighter tail, so χ²(1) is conservative for both.
+  const double theta = std::max(0.0, kPi - spread);
+  if (theta <= 1e-12) {
+    // A line (opposite normals): T is the square of a one-dimensional projection, χ²(1).
     w[1] = 1.0;
     return w;
   }
   w[2] = theta / (2.0 * kPi);
   w[1] = 0.5;
   w[0] = std::max(0.0, 0.5 - w[2]);
-  if (theta > kPi) {  // not convex (cannot happen for intersections of half-planes); be conservative
-    w.assign(w.size(), 0.0);
-    w[2] = 1.0;
-  }
   return w;
 }
 

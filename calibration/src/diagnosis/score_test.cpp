@@ -29,9 +29,11 @@ std::vector<std::string> broken(const Restriction& R, const Eigen::VectorXd& g) 
 //    unrestricted maximum it keeps (so LM ≤ its unrestricted value in every case);
 //  - predicted drop and one-step γ (with noise: the errors-in-variables A − N in place of A)
 //    over the region without its evidence-only rows.
-void restrict_to(const Restriction& R, const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::MatrixXd& W_pinv,
-                 const Eigen::MatrixXd& Ac, double drop_cap, double sigma2, ScoreTest& t) {
-  const Eigen::VectorXd gamma_exact = Eigen::MatrixXd(A).completeOrthogonalDecomposition().pseudoInverse() * b;
+// gamma_exact = A⁺b, the unrestricted estimate in the exact metric (the one-step γ may be the
+// errors-in-variables one): a constraint broken by either makes the test restricted.
+void restrict_to(const Restriction& R, const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
+                 const Eigen::VectorXd& gamma_exact, const Eigen::MatrixXd& W_pinv, const Eigen::MatrixXd& Ac,
+                 double drop_cap, double sigma2, ScoreTest& t) {
   std::vector<std::string> why = broken(R, t.gamma_one_step);
   for (const auto& w : broken(R, gamma_exact))
     if (std::find(why.begin(), why.end(), w) == why.end()) why.push_back(w);
@@ -56,6 +58,8 @@ void restrict_to(const Restriction& R, const Eigen::MatrixXd& A, const Eigen::Ve
   const Eigen::MatrixXd H = A * W_pinv * A;
   const Eigen::VectorXd f = A * W_pinv * b;
   double full = 0.0, kept = 0.0;
+  // The unrestricted maximum fᵀH⁺f by the same routine as the restricted one, so both use one
+  // pseudo-inverse tolerance and kept ≤ full holds to rounding.
   maximise_restricted_gain(H, f, Restriction{}, full);
   maximise_restricted_gain(H, f, R, kept);
   const double share = full > 0.0 ? std::clamp(kept / full, 0.0, 1.0) : 0.0;
@@ -140,7 +144,8 @@ ScoreTest score_test(const Eigen::VectorXd& r, const ResidualProjector& M, const
       ++t.q_effective;
     }
   const Eigen::MatrixXd Apinv = eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
-  t.gamma_one_step = Apinv * b;
+  const Eigen::VectorXd gamma_exact = Apinv * b;
+  t.gamma_one_step = gamma_exact;
   t.S = std::max(0.0, b.dot(t.gamma_one_step));
 
   // Most confounded direction: min over γ of ‖MZγ‖²/‖Zγ‖², a generalised eigenproblem.
@@ -220,7 +225,7 @@ ScoreTest score_test(const Eigen::VectorXd& r, const ResidualProjector& M, const
       Ac = ec.eigenvectors() * cinv.asDiagonal() * ec.eigenvectors().transpose();
     }
   }
-  if (!restriction.empty() && t.q_effective > 0) restrict_to(restriction, A, b, W_pinv, Ac, drop_cap, options.sigma2, t);
+  if (!restriction.empty() && t.q_effective > 0) restrict_to(restriction, A, b, gamma_exact, W_pinv, Ac, drop_cap, options.sigma2, t);
   // The score that counts as evidence, in weighted-SS units (S itself stays the predicted drop).
   const double S_evidence = t.LM * options.sigma2;
   if (t.q_effective > 0) {
