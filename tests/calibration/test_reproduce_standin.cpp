@@ -10,7 +10,9 @@
 #include <cmath>
 
 #include "test_reproduce_support.hpp"
+#include "tilth/calibration/fit/fit.hpp"
 #include "tilth/calibration/reproduce/pipeline.hpp"
+#include "tilth/calibration/reproduce/refit_restart.hpp"
 
 using namespace tilth::calibration;
 
@@ -142,6 +144,72 @@ TEST(ReproduceStandin, TheAdmissibleOneStepStartNeedsNoRestart) {
   EXPECT_NE(a.findings.front().find(fmt::format("-> {:.4g}", a.after.weighted_ss)), std::string::npos) << a.findings.front();
   for (const auto& f : a.findings) EXPECT_EQ(f.find("restarted from a space-filling design"), std::string::npos) << f;
   for (const auto& p : a.effect_parameters) EXPECT_DOUBLE_EQ(p.value, a.fit.parameter(p.name).value);
+}
+
+// The restart itself (refit_restart.hpp), on a refit made to stop short: started deep on the
+// clamp's flat side (c0 = 0, c1 = −100: c(v) = 0 at every tested speed), a local optimiser has no
+// slope to follow. The restart runs a space-filling design of 4 points per parameter and keeps
+// whichever refit ends lower; a refit that did not stop short is left alone.
+TEST(ReproduceStandin, ARefitStuckOnTheClampsFlatSideIsRestartedAndTheLowerRefitKept) {
+  const auto& r = shared().r;
+  DiagnosisOptions dopt;
+  dopt.effects = r.plan.diagnosis_effects;
+  auto exec = reprotest::executor();
+  int refits = 0;
+  double restarted_chi2 = 0.0;
+  const auto refit = [&](const Job& j) {
+    ++refits;
+    const int p = static_cast<int>(r.added.fit.free_parameters.size());
+    EXPECT_EQ(j.optimiser.method, "global");
+    EXPECT_EQ(j.optimiser.local, "bobyqa");
+    EXPECT_EQ(j.optimiser.points, 4 * p);
+    EXPECT_EQ(j.optimiser.max_evaluations, 4 * p + r.added.job.optimiser.max_evaluations);
+    FitResult f = run_fit(j, *exec);
+    restarted_chi2 = f.chi2;
+    return f;
+  };
+  AddEffectResult kept = r.added;
+  EXPECT_FALSE(restart_short_refit(kept, r.baseline, dopt, refit));
+  EXPECT_EQ(refits, 0);
+
+  AddEffectResult a = r.added;
+  Job flat = a.job;
+  flat.parameters.set_value("damping_c0", 0.0);
+  flat.parameters.set_value("damping_c1", -100.0);
+  adopt_refit(a, flat, run_fit(flat, *exec), r.baseline, dopt);
+  ASSERT_GT(a.predicted_drop, 0.0);
+  ASSERT_LT(a.drop_ratio, kRestartBelowDropRatio) << "the flat-side start should leave the refit short";
+  const double stuck_chi2 = a.fit.chi2;
+  EXPECT_TRUE(restart_short_refit(a, r.baseline, dopt, refit));
+  EXPECT_EQ(refits, 1);
+  EXPECT_DOUBLE_EQ(a.fit.chi2, std::min(stuck_chi2, restarted_chi2));
+  EXPECT_EQ(a.start.chosen == "design_restart", restarted_chi2 < stuck_chi2);
+  std::cout << "stuck refit chi2 " << stuck_chi2 << ", design restart " << restarted_chi2 << "\n";
+}
+
+// When the restarted refit is the better one, everything the result says is its own (adopt_refit):
+// the refit here stands in for a design that found the line (it is the pipeline's own refit).
+TEST(ReproduceStandin, AKeptRestartLeavesNothingOfTheStuckRefit) {
+  const auto& r = shared().r;
+  DiagnosisOptions dopt;
+  dopt.effects = r.plan.diagnosis_effects;
+  auto exec = reprotest::executor();
+  AddEffectResult a = r.added;
+  Job flat = a.job;
+  flat.parameters.set_value("damping_c0", 0.0);
+  flat.parameters.set_value("damping_c1", -100.0);
+  adopt_refit(a, flat, run_fit(flat, *exec), r.baseline, dopt);
+  ASSERT_LT(a.drop_ratio, kRestartBelowDropRatio);
+  EXPECT_TRUE(restart_short_refit(a, r.baseline, dopt, [&](const Job&) { return r.added.fit; }));
+  EXPECT_EQ(a.start.chosen, "design_restart");
+  EXPECT_DOUBLE_EQ(a.fit.chi2, r.added.fit.chi2);
+  EXPECT_DOUBLE_EQ(a.drop_ratio, r.added.drop_ratio);
+  EXPECT_DOUBLE_EQ(a.after.weighted_ss, r.added.fit.chi2);
+  EXPECT_DOUBLE_EQ(a.rows_ss_after, r.added.fit.chi2);
+  bool said = false;
+  for (const auto& f : a.findings) said = said || f.find("restarted from a space-filling design") != std::string::npos;
+  EXPECT_TRUE(said);
+  for (const auto& p : a.effect_parameters) EXPECT_DOUBLE_EQ(p.value, r.added.fit.parameter(p.name).value);
 }
 
 TEST(ReproduceStandin, ReportFilesAreWritten) {

@@ -2,6 +2,7 @@
 // effect and refit → report. Every stage is an ordinary job of the fitting engine, so what
 // `tilth reproduce` does can be redone stage by stage with `tilth fit` and `tilth diagnose`.
 #include "tilth/calibration/reproduce/pipeline.hpp"
+#include "tilth/calibration/reproduce/refit_restart.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -228,41 +229,12 @@ Reproduction run_reproduction(const ReproducePlan& plan, Executor& executor, con
   if (!r.effect.empty()) {
     say(options, "adding '" + r.effect + "' and refitting");
     r.added = add_effect(r.dynamic_job, r.baseline, r.effect, exec, dopt);
-    // The refit starts at the score test's one-step estimate; at a clamped law (c = max(0, ·))
-    // that start can sit on the flat side, where a local optimiser cannot move. When the refit
-    // reaches less than half the predicted drop, restart it once from a space-filling design over
-    // the bounds (CALIBRATION.md §2) and keep the better of the two.
-    if (r.added.predicted_drop > 0 && r.added.drop_ratio < 0.5) {
-      say(options, "the refit reached " + std::to_string(r.added.drop_ratio) +
-                       " of the predicted drop: restarting it from a space-filling design");
-      Job j2 = r.added.job;
-      // A plan that budgets its evaluations (DEM: every one is a batch of cuts) keeps its budget:
-      // a design of 4 points per free parameter plus the local method's allowance, not the
-      // global default of 8p + 60(p + 1) evaluations.
-      const int budget = j2.optimiser.max_evaluations;
-      const int design = 4 * static_cast<int>(r.added.fit.free_parameters.size());
-      auto restart = [&](OptimiserOptions& o) {
-        o.method = "global";
-        o.local = "bobyqa";
-        if (budget > 0) {
-          o.points = design;
-          o.max_evaluations = design + budget;
-        }
-      };
-      restart(j2.optimiser);
-      for (auto& st : j2.stages) restart(st.optimiser);
-      const FitResult f2 = fit_stage(j2, exec, (out / "dynamic" / "restart").string(), options, "refit restart");
-      if (f2.chi2 < r.added.fit.chi2) {
-        // The kept refit did not start where refit_start chose; everything else is derived anew.
-        r.added.start.chosen = "design_restart";
-        r.added.start.finding = "the refit from the " +
-                                std::string(r.added.start.finding.empty() ? "one-step start" : "chosen start") +
-                                " reached less than half the predicted drop; the refit kept is the one restarted "
-                                "from a space-filling design";
-        adopt_refit(r.added, j2, f2, r.baseline, dopt);
-        say(options, "the restarted refit is better (chi2 " + std::to_string(f2.chi2) + "): kept");
-      }
-    }
+    // A refit that stopped short of half the predicted drop gets one space-filling restart
+    // (refit_restart.hpp): at a clamped law its start can sit on the flat side.
+    restart_short_refit(
+        r.added, r.baseline, dopt,
+        [&](const Job& j) { return fit_stage(j, exec, (out / "dynamic" / "restart").string(), options, "refit restart"); },
+        [&](const std::string& s) { say(options, s); });
     write_add_effect((out / "dynamic").string(), r.added, r.baseline);
     r.effect_added = true;
   } else {
