@@ -36,6 +36,8 @@ void print_summary(const FitResult& r, std::ostream& os) {
   for (const auto& d : r.identifiability.null_space) os << "  ! " << d.description << "\n";
   os << "  chi2 " << r.chi2 << " on " << r.dof << " dof, p = " << r.p_value << "; " << r.simulations << " simulations ("
      << r.failed_simulations << " failed), " << std::setprecision(3) << r.wall_s << " s\n";
+  for (const auto& [why, n] : failure_reasons(r.failures))
+    os << "  ! " << n << " evaluation" << (n == 1 ? "" : "s") << " with failed runs: " << why << "\n";
 }
 
 int run(const FitArgs& a) {

@@ -2,11 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 
 #include "test_fit_support.hpp"
 #include "test_simulator_wrappers.hpp"
 #include "tilth/calibration/fit/fit.hpp"
 #include "tilth/calibration/models/evaluate.hpp"
+#include "tilth/calibration/report_writer.hpp"
 
 using namespace tilth::calibration;
 using namespace tilth::calibration::testing;
@@ -228,6 +230,39 @@ TEST(Failures, FailedSimulationsArePenalisedAndTheFitGoesOn) {
   EXPECT_GT(r.failed_simulations, 0u);  // the design visits φ > 38°
   EXPECT_NEAR(r.parameter("phi_deg").value, 30, 1.5);
   for (const auto& p : r.points) EXPECT_TRUE(p.ok);
+
+  // Each failed evaluation is on record with why, where in parameter space and which points: all
+  // ten points of one evaluation share one simulator error, so one record per evaluation.
+  ASSERT_FALSE(r.failures.empty());
+  for (const auto& f : r.failures) {
+    EXPECT_NE(f.error.find("solver blew up"), std::string::npos) << f.error;
+    EXPECT_GT(f.parameters.at("phi_deg"), 38.0);
+    EXPECT_EQ(f.points.size(), 10u);
+    ASSERT_GE(f.evaluation, 1);
+    ASSERT_LE(static_cast<std::size_t>(f.evaluation), r.history.size());
+    EXPECT_GT(r.history[static_cast<std::size_t>(f.evaluation - 1)].objective, 1e5) << "the penalised evaluation";
+  }
+  std::size_t penalised = 0;
+  for (const auto& h : r.history) penalised += h.objective > 1e5;
+  EXPECT_EQ(r.failures.size() + r.failures_omitted, penalised);
+  const auto reasons = failure_reasons(r.failures);
+  ASSERT_EQ(reasons.size(), 1u);
+  EXPECT_EQ(reasons.front().second, r.failures.size());
+
+  // fit.json keeps them; the report names the reason.
+  const auto dir = temp_dir("fragile_out");
+  write_fit_directory(dir.string(), job, r);
+  const auto back = read_fit_directory(dir.string());
+  ASSERT_EQ(back.fit.failures.size(), r.failures.size());
+  EXPECT_EQ(back.fit.failures.front().error, r.failures.front().error);
+  EXPECT_EQ(back.fit.failures.front().points, r.failures.front().points);
+  EXPECT_DOUBLE_EQ(back.fit.failures.front().parameters.at("phi_deg"), r.failures.front().parameters.at("phi_deg"));
+  const auto files = write_reports_from_directory(dir.string());
+  std::ifstream md(files.markdown);
+  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("## Failed simulations"), std::string::npos);
+  EXPECT_NE(text.find("solver blew up"), std::string::npos);
+  fs::remove_all(dir);
 }
 
 TEST(FitDirectory, RoundTripAndUnfinishedDetection) {

@@ -39,10 +39,12 @@ RefitStart choose_refit_start(const Job& refit, const FitResult& baseline, const
                                      : std::string("not available");
   // A failed run (no steady state, say) scores its point with the failure marker: then the start is
   // worse for that reason, not (only) because it counts the miss twice.
-  const std::string why =
-      out.one_step_failed_runs > 0
-          ? fmt::format("{} of its runs failed", out.one_step_failed_runs)
-          : fmt::format("re-tuning had already absorbed part of what {} explains", candidate.effect);
+  std::string why = fmt::format("re-tuning had already absorbed part of what {} explains", candidate.effect);
+  if (out.one_step_failed_runs > 0) {
+    why = fmt::format("{} of its runs failed", out.one_step_failed_runs);
+    const auto reasons = failure_reasons(objective.failures());
+    if (!reasons.empty()) why += " (" + reasons.front().first + ")";
+  }
   out.finding = fmt::format(
       "the one-step start (the effect at its one-step estimate, the re-tuned parameters at the baseline's) has "
       "objective {:.4g}, worse than the baseline's {:.4g}: {}; the joint linearised step (the effect and the "

@@ -38,11 +38,19 @@ std::vector<const ParameterSpec*> free_specs(const ParameterSpace& s) {
 }
 
 struct Tally {
-  std::size_t requests = 0, failed = 0;
+  std::size_t requests = 0, failed = 0, failures_omitted = 0;
   std::vector<HistoryEntry> history;
+  std::vector<FailureRecord> failures;
   void absorb(const StageObjective& o) {
     requests += o.requests();
     failed += o.failed_requests();
+    const int offset = static_cast<int>(history.size());  // the objective's evaluations follow these
+    for (auto f : o.failures()) {
+      f.evaluation += offset;
+      if (failures.size() < kMaxFailureRecords) failures.push_back(std::move(f));
+      else ++failures_omitted;
+    }
+    failures_omitted += o.failures_omitted();
     for (auto h : o.history()) {
       h.evaluation = static_cast<int>(history.size()) + 1;
       h.best = history.empty() || h.stage != history.back().stage ? h.objective : std::min(h.objective, history.back().best);
@@ -346,6 +354,8 @@ void final_evaluation(const Job& job, const ParameterMap& current, const std::ve
   res.history = tally.history;
   res.requests = tally.requests;
   res.failed_simulations = tally.failed;
+  res.failures = tally.failures;
+  res.failures_omitted = tally.failures_omitted;
 }
 
 // A result's identity: which job, seed and loss it belongs to.

@@ -1,6 +1,7 @@
 // fit.json (layout in fit_result.hpp) and the fit directory.
 #include "tilth/calibration/fit/fit_result.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -57,6 +58,18 @@ std::vector<double> FitResult::residuals() const {
   return r;
 }
 
+std::vector<std::pair<std::string, std::size_t>> failure_reasons(const std::vector<FailureRecord>& failures) {
+  std::vector<std::pair<std::string, std::size_t>> out;
+  for (const auto& f : failures) {
+    std::string why = f.error.substr(0, f.error.find('('));
+    while (!why.empty() && (why.back() == ' ' || why.back() == ':')) why.pop_back();
+    auto it = std::find_if(out.begin(), out.end(), [&](const auto& e) { return e.first == why; });
+    if (it == out.end()) out.emplace_back(why, 1);
+    else ++it->second;
+  }
+  return out;
+}
+
 nlohmann::json fit_result_to_json(const FitResult& r) {
   nlohmann::json j;
   j["format"] = "tilth.fit/1";
@@ -107,6 +120,14 @@ nlohmann::json fit_result_to_json(const FitResult& r) {
   for (const auto& e : r.history)
     h.push_back({{"evaluation", e.evaluation}, {"stage", e.stage}, {"objective", num(e.objective)}, {"best", num(e.best)}});
   j["history"] = h;
+  nlohmann::json fails = nlohmann::json::array();
+  for (const auto& f : r.failures) {
+    nlohmann::json par = nlohmann::json::object();
+    for (const auto& [k, x] : f.parameters) par[k] = num(x);
+    fails.push_back({{"evaluation", f.evaluation}, {"stage", f.stage}, {"parameters", par}, {"error", f.error}, {"points", f.points}});
+  }
+  j["failures"] = fails;
+  j["failures_omitted"] = r.failures_omitted;
   nlohmann::json st = nlohmann::json::array();
   for (const auto& s : r.stages) {
     nlohmann::json e = {{"name", s.name}, {"type", s.type}, {"datasets", s.datasets}, {"free", s.free},
@@ -199,6 +220,18 @@ FitResult fit_result_from_json(const nlohmann::json& j) {
   r.wall_s = j.value("wall_s", 0.0);
   for (const auto& e : j.at("history"))
     r.history.push_back({e.value("evaluation", 0), e.value("stage", ""), num(e.at("objective")), num(e.at("best"))});
+  // Absent in fit.json files written before failure records existed.
+  for (const auto& e : j.value("failures", nlohmann::json::array())) {
+    FailureRecord f;
+    f.evaluation = e.value("evaluation", 0);
+    f.stage = e.value("stage", "");
+    const nlohmann::json parameters = e.value("parameters", nlohmann::json::object());  // outlives the loop
+    for (const auto& [k, x] : parameters.items()) f.parameters[k] = num(x);
+    f.error = e.value("error", "");
+    f.points = e.value("points", std::vector<std::string>{});
+    r.failures.push_back(std::move(f));
+  }
+  r.failures_omitted = j.value("failures_omitted", std::size_t{0});
   for (const auto& s : j.at("stages")) {
     StageResult sr;
     sr.name = s.value("name", "");
@@ -254,6 +287,9 @@ nlohmann::json summary(const FitResult& r) {
   s["p_value"] = num(r.p_value);
   s["simulations"] = r.simulations;
   s["failed_simulations"] = r.failed_simulations;
+  nlohmann::json reasons = nlohmann::json::array();
+  for (const auto& [why, n] : failure_reasons(r.failures)) reasons.push_back({{"reason", why}, {"evaluations", n}});
+  s["failure_reasons"] = reasons;
   s["wall_s"] = r.wall_s;
   return s;
 }

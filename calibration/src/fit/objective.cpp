@@ -21,7 +21,37 @@ StageObjective::StageObjective(const Job& job, const ParameterSpace& space, Data
     : job_(job), space_(space), selection_(std::move(selection)), executor_(executor), stage_(std::move(stage_name)) {
   free_ = space_.free_names();
   points_ = selected_points(job_, selection_);
+  auto name_points = [&](std::size_t d) {
+    for (const auto& p : job_.datasets.at(d).data.points) point_names_.push_back(job_.datasets[d].id + " " + p.label);
+  };
+  if (selection_.empty())
+    for (std::size_t d = 0; d < job_.datasets.size(); ++d) name_points(d);
+  else
+    for (std::size_t d : selection_) name_points(d);
   best_ = std::numeric_limits<double>::infinity();
+}
+
+void StageObjective::record_failures(const Predictions& preds, const ParameterMap& at, int evaluation) {
+  std::vector<FailureRecord> found;
+  for (std::size_t i = 0; i < preds.points.size() && i < point_names_.size(); ++i) {
+    if (preds.points[i].ok) continue;
+    const std::string& why = preds.points[i].error;
+    auto it = std::find_if(found.begin(), found.end(), [&](const FailureRecord& f) { return f.error == why; });
+    if (it == found.end()) {
+      FailureRecord f;
+      f.evaluation = evaluation;
+      f.stage = stage_;
+      for (const auto& name : free_) f.parameters[name] = at.at(name);
+      f.error = why;
+      found.push_back(std::move(f));
+      it = found.end() - 1;
+    }
+    it->points.push_back(point_names_[i]);
+  }
+  for (auto& f : found) {
+    if (failures_.size() < kMaxFailureRecords) failures_.push_back(std::move(f));
+    else ++failures_omitted_;
+  }
 }
 
 std::size_t StageObjective::n_residuals() const {
@@ -60,6 +90,7 @@ std::vector<StageObjective::Evaluation> StageObjective::evaluate(const std::vect
       e.objective = 0.5 * phi;
       failed_ += preds[k].failed_requests;
       requests_ += preds[k].requests;
+      if (preds[k].failed_requests > 0) record_failures(preds[k], maps[k], static_cast<int>(history_.size()) + 1);
       e.predictions = std::move(preds[k]);
       if (e.objective < best_) {
         best_ = e.objective;

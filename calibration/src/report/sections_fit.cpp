@@ -315,6 +315,36 @@ void stage_section(Context& c, const nlohmann::json& fit) {
   c.doc.table({"stage", "type", "data sets", "free", "values", "objective", "evaluations"}, rows);
 }
 
+// Why simulations failed: fit.json's failure records (one per evaluation and reason), or the
+// report.json summary's reasons with their counts. A failed run is penalised, never averaged.
+void failure_section(Context& c, const nlohmann::json& fit) {
+  const auto& failures = field(fit, "failures");
+  const auto& reasons = field(fit, "failure_reasons");
+  const bool records = failures.is_array() && !failures.empty();
+  if (!records && !(reasons.is_array() && !reasons.empty())) return;
+  c.doc.heading(2, "Failed simulations");
+  c.doc.paragraph("A point whose simulation failed counts as a penalty in the objective, and its residual is "
+                  "left out of the difference quotients; it is never averaged in. " +
+                  text(fit, "failed_simulations", "Some") + " simulations failed.");
+  if (!records) {
+    std::vector<std::vector<std::string>> rows;
+    for (const auto& r : reasons) rows.push_back({text(r, "reason"), text(r, "evaluations")});
+    c.doc.table({"reason", "evaluations"}, rows);
+    return;
+  }
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& f : failures) {
+    std::string at;
+    for (const auto& [k, v] : field(f, "parameters").items()) at += (at.empty() ? "" : ", ") + k + " = " + (v.is_number() ? show(v.get<double>()) : "?");
+    std::string points;
+    for (const auto& p : field(f, "points")) points += (points.empty() ? "" : ", ") + (p.is_string() ? p.get<std::string>() : "");
+    rows.push_back({text(f, "stage"), text(f, "evaluation"), at, points, text(f, "error")});
+  }
+  c.doc.table({"stage", "evaluation", "parameters", "points", "error"}, rows);
+  const std::string omitted = text(fit, "failures_omitted");
+  if (!omitted.empty() && omitted != "0") c.doc.paragraph(omitted + " further failure records are not listed.");
+}
+
 void closing_note(Context& c, const nlohmann::json& fit) {
   const std::string sims = text(fit, "simulations");
   if (sims.empty()) return;

@@ -32,6 +32,9 @@
 //   "simulations": executed, "requests": issued (incl. cache hits), "failed_simulations": k,
 //   "wall_s": seconds,
 //   "history": [ {"evaluation": k, "stage": "name", "objective": Φ_k, "best": min Φ so far} ...],
+//   "failures": [ {"evaluation": k, "stage": "name", "parameters": {free θ}, "error": "why",
+//        "points": ["soil_bin points[2]", ...]} ...],   // one per failed evaluation and reason,
+//   "failures_omitted": m,                              // the first kMaxFailureRecords kept
 //   "stages": [ {"name", "type": "fit|per_point_then_line", "datasets": [...], "free": [...],
 //        "values": {...}, "se": {...}, "objective": Φ, "evaluations": k,
 //        "per_point": [ {"covariate": "speed_m_s", "x": 0.8, "value": c, "se": s,
@@ -91,6 +94,22 @@ struct HistoryEntry {
   double objective = 0, best = 0;
 };
 
+// Why an evaluation's points failed (a simulation without a steady state, an unstable run, a
+// missing observable): one record per evaluation and distinct error, naming the points it took.
+struct FailureRecord {
+  int evaluation = 0;  // in the fit's history
+  std::string stage;
+  std::map<std::string, double> parameters;  // the free parameters at that evaluation
+  std::string error;
+  std::vector<std::string> points;  // "dataset label"
+};
+// A fit keeps this many failure records; the rest are counted in failures_omitted.
+inline constexpr std::size_t kMaxFailureRecords = 50;
+
+// The reasons of `failures`, each with the number of records that gave it: the text before the
+// first '(' (the detail after it is per run), in order of first appearance.
+std::vector<std::pair<std::string, std::size_t>> failure_reasons(const std::vector<FailureRecord>& failures);
+
 struct PerPointValue {
   std::string covariate;
   double x = 0, value = 0, se = 0;
@@ -124,6 +143,8 @@ struct FitResult {
   int dof = 0, n_points = 0;
   std::size_t simulations = 0, requests = 0, failed_simulations = 0;
   std::vector<HistoryEntry> history;
+  std::vector<FailureRecord> failures;  // why runs failed (at most kMaxFailureRecords)
+  std::size_t failures_omitted = 0;
   std::vector<StageResult> stages;
 
   // Fitted values of every parameter (free, fixed and tied), ready for evaluate().

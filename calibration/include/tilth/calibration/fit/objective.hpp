@@ -41,6 +41,9 @@ class StageObjective {
   const std::vector<double>& best_u() const { return best_u_; }
   double best_objective() const { return best_; }
   std::size_t failed_requests() const { return failed_; }
+  // Why evaluations failed, numbered as history() is (at most kMaxFailureRecords kept).
+  const std::vector<FailureRecord>& failures() const { return failures_; }
+  std::size_t failures_omitted() const { return failures_omitted_; }
   std::size_t requests() const { return requests_; }
   std::function<void(const HistoryEntry&)> on_evaluation;
 
@@ -52,6 +55,10 @@ class StageObjective {
   std::string stage_;
   std::vector<std::string> free_;
   std::vector<const DataPoint*> points_;
+  std::vector<std::string> point_names_;  // "dataset label", parallel to points_
+  std::vector<FailureRecord> failures_;
+  std::size_t failures_omitted_ = 0;
+  void record_failures(const Predictions& preds, const ParameterMap& at, int evaluation);
   std::map<std::vector<double>, Evaluation> memo_;
   std::vector<HistoryEntry> history_;
   std::vector<double> best_u_;
