@@ -58,6 +58,9 @@ for set in "${sets[@]}"; do
         synth "planted_${effect}_soil_bin" planted
         synth "planted_${effect}_shear_box" planted
       done
+      synth planted_null_soil_bin planted
+      synth planted_null_shear_box planted
+      synth planted_damping_soil_bin planted  # its job takes the tool-friction set's shear box (no tool there)
       ;;
     paper)
       synth shear_box_paper
