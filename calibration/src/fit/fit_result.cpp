@@ -124,7 +124,8 @@ nlohmann::json fit_result_to_json(const FitResult& r) {
   for (const auto& f : r.failures) {
     nlohmann::json par = nlohmann::json::object();
     for (const auto& [k, x] : f.parameters) par[k] = num(x);
-    fails.push_back({{"evaluation", f.evaluation}, {"stage", f.stage}, {"parameters", par}, {"error", f.error}, {"points", f.points}});
+    fails.push_back({{"evaluation", f.evaluation}, {"stage", f.stage}, {"parameters", par}, {"error", f.error},
+                     {"points", f.points}});
   }
   j["failures"] = fails;
   j["failures_omitted"] = r.failures_omitted;

@@ -335,9 +335,11 @@ void failure_section(Context& c, const nlohmann::json& fit) {
   std::vector<std::vector<std::string>> rows;
   for (const auto& f : failures) {
     std::string at;
-    for (const auto& [k, v] : field(f, "parameters").items()) at += (at.empty() ? "" : ", ") + k + " = " + (v.is_number() ? show(v.get<double>()) : "?");
+    for (const auto& [k, v] : field(f, "parameters").items())
+      at += (at.empty() ? "" : ", ") + k + " = " + (v.is_number() ? show(v.get<double>()) : "?");
     std::string points;
-    for (const auto& p : field(f, "points")) points += (points.empty() ? "" : ", ") + (p.is_string() ? p.get<std::string>() : "");
+    for (const auto& p : field(f, "points"))
+      points += (points.empty() ? "" : ", ") + (p.is_string() ? p.get<std::string>() : "");
     rows.push_back({text(f, "stage"), text(f, "evaluation"), at, points, text(f, "error")});
   }
   c.doc.table({"stage", "evaluation", "parameters", "points", "error"}, rows);
