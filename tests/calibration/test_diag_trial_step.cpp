@@ -72,6 +72,17 @@ SimulationResult curved_draft_failing_beyond_one(const SimulationRequest& r, int
   return curved_draft(r, threads);
 }
 
+// As above, but the run fails only at the slowest speed: most of the trial can still be weighed.
+SimulationResult curved_draft_failing_at_the_slowest(const SimulationRequest& r, int threads) {
+  if (param(r, "test_curved_a") > 1.0 && r.scenario.at("speed_m_s").get<double>() == diagtest::kSpeeds[0]) {
+    SimulationResult res;
+    res.ok = false;
+    res.error = "no steady state (test, slowest speed)";
+    return res;
+  }
+  return curved_draft(r, threads);
+}
+
 void register_test_effect(const std::string& name, const std::string& parameter, double upper, double step) {
   diagtest::register_one_parameter_effect({name, parameter, "tests/calibration/test_diag_trial_step.cpp", 0.0, upper, 0.0, step});
 }
@@ -84,6 +95,7 @@ Outcome diagnose_both(const std::string& fit_simulator = "test.curved_draft") {
   diagtest::register_all();
   register_simulator("test.curved_draft", curved_draft);
   register_simulator("test.curved_draft_failing", curved_draft_failing_beyond_one);
+  register_simulator("test.curved_draft_failing_slowest", curved_draft_failing_at_the_slowest);
   register_test_effect("test_curved", "test_curved_a", 10.0, 0.002);
   register_test_effect("test_mimic", "test_mimic_b", 100.0, 0.5);
   const auto dir = diagtest::temp_dir("trial_step");
@@ -141,8 +153,37 @@ TEST(TrialSteps, ALawTheStraightLineUnderStatesIsRankedByWhatItsRunReaches) {
   EXPECT_TRUE(said);
 }
 
-// A trial run that fails leaves the score test's order, with every candidate's trial unset, and a
-// finding that names the failed run; the ranking still comes out.
+// A trial run that fails at some points is weighed on the rows every trial succeeded on, the
+// baseline's SS taken on the same rows: the curved law still comes first, and the finding says on
+// how many rows the trials were compared.
+TEST(TrialSteps, ATrialThatFailsAtSomePointsIsComparedOnTheRowsEveryTrialCouldWeigh) {
+  const Outcome o = diagnose_both("test.curved_draft_failing_slowest");
+  ASSERT_EQ(o.with.candidates.size(), 2u);
+  EXPECT_EQ(o.with.candidates[0].effect, "test_curved") << diagnosis_summary_text(o.with);
+  EXPECT_TRUE(o.with.trial_reranked);
+  const int all_rows = static_cast<int>(o.with.rows.rows.size());
+  int slowest_rows = 0;  // every observable of every depth at 0.8 m/s
+  for (const auto& row : o.with.rows.rows) slowest_rows += row.covariates.at("speed_m_s") == diagtest::kSpeeds[0];
+  ASSERT_GT(slowest_rows, 0);
+  for (const auto& c : o.with.candidates) {
+    ASSERT_TRUE(c.trial.run) << c.effect;
+    EXPECT_EQ(c.trial.rows_compared, all_rows - slowest_rows) << c.effect;
+    EXPECT_LT(c.trial.baseline_ss, o.with.rss) << c.effect;
+    EXPECT_LT(c.trial.weighted_ss, c.trial.baseline_ss) << c.effect;
+  }
+  EXPECT_LT(candidate(o.with, "test_curved").trial.weighted_ss, candidate(o.with, "test_mimic").trial.weighted_ss);
+  bool failed = false, compared = false;
+  for (const auto& f : o.with.findings) {
+    failed = failed || f.find("no steady state (test, slowest speed)") != std::string::npos;
+    compared = compared || f.find("compared on the " + std::to_string(all_rows - slowest_rows) + " of " +
+                                  std::to_string(all_rows) + " tested rows") != std::string::npos;
+  }
+  EXPECT_TRUE(failed);
+  EXPECT_TRUE(compared) << diagnosis_summary_text(o.with);
+}
+
+// A trial run that fails on every row leaves the score test's order, with every candidate's trial
+// unset, and a finding that names the failed run; the ranking still comes out.
 TEST(TrialSteps, AFailedTrialRunKeepsTheScoreTestsOrderAndSaysWhy) {
   const Outcome o = diagnose_both("test.curved_draft_failing");
   ASSERT_EQ(o.with.candidates.size(), 2u);

@@ -133,6 +133,8 @@ nlohmann::json diagnosis_to_json(const Diagnosis& d) {
                      {"weighted_ss", num(c.trial.weighted_ss)},
                      {"predicted_weighted_ss", num(d.rss - c.test.predicted_drop)},
                      {"delta_bic", num(c.trial.delta_bic)},
+                     {"rows_compared", c.trial.rows_compared},
+                     {"baseline_ss_compared", num(c.trial.baseline_ss)},
                      {"ranking_delta_bic", num(ranking_delta_bic(c))}};
     if (c.tested_against_best)
       cj["against_best"] = {{"p_beyond_best", num(c.p_beyond_best)},

@@ -35,11 +35,13 @@ ParameterMap joint_linearised_step(const ParameterMap& one_step, const FitResult
 
 namespace {
 
-// Realised ΔBIC of a trial, in the score test's units (score_test.cpp: −LM + q ln n).
-double realised_delta_bic(const Diagnosis& d, double ss_trial, std::size_t q) {
+// Realised ΔBIC of a trial, in the score test's units (score_test.cpp: −LM + q ln n), from its
+// weighted SS and the baseline's on the same `rows` rows (the penalty keeps the diagnosis's n).
+double realised_delta_bic(const Diagnosis& d, double ss_trial, double ss_baseline, int rows, std::size_t q) {
   const double n = static_cast<double>(d.n_rows);
-  const double fit_term = d.sigma_known ? (ss_trial - d.rss) / d.sigma2
-                                        : n * std::log(std::max(ss_trial, 1e-300) / std::max(d.rss, 1e-300));
+  const double fit_term =
+      d.sigma_known ? (ss_trial - ss_baseline) / d.sigma2
+                    : static_cast<double>(rows) * std::log(std::max(ss_trial, 1e-300) / std::max(ss_baseline, 1e-300));
   return fit_term + static_cast<double>(q) * std::log(n);
 }
 
@@ -100,11 +102,14 @@ std::size_t rank_by_trial_steps(Diagnosis& d, const Job& job, const FitResult& f
   const std::size_t sims = executor.simulations_run() - sims0;
 
   // Weighted SS of each trial on the tested rows: r_trial = r − W(f_trial − f̂), W the rows' own
-  // (linear) whitening and aggregation, so the trial is weighed exactly as the baseline was. All
-  // or none: a trial that cannot be weighed leaves every candidate without one (no mixed order).
+  // (linear) whitening and aggregation, so the trial is weighed exactly as the baseline was. A row
+  // on which any trial run failed (a cut without a steady state, say) is left out of every
+  // trial's sum and the baseline's alike, so the candidates are still compared like for like, on
+  // the rows all of them could be weighed on; with no such row left, no order changes.
   std::set<std::size_t> tested;
   for (const auto& row : d.rows.rows) tested.insert(row.members.begin(), row.members.end());
-  std::vector<double> ss(tried.size(), 0.0);
+  std::vector<bool> failed_point(fit.points.size(), false);
+  std::vector<std::string> failures;
   for (std::size_t k = 0; k < tried.size(); ++k) {
     const Predictions& p = preds[k];
     const Candidate& c = d.candidates[tried[k]];
@@ -114,24 +119,55 @@ std::size_t rank_by_trial_steps(Diagnosis& d, const Job& job, const FitResult& f
                                              c.effect, p.points.size(), fit.points.size()));
       return sims;
     }
-    Eigen::MatrixXd change = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(fit.points.size()), 1);
-    for (std::size_t i : tested) {
+    for (std::size_t i : tested)
       if (!p.points[i].ok) {
-        d.trial_findings.push_back(fmt::format("the trial run of {} failed at {} ({}): {}; the significant candidates "
-                                               "keep the score test's order",
-                                               c.effect, fit.points[i].label, fit.points[i].dataset, p.points[i].error));
-        return sims;
+        failed_point[i] = true;
+        failures.push_back(fmt::format("the trial run of {} failed at {} ({}): {}", c.effect, fit.points[i].label,
+                                       fit.points[i].dataset, p.points[i].error));
       }
-      change(static_cast<Eigen::Index>(i), 0) = p.points[i].value - fit.points[i].prediction;
-    }
-    ss[k] = (d.rows.r - d.rows.whiten(change).col(0)).squaredNorm();
+  }
+  const Eigen::Index n_rows = static_cast<Eigen::Index>(d.rows.rows.size());
+  std::vector<bool> keep(static_cast<std::size_t>(n_rows), true);
+  int kept = 0;
+  for (Eigen::Index r = 0; r < n_rows; ++r) {
+    for (std::size_t m : d.rows.rows[static_cast<std::size_t>(r)].members)
+      if (failed_point[m]) keep[static_cast<std::size_t>(r)] = false;
+    kept += keep[static_cast<std::size_t>(r)];
+  }
+  for (const auto& f : failures) d.trial_findings.push_back(f);
+  if (kept == 0) {
+    d.trial_findings.push_back("no tested row was weighed by every trial; the significant candidates keep the score "
+                               "test's order");
+    return sims;
+  }
+  const auto sum_kept = [&](const Eigen::VectorXd& v) {
+    double s2 = 0.0;
+    for (Eigen::Index r = 0; r < n_rows && r < v.size(); ++r)
+      if (keep[static_cast<std::size_t>(r)]) s2 += v(r) * v(r);
+    return s2;
+  };
+  const double baseline_ss = sum_kept(d.rows.r);
+  if (kept < n_rows)
+    d.trial_findings.push_back(fmt::format(
+        "the trials are compared on the {} of {} tested rows every trial could be weighed on (baseline weighted SS "
+        "{:.4g} there)",
+        kept, n_rows, baseline_ss));
+  std::vector<double> ss(tried.size(), 0.0);
+  for (std::size_t k = 0; k < tried.size(); ++k) {
+    const Predictions& p = preds[k];
+    Eigen::MatrixXd change = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(fit.points.size()), 1);
+    for (std::size_t i : tested)
+      if (!failed_point[i]) change(static_cast<Eigen::Index>(i), 0) = p.points[i].value - fit.points[i].prediction;
+    ss[k] = sum_kept(d.rows.r - d.rows.whiten(change).col(0));
   }
   for (std::size_t k = 0; k < tried.size(); ++k) {
     Candidate& c = d.candidates[tried[k]];
     c.trial.run = true;
     c.trial.point = maps[k];
     c.trial.weighted_ss = ss[k];
-    c.trial.delta_bic = realised_delta_bic(d, ss[k], c.parameters.size());
+    c.trial.rows_compared = kept;
+    c.trial.baseline_ss = baseline_ss;
+    c.trial.delta_bic = realised_delta_bic(d, ss[k], baseline_ss, kept, c.parameters.size());
   }
 
   // Reorder the significant candidates among their own places, each by the better of its
@@ -161,9 +197,14 @@ std::size_t rank_by_trial_steps(Diagnosis& d, const Job& job, const FitResult& f
       each += fmt::format("; {}: no trial (predicted delta BIC {:.4g} kept)", c.effect, c.test.delta_bic);
       continue;
     }
-    each += fmt::format("; {}: weighted SS {:.4g} there (predicted {:.4g}), delta BIC {:.4g} (predicted {:.4g})",
-                        c.effect, c.trial.weighted_ss, d.rss - c.test.predicted_drop, c.trial.delta_bic,
-                        c.test.delta_bic);
+    if (c.trial.rows_compared == static_cast<int>(n_rows))
+      each += fmt::format("; {}: weighted SS {:.4g} there (predicted {:.4g}), delta BIC {:.4g} (predicted {:.4g})",
+                          c.effect, c.trial.weighted_ss, d.rss - c.test.predicted_drop, c.trial.delta_bic,
+                          c.test.delta_bic);
+    else
+      each += fmt::format("; {}: weighted SS {:.4g} there on the compared rows (baseline {:.4g}), delta BIC {:.4g} "
+                          "(predicted {:.4g} on all rows)",
+                          c.effect, c.trial.weighted_ss, c.trial.baseline_ss, c.trial.delta_bic, c.test.delta_bic);
   }
   d.trial_findings.push_back(fmt::format(
       "trial steps: each significant candidate was run once at its joint linearised step (the effect at its "

@@ -103,6 +103,10 @@ struct Candidate {
     bool run = false;
     ParameterMap point;  // every parameter of the trial run (the effect's and the re-tuned ones)
     double weighted_ss = 0.0, delta_bic = 0.0;
+    // The rows the trials were weighed on: every tested row unless a trial run failed on some,
+    // then the rows where every trial succeeded (weighted_ss and baseline_ss on those alone).
+    int rows_compared = 0;
+    double baseline_ss = 0.0;
   } trial;
   Eigen::MatrixXd Z;                // whitened sensitivities on the tested rows (not serialised)
   SensitivityNoise Z_noise;         // whitened noise of Z's rows (empty: exact; not serialised)

@@ -24,8 +24,11 @@
 // only when each of them has room left in the budget of issue 6: at most 2 evaluations per
 // parameter beyond the fit, its sensitivity runs included. The trials are one batch, on the fit's
 // own seeds (the same random numbers as the baseline, so SS_trial − rss is a like-for-like change;
-// with a run store, `--add` later finds its joint-step start there). A trial with a failed point,
-// or a batch that fails, leaves the order as the score test gave it, and a finding says why.
+// with a run store, `--add` later finds its joint-step start there). A row on which a trial run
+// failed (a DEM cut without a steady state) is left out of every trial's SS and the baseline's
+// alike, so the trials are still compared like for like on the rows all of them could be weighed
+// on; only when no row is left, or the batch fails, does the order stay the score test's. A
+// finding names each failed run and, when rows were left out, on how many rows they compared.
 #include <string>
 
 #include "tilth/calibration/diagnosis/diagnosis.hpp"
