@@ -54,7 +54,7 @@ for set in "${sets[@]}"; do
       synth soil_bin_reduced
       ;;
     planted)
-      for effect in rolling capillary rolling_strong tool_friction; do
+      for effect in rolling capillary rolling_strong tool_friction capillary_weak; do
         synth "planted_${effect}_soil_bin" planted
         synth "planted_${effect}_shear_box" planted
       done
