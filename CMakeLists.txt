@@ -28,7 +28,18 @@ endif()
 
 option(TILTH_WERROR "Treat warnings as errors (on in CI)" OFF)
 option(TILTH_BUILD_TESTS "Build the GoogleTest suites" ON)
-option(TILTH_NATIVE "Tune for the build machine (-march=native)" ON)
+# The code generation is pinned, not the build machine's. GCC's choice of where to fuse a*b + c into
+# one FMA depends on the tuning (for AMD Zen it avoids FMA chains: --param avoid-fma-max-bits), and
+# the DEM is chaotic, so one rounding apart grows into another draw. Measured 19 Dec 2026: built with
+# -march=native, the same source gave a reduced capillary soil bin 1% apart at 0.8 m/s on an Intel
+# (Rocket Lake) and an AMD Zen machine, and the reproduction's refit 9.8% low at 1.1 m/s instead of 6.3%.
+# The committed reference data were made on AMD Zen with -march=native; x86-64-v3 (AVX2 and FMA,
+# every x86 server since 2015) tuned for znver3 reproduces them bit for bit on the Intel machine too
+# (tests/apps/test_reproduce_reference.cpp). TILTH_NATIVE=ON trades that for the machine's own
+# tuning: faster by a few per cent at most, and its results are that machine's alone.
+option(TILTH_NATIVE "Tune for the build machine (-march=native); results then differ between machines" OFF)
+set(TILTH_ARCH_FLAGS "-march=x86-64-v3 -mtune=znver3" CACHE STRING
+    "Code generation of Release builds when TILTH_NATIVE is OFF (pinned so that results do not depend on the machine)")
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # GCC 12 reports known false positives from inside libstdc++ and Eigen at -O3 (std::string
@@ -43,6 +54,22 @@ endif()
 # No -ffast-math: results must be bit-identical for the same seed and thread count.
 if(TILTH_NATIVE)
   add_compile_options($<$<CONFIG:Release>:-march=native>)
+elseif(CMAKE_BUILD_TYPE STREQUAL "Release" OR CMAKE_CONFIGURATION_TYPES)
+  # A machine without AVX2 and FMA cannot run that code (SIGILL at the first such instruction):
+  # say so at configure time instead.
+  separate_arguments(tilth_arch UNIX_COMMAND "${TILTH_ARCH_FLAGS}")
+  include(CheckCXXSourceRuns)
+  set(CMAKE_REQUIRED_FLAGS "${TILTH_ARCH_FLAGS}")
+  check_cxx_source_runs("int main() { __builtin_cpu_init(); return __builtin_cpu_supports(\"avx2\") && __builtin_cpu_supports(\"fma\") ? 0 : 1; }"
+                        TILTH_ARCH_RUNS)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(NOT TILTH_ARCH_RUNS)
+    message(FATAL_ERROR "this machine cannot run code built with TILTH_ARCH_FLAGS='${TILTH_ARCH_FLAGS}' (it needs AVX2 "
+                        "and FMA). Configure with -DTILTH_ARCH_FLAGS=-march=x86-64 (or -DTILTH_NATIVE=ON); the DEM "
+                        "results will then differ from the committed reference data, which "
+                        "tests/apps/test_reproduce_reference.cpp reports.")
+  endif()
+  add_compile_options("$<$<CONFIG:Release>:${tilth_arch}>")
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -3,8 +3,10 @@
 # committed `tilth synthesize` commands below (specs in experiments_data/reference/specs/).
 #
 #   scripts/regenerate_reference.sh [--tilth BIN] [--into DIR] [SET...]
-#     SET: standin | reduced | paper | planted   (default: standin reduced planted)
+#     SET: standin | reduced | paper | planted | planted:EFFECT   (default: standin reduced planted)
 #          planted: the planted-effect DEM data of issue 6, in experiments_data/planted/
+#          planted:EFFECT: one of them only (EFFECT: rolling, capillary, rolling_strong,
+#          tool_friction, capillary_weak, null, damping), e.g. planted:capillary
 #     --tilth BIN  the tilth binary (default build/apps/tilth)
 #     --into DIR   write into DIR/experiments_data/reference/ (specs copied there) instead of the
 #                  source tree; the commands, run from DIR, are byte-for-byte the committed ones,
@@ -20,7 +22,9 @@ while [ $# -gt 0 ]; do
     --tilth) tilth="$(cd "$(dirname "$2")" && pwd)/$(basename "$2")"; shift 2 ;;
     --into) into="$2"; shift 2 ;;
     standin|reduced|paper|planted) sets+=("$1"); shift ;;
-    *) echo "regenerate_reference.sh: unknown argument '$1' (expected --tilth BIN, --into DIR, standin, reduced, paper, planted)" >&2; exit 2 ;;
+    planted:rolling|planted:capillary|planted:rolling_strong|planted:tool_friction|planted:capillary_weak|planted:null|planted:damping)
+      sets+=("$1"); shift ;;
+    *) echo "regenerate_reference.sh: unknown argument '$1' (expected --tilth BIN, --into DIR, standin, reduced, paper, planted, planted:EFFECT)" >&2; exit 2 ;;
   esac
 done
 [ ${#sets[@]} -gt 0 ] || sets=(standin reduced planted)
@@ -41,6 +45,16 @@ synth() {  # the committed command of one data set: synth NAME [FOLDER]
   "$tilth" synthesize "experiments_data/$folder/specs/$1.json" --out "experiments_data/$folder/$1.json" --quiet
 }
 
+planted() {  # one planted-effect set: its soil bin and, where it has one, its shear box
+  case "$1" in
+    damping) synth planted_damping_soil_bin planted ;;  # its job takes the tool-friction set's shear box (no tool there)
+    *)
+      synth "planted_$1_soil_bin" planted
+      synth "planted_$1_shear_box" planted
+      ;;
+  esac
+}
+
 for set in "${sets[@]}"; do
   case "$set" in
     standin)
@@ -54,14 +68,9 @@ for set in "${sets[@]}"; do
       synth soil_bin_reduced
       ;;
     planted)
-      for effect in rolling capillary rolling_strong tool_friction capillary_weak; do
-        synth "planted_${effect}_soil_bin" planted
-        synth "planted_${effect}_shear_box" planted
-      done
-      synth planted_null_soil_bin planted
-      synth planted_null_shear_box planted
-      synth planted_damping_soil_bin planted  # its job takes the tool-friction set's shear box (no tool there)
+      for effect in rolling capillary rolling_strong tool_friction capillary_weak null damping; do planted "$effect"; done
       ;;
+    planted:*) planted "${set#planted:}" ;;
     paper)
       synth shear_box_paper
       synth triaxial_paper

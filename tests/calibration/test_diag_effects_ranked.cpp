@@ -44,6 +44,13 @@ void run_case(const Case& c, std::uint64_t seed, bool check_intervals = true) {
   EXPECT_LT(a.after.rms, a.before.rms);
   EXPECT_GT(a.drop_ratio, 0.5) << c.effect;
   EXPECT_LT(a.drop_ratio, 2.0) << c.effect;
+  // The secant through the one-step start's run (secant_prediction.hpp) is a prediction as well,
+  // and must be at least as good a guide: within the same factor of two.
+  ASSERT_TRUE(std::isfinite(a.predicted_drop_secant)) << a.secant_note;
+  EXPECT_GT(a.drop_ratio_secant, 0.5) << c.effect;
+  EXPECT_LT(a.drop_ratio_secant, 2.0) << c.effect;
+  std::cout << c.effect << ": drop " << a.actual_drop << ", predicted " << a.predicted_drop << " (ratio "
+            << a.drop_ratio << "), secant " << a.predicted_drop_secant << " (ratio " << a.drop_ratio_secant << ")\n";
   // The true strength lies within the reported intervals (these are 95% intervals: checked at a
   // generous 3.5σ-equivalent band, not a tuned one).
   for (const auto& p : a.effect_parameters) {

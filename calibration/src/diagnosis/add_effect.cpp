@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "tilth/calibration/diagnosis/refit_start.hpp"
+#include "tilth/calibration/diagnosis/secant_prediction.hpp"
 #include "tilth/calibration/effects/effect.hpp"
 #include "tilth/calibration/fit/fit.hpp"
 
@@ -108,6 +109,9 @@ AddEffectResult add_effect(const Job& job, const FitResult& fit, const std::stri
   out.rows_n = dg.n_rows;
   out.sigma_known = dg.sigma_known;
   out.predicted_drop = c.test.predicted_drop;
+  const SecantPrediction secant = secant_prediction(dg, c, fit, out.start.one_step_predictions);
+  out.predicted_drop_secant = secant.available ? secant.predicted_drop : std::nan("");
+  out.secant_note = secant.reason;
   Job refit_job = out.job;
   FitResult refit = run_fit(refit_job, executor);
   out.simulations = executor.simulations_run() - sims0;
@@ -127,6 +131,7 @@ void adopt_refit(AddEffectResult& out, Job job, FitResult refit, const FitResult
   out.rows_n_after = static_cast<int>(after_rows.r.size());
   out.actual_drop = out.rows_ss_before - out.rows_ss_after;
   out.drop_ratio = out.predicted_drop > 0.0 ? out.actual_drop / out.predicted_drop : 0.0;
+  out.drop_ratio_secant = out.predicted_drop_secant > 0.0 ? out.actual_drop / out.predicted_drop_secant : std::nan("");
   out.effect_parameters.clear();
   for (const auto& p : effect.parameters) out.effect_parameters.push_back(out.fit.parameter(p.name));
   {
@@ -140,6 +145,14 @@ void adopt_refit(AddEffectResult& out, Job job, FitResult refit, const FitResult
                                      "actual drop {:.4g} vs predicted {:.4g} (ratio {:.3g})",
                                      effect_name, out.before.weighted_ss, out.after.weighted_ss, out.before.rms,
                                      out.after.rms, out.actual_drop, out.predicted_drop, out.drop_ratio));
+  if (std::isfinite(out.predicted_drop_secant))
+    out.findings.push_back(fmt::format(
+        "through the run at the one-step start (the score test with its signature put through that run, a secant "
+        "instead of the small step's straight line; secant_prediction.hpp) the predicted drop is {:.4g} (actual "
+        "against it: ratio {:.3g})",
+        out.predicted_drop_secant, out.drop_ratio_secant));
+  else if (!out.secant_note.empty())
+    out.findings.push_back("no secant prediction: " + out.secant_note);
   if (!out.start.finding.empty()) out.findings.push_back(out.start.finding);
   if (out.rows_weigh_differently())
     out.findings.push_back(fmt::format(
@@ -191,9 +204,13 @@ nlohmann::json before_after_json(const AddEffectResult& r, const FitResult& befo
   j["error_before"] = err(r.before);
   j["error_after"] = err(r.after);
   j["refit_worse_than_baseline"] = r.refit_worse_than_baseline();
+  j["predicted_drop_secant"] = num(r.predicted_drop_secant);
   j["drop"] = {{"predicted", num(r.predicted_drop)},
                {"actual", num(r.actual_drop)},
                {"ratio", num(r.drop_ratio)},
+               {"predicted_secant", num(r.predicted_drop_secant)},
+               {"ratio_secant", num(r.drop_ratio_secant)},
+               {"secant_note", r.secant_note},
                {"rows_weighted_ss_before", num(r.rows_ss_before)},
                {"rows_weighted_ss_after", num(r.rows_ss_after)},
                {"rows_n", r.rows_n},
@@ -296,8 +313,12 @@ std::string before_after_markdown(const AddEffectResult& r) {
                      r.rows_rms_after());
   }
   s += "\n";
-  s += fmt::format("Drop in weighted SS: actual {:.4g}, predicted by the score test {:.4g} (ratio {:.3g}).\n\n",
-                   r.actual_drop, r.predicted_drop, r.drop_ratio);
+  s += fmt::format("Drop in weighted SS: actual {:.4g}, predicted by the score test {:.4g} (ratio {:.3g})", r.actual_drop,
+                   r.predicted_drop, r.drop_ratio);
+  if (std::isfinite(r.predicted_drop_secant))
+    s += fmt::format(", by its secant through the one-step start's run {:.4g} (ratio {:.3g})", r.predicted_drop_secant,
+                     r.drop_ratio_secant);
+  s += ".\n\n";
   s += "| parameter | one-step start | fitted | 95% interval |\n|---|---|---|---|\n";
   for (std::size_t i = 0; i < r.effect_parameters.size(); ++i) {
     const auto& p = r.effect_parameters[i];

@@ -23,6 +23,7 @@ RefitStart choose_refit_start(const Job& refit, const FitResult& baseline, const
   const auto first = objective.evaluate_one(space.to_unit(out.values));
   out.objective_one_step = first.objective;
   out.one_step_failed_runs = first.predictions.failed_requests;
+  out.one_step_predictions = first.predictions;
   if (!(out.objective_one_step > out.objective_baseline)) return out;
 
   // With nothing re-tuned the joint step is the one-step start itself: nothing else to try.

@@ -128,8 +128,12 @@ void before_after_section(Context& c, const nlohmann::json& ba) {
   c.doc.table({"", lb, la}, rows);
   const double predicted = number(ba, "predicted_drop"), actual = number(ba, "actual_drop");
   if (std::isfinite(predicted) || std::isfinite(actual))
-    c.doc.paragraph("Drop in the weighted sum of squares: predicted " + show(predicted) + " by the score test, actual " +
-                    show(actual) + " after the refit.");
+    c.doc.paragraph("Drop in the weighted sum of squares: predicted " + show(predicted) + " by the score test" +
+                    (std::isfinite(number(ba, "predicted_drop_secant"))
+                         ? ", " + show(number(ba, "predicted_drop_secant")) +
+                               " by its secant through the run at the one-step start"
+                         : std::string()) +
+                    ", actual " + show(actual) + " after the refit.");
 
   // Parameters side by side (union of names, in first-seen order).
   std::vector<std::string> names;

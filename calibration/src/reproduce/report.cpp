@@ -243,7 +243,9 @@ nlohmann::json reproduction_json(const Reproduction& r) {
   if (r.effect_added)
     j["before_after"] = {{"effect", r.effect},          {"rms_before", r.added.before.rms},
                          {"rms_after", r.added.after.rms}, {"predicted_drop", r.added.predicted_drop},
-                         {"actual_drop", r.added.actual_drop}, {"drop_ratio", r.added.drop_ratio}};
+                         {"actual_drop", r.added.actual_drop}, {"drop_ratio", r.added.drop_ratio},
+                         {"predicted_drop_secant", num(r.added.predicted_drop_secant)},
+                         {"drop_ratio_secant", num(r.added.drop_ratio_secant)}};
 
   nlohmann::json stages = nlohmann::json::array();
   for (const auto& f : fits)

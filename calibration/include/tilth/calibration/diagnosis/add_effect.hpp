@@ -46,6 +46,12 @@ struct AddEffectResult {
   bool sigma_known = true;  // the data's σ is absolute (else only relative: SS scaled by χ²)
   double predicted_drop = 0.0, actual_drop = 0.0;     // rows_ss_before − rows_ss_after
   double drop_ratio = 0.0;                            // actual / predicted (0 when predicted is 0)
+  // The score test again with its signature put through the one-step start's run
+  // (secant_prediction.hpp): what a straight line from neutral through that run predicts. NaN, with
+  // secant_note saying why, when it is not available.
+  double predicted_drop_secant = std::nan("");
+  double drop_ratio_secant = std::nan("");            // actual / predicted_drop_secant
+  std::string secant_note;
   // The refit ended with a larger weighted SS than the baseline. The model is nested (the effect
   // at neutral IS the baseline), so the optimiser failed, not the effect; the findings say so and
   // the refitted values are not a fit.

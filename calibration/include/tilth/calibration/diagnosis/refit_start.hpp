@@ -27,6 +27,7 @@
 #include "tilth/calibration/executors.hpp"
 #include "tilth/calibration/fit/fit_result.hpp"
 #include "tilth/calibration/fit/job.hpp"
+#include "tilth/calibration/models/evaluate.hpp"
 
 namespace tilth::calibration {
 
@@ -39,6 +40,7 @@ struct RefitStart {
   double objective_joint_step = 0.0;  // NaN when not tried
   double objective_baseline = 0.0;    // the baseline fit's objective (the effect at neutral)
   std::size_t one_step_failed_runs = 0;  // runs at the one-step start that failed
+  Predictions one_step_predictions;      // the model there, point for point (secant_prediction.hpp)
   std::string finding;                // empty when the one-step start was kept
 };
 

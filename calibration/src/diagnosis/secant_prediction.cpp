@@ -1,0 +1,61 @@
+#include "tilth/calibration/diagnosis/secant_prediction.hpp"
+
+#include <cmath>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "tilth/calibration/diagnosis/score_test.hpp"
+
+namespace tilth::calibration {
+
+SecantPrediction secant_prediction(const Diagnosis& d, const Candidate& c, const FitResult& baseline,
+                                   const Predictions& at_one_step) {
+  SecantPrediction out;
+  const Eigen::Index q = static_cast<Eigen::Index>(c.parameters.size());
+  const Eigen::Index n = d.rows.r.size();
+  if (q == 0 || c.Z.cols() != q || c.Z.rows() != n || at_one_step.points.size() != baseline.points.size()) {
+    out.reason = "the one-step run does not match the diagnosis's rows";
+    return out;
+  }
+  Eigen::VectorXd gamma(q), metric(q);
+  for (Eigen::Index j = 0; j < q; ++j) {
+    const CandidateParameter& p = c.parameters[static_cast<std::size_t>(j)];
+    gamma(j) = p.start - p.neutral;
+    const double width = p.upper - p.lower;
+    metric(j) = width > 0.0 ? 1.0 / (width * width) : 1.0;
+  }
+  const double gDg = gamma.dot(metric.cwiseProduct(gamma));
+  if (!(gDg > 0.0)) {
+    out.reason = "the one-step start is the neutral value";
+    return out;
+  }
+  std::set<std::size_t> tested;
+  for (const auto& row : d.rows.rows) tested.insert(row.members.begin(), row.members.end());
+  Eigen::MatrixXd change = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(baseline.points.size()), 1);
+  for (std::size_t i : tested) {
+    const Prediction& p = at_one_step.points[i];
+    if (!p.ok) {
+      out.reason = fmt::format("the one-step run failed at {} ({}): {}", baseline.points[i].label,
+                               baseline.points[i].dataset, p.error);
+      return out;
+    }
+    change(static_cast<Eigen::Index>(i), 0) = p.value - baseline.points[i].prediction;
+  }
+  const Eigen::VectorXd dR = d.rows.whiten(change).col(0);
+  const Eigen::VectorXd w = metric.cwiseProduct(gamma) / gDg;
+  const Eigen::MatrixXd Z_secant = c.Z + (dR - c.Z * gamma) * w.transpose();
+  if (!Z_secant.allFinite()) {
+    out.reason = "the one-step run's change is not finite";
+    return out;
+  }
+  ScoreTestOptions so;
+  so.sigma2 = d.sigma2;
+  so.nu_threshold = d.options.nu_threshold;
+  const ScoreTest t = score_test(d.rows.r, ResidualProjector(d.rows.J), Z_secant, so, {}, c.restriction);
+  out.available = true;
+  out.predicted_drop = t.predicted_drop;
+  return out;
+}
+
+}  // namespace tilth::calibration
