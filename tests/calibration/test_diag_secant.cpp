@@ -136,17 +136,38 @@ TEST(SecantPrediction, TwoParametersCorrectOnlyAlongTheStepTaken) {
       << "the case must tell the two signatures apart";
 }
 
-TEST(SecantPrediction, AFailedPointOrANeutralStartLeavesItUnavailableWithTheReason) {
+TEST(SecantPrediction, AFailedPointKeepsItsSmallStepRowAndTheOtherRowsAreUpdated) {
+  const Eigen::VectorXd r = rows8({3.0, 2.5, 1.0, 0.2, -0.4, -0.3, 0.1, 0.0});
+  const Eigen::VectorXd j = Eigen::VectorXd::Ones(8);
+  const Eigen::VectorXd z_small = rows8({0.3, 0.0, 0.5, 0.1, 0.4, 0.0, 0.6, 0.2});
+  const Eigen::VectorXd z_true = rows8({1.0, 0.8, 0.3, 0.0, 0.0, 0.0, 0.0, 0.0});
+  SecantCase s = make(r, j, z_small, Eigen::VectorXd::Constant(1, 1.0));
+  Predictions run = run_at(s, z_true);
+  run.points[5].ok = false;
+  run.points[5].error = "no steady state";
+  const SecantPrediction p = secant_prediction(s.d, s.c, s.fit, run);
+  ASSERT_TRUE(p.available) << p.reason;
+  EXPECT_EQ(p.rows_kept, 1);
+  EXPECT_NE(p.first_failure.find("row 5"), std::string::npos) << p.first_failure;
+  EXPECT_NE(p.first_failure.find("no steady state"), std::string::npos) << p.first_failure;
+  Eigen::VectorXd z_expected = z_true;
+  z_expected(5) = z_small(5);  // γ = 1: the kept row's secant is the small step's own value
+  EXPECT_NEAR(p.predicted_drop, drop_of(r, j, z_expected), 1e-9 * drop_of(r, j, z_expected));
+}
+
+TEST(SecantPrediction, FailedOnEveryRowOrANeutralStartLeavesItUnavailableWithTheReason) {
   const Eigen::VectorXd r = rows8({1.0, 0.5, 0.2, 0.0, 0.0, 0.0, 0.0, 0.0});
   const Eigen::VectorXd j = Eigen::VectorXd::Ones(8);
   const Eigen::VectorXd z = rows8({1.0, 0.5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0});
   SecantCase s = make(r, j, z, Eigen::VectorXd::Constant(1, 1.0));
   Predictions run = run_at(s, z);
-  run.points[2].ok = false;
-  run.points[2].error = "no steady state";
+  for (auto& p : run.points) {
+    p.ok = false;
+    p.error = "no steady state";
+  }
   const SecantPrediction failed = secant_prediction(s.d, s.c, s.fit, run);
   EXPECT_FALSE(failed.available);
-  EXPECT_NE(failed.reason.find("row 2"), std::string::npos) << failed.reason;
+  EXPECT_NE(failed.reason.find("row 0"), std::string::npos) << failed.reason;
   EXPECT_NE(failed.reason.find("no steady state"), std::string::npos) << failed.reason;
 
   SecantCase neutral = make(r, j, z, Eigen::VectorXd::Constant(1, 0.0));

@@ -111,7 +111,12 @@ AddEffectResult add_effect(const Job& job, const FitResult& fit, const std::stri
   out.predicted_drop = c.test.predicted_drop;
   const SecantPrediction secant = secant_prediction(dg, c, fit, out.start.one_step_predictions);
   out.predicted_drop_secant = secant.available ? secant.predicted_drop : std::nan("");
-  out.secant_note = secant.reason;
+  out.secant_note = !secant.available ? secant.reason
+                    : secant.rows_kept > 0
+                        ? fmt::format("{} of the {} tested rows kept the small step's signature: the one-step run "
+                                      "failed there (first: {})",
+                                      secant.rows_kept, dg.rows.r.size(), secant.first_failure)
+                        : std::string();
   Job refit_job = out.job;
   FitResult refit = run_fit(refit_job, executor);
   out.simulations = executor.simulations_run() - sims0;
@@ -149,8 +154,8 @@ void adopt_refit(AddEffectResult& out, Job job, FitResult refit, const FitResult
     out.findings.push_back(fmt::format(
         "through the run at the one-step start (the score test with its signature put through that run, a secant "
         "instead of the small step's straight line; secant_prediction.hpp) the predicted drop is {:.4g} (actual "
-        "against it: ratio {:.3g})",
-        out.predicted_drop_secant, out.drop_ratio_secant));
+        "against it: ratio {:.3g}){}",
+        out.predicted_drop_secant, out.drop_ratio_secant, out.secant_note.empty() ? "" : "; " + out.secant_note));
   else if (!out.secant_note.empty())
     out.findings.push_back("no secant prediction: " + out.secant_note);
   if (!out.start.finding.empty()) out.findings.push_back(out.start.finding);

@@ -1,7 +1,7 @@
 #include "tilth/calibration/diagnosis/secant_prediction.hpp"
 
 #include <cmath>
-#include <set>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -30,21 +30,36 @@ SecantPrediction secant_prediction(const Diagnosis& d, const Candidate& c, const
     out.reason = "the one-step start is the neutral value";
     return out;
   }
-  std::set<std::size_t> tested;
-  for (const auto& row : d.rows.rows) tested.insert(row.members.begin(), row.members.end());
+  // A tested point whose run failed (a cut without a steady state) says nothing of the law there:
+  // its row keeps the small step's signature, and the update acts on the other rows alone.
+  std::vector<bool> failed(baseline.points.size(), false);
   Eigen::MatrixXd change = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(baseline.points.size()), 1);
-  for (std::size_t i : tested) {
-    const Prediction& p = at_one_step.points[i];
-    if (!p.ok) {
-      out.reason = fmt::format("the one-step run failed at {} ({}): {}", baseline.points[i].label,
-                               baseline.points[i].dataset, p.error);
-      return out;
+  for (const auto& row : d.rows.rows)
+    for (std::size_t i : row.members) {
+      const Prediction& p = at_one_step.points[i];
+      if (!p.ok) {
+        failed[i] = true;
+        if (out.first_failure.empty())
+          out.first_failure = fmt::format("{} ({}): {}", baseline.points[i].label, baseline.points[i].dataset, p.error);
+        continue;
+      }
+      change(static_cast<Eigen::Index>(i), 0) = p.value - baseline.points[i].prediction;
     }
-    change(static_cast<Eigen::Index>(i), 0) = p.value - baseline.points[i].prediction;
+  Eigen::VectorXd dR = d.rows.whiten(change).col(0);
+  const Eigen::VectorXd small_step = c.Z * gamma;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    bool row_failed = false;
+    for (std::size_t i : d.rows.rows[static_cast<std::size_t>(k)].members) row_failed = row_failed || failed[i];
+    if (!row_failed) continue;
+    dR(k) = small_step(k);
+    ++out.rows_kept;
   }
-  const Eigen::VectorXd dR = d.rows.whiten(change).col(0);
+  if (out.rows_kept == n) {
+    out.reason = "the one-step run failed on every tested row (" + out.first_failure + ")";
+    return out;
+  }
   const Eigen::VectorXd w = metric.cwiseProduct(gamma) / gDg;
-  const Eigen::MatrixXd Z_secant = c.Z + (dR - c.Z * gamma) * w.transpose();
+  const Eigen::MatrixXd Z_secant = c.Z + (dR - small_step) * w.transpose();
   if (!Z_secant.allFinite()) {
     out.reason = "the one-step run's change is not finite";
     return out;

@@ -18,8 +18,9 @@
 // still a prediction (a linear model of the response, fitted over the step, with the re-tuning
 // optimised), not a drop the run reached. With one parameter the update replaces Z by ΔR/γ̂.
 //
-// Not available (NaN, with the reason) when γ̂ is neutral, a tested point of the run failed, or
-// the shapes do not match.
+// A row on which the run failed (a cut without a steady state) keeps the small step's signature;
+// the count and the first failure are reported. Not available (with the reason) when γ̂ is
+// neutral, the run failed on every tested row, or the shapes do not match.
 #include <string>
 
 #include "tilth/calibration/diagnosis/diagnosis.hpp"
@@ -32,6 +33,8 @@ struct SecantPrediction {
   bool available = false;
   double predicted_drop = 0.0;  // on the diagnosis's tested rows, like ScoreTest::predicted_drop
   std::string reason;           // why it is not available
+  Eigen::Index rows_kept = 0;   // rows whose run failed, left at the small step's signature
+  std::string first_failure;    // the first failed point and its error ("" when none failed)
 };
 
 // `diagnosis` is the one the candidate came from (its rows, σ², options); `at_one_step` the model's
