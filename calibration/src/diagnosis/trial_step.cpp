@@ -109,7 +109,6 @@ std::size_t rank_by_trial_steps(Diagnosis& d, const Job& job, const FitResult& f
   std::set<std::size_t> tested;
   for (const auto& row : d.rows.rows) tested.insert(row.members.begin(), row.members.end());
   std::vector<bool> failed_point(fit.points.size(), false);
-  std::vector<std::string> failures;
   for (std::size_t k = 0; k < tried.size(); ++k) {
     const Predictions& p = preds[k];
     const Candidate& c = d.candidates[tried[k]];
@@ -122,8 +121,8 @@ std::size_t rank_by_trial_steps(Diagnosis& d, const Job& job, const FitResult& f
     for (std::size_t i : tested)
       if (!p.points[i].ok) {
         failed_point[i] = true;
-        failures.push_back(fmt::format("the trial run of {} failed at {} ({}): {}", c.effect, fit.points[i].label,
-                                       fit.points[i].dataset, p.points[i].error));
+        d.trial_findings.push_back(fmt::format("the trial run of {} failed at {} ({}): {}", c.effect,
+                                               fit.points[i].label, fit.points[i].dataset, p.points[i].error));
       }
   }
   const Eigen::Index n_rows = static_cast<Eigen::Index>(d.rows.rows.size());
@@ -134,7 +133,6 @@ std::size_t rank_by_trial_steps(Diagnosis& d, const Job& job, const FitResult& f
       if (failed_point[m]) keep[static_cast<std::size_t>(r)] = false;
     kept += keep[static_cast<std::size_t>(r)];
   }
-  for (const auto& f : failures) d.trial_findings.push_back(f);
   if (kept == 0) {
     d.trial_findings.push_back("no tested row was weighed by every trial; the significant candidates keep the score "
                                "test's order");
@@ -142,7 +140,7 @@ std::size_t rank_by_trial_steps(Diagnosis& d, const Job& job, const FitResult& f
   }
   const auto sum_kept = [&](const Eigen::VectorXd& v) {
     double s2 = 0.0;
-    for (Eigen::Index r = 0; r < n_rows && r < v.size(); ++r)
+    for (Eigen::Index r = 0; r < n_rows; ++r)  // v has one entry per tested row
       if (keep[static_cast<std::size_t>(r)]) s2 += v(r) * v(r);
     return s2;
   };

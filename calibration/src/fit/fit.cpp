@@ -47,8 +47,7 @@ struct Tally {
     const int offset = static_cast<int>(history.size());  // the objective's evaluations follow these
     for (auto f : o.failures()) {
       f.evaluation += offset;
-      if (failures.size() < kMaxFailureRecords) failures.push_back(std::move(f));
-      else ++failures_omitted;
+      keep_failure(failures, failures_omitted, std::move(f));
     }
     failures_omitted += o.failures_omitted();
     for (auto h : o.history()) {

@@ -48,10 +48,7 @@ void StageObjective::record_failures(const Predictions& preds, const ParameterMa
     }
     it->points.push_back(point_names_[i]);
   }
-  for (auto& f : found) {
-    if (failures_.size() < kMaxFailureRecords) failures_.push_back(std::move(f));
-    else ++failures_omitted_;
-  }
+  for (auto& f : found) keep_failure(failures_, failures_omitted_, std::move(f));
 }
 
 std::size_t StageObjective::n_residuals() const {

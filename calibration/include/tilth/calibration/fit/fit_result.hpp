@@ -45,6 +45,7 @@
 #include <limits>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -105,6 +106,14 @@ struct FailureRecord {
 };
 // A fit keeps this many failure records; the rest are counted in failures_omitted.
 inline constexpr std::size_t kMaxFailureRecords = 50;
+// Keeps `f` in `records` while fewer than kMaxFailureRecords are kept, else counts it in `omitted`:
+// the one place the cap is applied (each stage's objective, and the fit that merges them).
+inline void keep_failure(std::vector<FailureRecord>& records, std::size_t& omitted, FailureRecord f) {
+  if (records.size() < kMaxFailureRecords)
+    records.push_back(std::move(f));
+  else
+    ++omitted;
+}
 
 // The reasons of `failures`, each with the number of records that gave it: the text before the
 // first '(' (the detail after it is per run), in order of first appearance.
