@@ -10,19 +10,22 @@
 // its linearised step; capillary's run reaches weighted SS 104, rolling's 152 (baseline 277), so
 // capillary ranks first.
 //
-// `--add capillary` is run as well (issue 6's after-the-refit criteria on the DEM): measured with
-// the build of 19 Dec 2026 (`tilth fit` → `tilth diagnose` → `--add capillary` on the CLI, 4 min
-// 57 s on 2 cores): RMS 3.92 → 1.08, drop 256.1 against the straight line's 129.8 (ratio 1.97) and
-// the secant's 237.5 (ratio 1.08, secant_prediction.hpp), capillary_water 0.0112 [0.0043, 0.0180]
-// (the planted 0.06 outside: the bridge force saturates once a bridge forms, so w is not identified
-// beyond that; experiments_data/README.md, planted/).
+// `--add capillary` is not run here: the refit adds about 270 s beside the reproduction (measured:
+// this test 622 s with it, 349 s without, on a fresh-clone CI of 19 Dec 2026, whose suite then took
+// 16 min against 13), and with a cold build on a new machine the CI would be within 3 minutes of its
+// 30. Measured with the build of 19 Dec 2026 by the CLI (`tilth fit` → `tilth diagnose` → `--add
+// capillary`, 4 min 57 s on 2 cores), and by the same assertions in this test's form on that CI:
+// RMS 3.92 → 1.08, drop 256.1 against the straight line's 129.8 (ratio 1.97) and the secant's
+// 237.5 (ratio 1.08, secant_prediction.hpp), capillary_water 0.0112 [0.0043, 0.0180] (the planted
+// 0.06 outside: the bridge force saturates once a bridge forms, so w is not identified beyond that;
+// experiments_data/README.md, planted/). The secant's ratio within ×2 is asserted on the analytic
+// effects (EffectsRanked.*) and against closed forms (SecantPrediction.*).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
 
 #include "test_diag_support.hpp"
-#include "tilth/calibration/diagnosis/add_effect.hpp"
 #include "tilth/calibration/diagnosis/diagnosis.hpp"
 
 using namespace tilth::calibration;
@@ -32,7 +35,6 @@ namespace {
 struct PlantedRun {
   diagtest::Fitted f;
   Diagnosis d;
-  AddEffectResult added;
 };
 
 const PlantedRun& shared() {
@@ -50,8 +52,6 @@ const PlantedRun& shared() {
     r.f = diagtest::fit_job(job, *exec);
     r.d = diagnose(r.f.job, r.f.fit, *exec);
     std::cout << diagnosis_summary_text(r.d);
-    r.added = add_effect(r.f.job, r.f.fit, "capillary", *exec);
-    std::cout << before_after_markdown(r.added);
     std::filesystem::remove_all(dir);
     return r;
   }();
@@ -87,20 +87,4 @@ TEST(PlantedCapillaryDem, TrialStepsRanOnEverySignificantCandidateAndOrderThem) 
     EXPECT_GE(key, previous) << c.effect;
     previous = key;
   }
-}
-
-TEST(PlantedCapillaryDem, AddingCapillaryBringsTheErrorToTheNoiseAndTheSecantPredictsTheDrop) {
-  const AddEffectResult& a = shared().added;
-  EXPECT_LE(a.after.rms, 1.5);
-  EXPECT_LT(a.after.rms, a.before.rms);
-  EXPECT_FALSE(a.refit_worse_than_baseline());
-  // The actual drop within a factor of two of the secant's prediction (the straight line's is
-  // reported beside it; on this saturating law it under-states the drop, see the header).
-  ASSERT_TRUE(std::isfinite(a.predicted_drop_secant)) << a.secant_note;
-  EXPECT_GT(a.drop_ratio_secant, 0.5);
-  EXPECT_LT(a.drop_ratio_secant, 2.0);
-  ASSERT_EQ(a.effect_parameters.size(), 1u);
-  EXPECT_GT(a.effect_parameters[0].value, 0.0) << "the refit keeps the bridges on";
-  // Nothing else is left to find once the bridges are on.
-  for (const auto& g : a.generic_after) EXPECT_FALSE(g.significant) << g.sentence;
 }
