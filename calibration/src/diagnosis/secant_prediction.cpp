@@ -32,28 +32,26 @@ SecantPrediction secant_prediction(const Diagnosis& d, const Candidate& c, const
   }
   // A tested point whose run failed (a cut without a steady state) says nothing of the law there:
   // its row keeps the small step's signature, and the update acts on the other rows alone.
-  std::vector<bool> failed(baseline.points.size(), false);
+  std::vector<bool> row_failed(static_cast<std::size_t>(n), false);
   Eigen::MatrixXd change = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(baseline.points.size()), 1);
-  for (const auto& row : d.rows.rows)
-    for (std::size_t i : row.members) {
+  for (std::size_t k = 0; k < row_failed.size(); ++k)
+    for (std::size_t i : d.rows.rows[k].members) {
       const Prediction& p = at_one_step.points[i];
-      if (!p.ok) {
-        failed[i] = true;
-        if (out.first_failure.empty())
-          out.first_failure = fmt::format("{} ({}): {}", baseline.points[i].label, baseline.points[i].dataset, p.error);
+      if (p.ok) {
+        change(static_cast<Eigen::Index>(i), 0) = p.value - baseline.points[i].prediction;
         continue;
       }
-      change(static_cast<Eigen::Index>(i), 0) = p.value - baseline.points[i].prediction;
+      row_failed[k] = true;
+      if (out.first_failure.empty())
+        out.first_failure = fmt::format("{} ({}): {}", baseline.points[i].label, baseline.points[i].dataset, p.error);
     }
   Eigen::VectorXd dR = d.rows.whiten(change).col(0);
   const Eigen::VectorXd small_step = c.Z * gamma;
-  for (Eigen::Index k = 0; k < n; ++k) {
-    bool row_failed = false;
-    for (std::size_t i : d.rows.rows[static_cast<std::size_t>(k)].members) row_failed = row_failed || failed[i];
-    if (!row_failed) continue;
-    dR(k) = small_step(k);
-    ++out.rows_kept;
-  }
+  for (Eigen::Index k = 0; k < n; ++k)
+    if (row_failed[static_cast<std::size_t>(k)]) {
+      dR(k) = small_step(k);
+      ++out.rows_kept;
+    }
   if (out.rows_kept == n) {
     out.reason = "the one-step run failed on every tested row (" + out.first_failure + ")";
     return out;
