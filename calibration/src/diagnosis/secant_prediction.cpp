@@ -33,19 +33,15 @@ SecantPrediction secant_prediction(const Diagnosis& d, const Candidate& c, const
   // A tested point whose run failed (a cut without a steady state) says nothing of the law there:
   // its row keeps the small step's signature, and the update acts on the other rows alone.
   std::vector<bool> row_failed(static_cast<std::size_t>(n), false);
-  Eigen::MatrixXd change = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(baseline.points.size()), 1);
   for (std::size_t k = 0; k < row_failed.size(); ++k)
     for (std::size_t i : d.rows.rows[k].members) {
       const Prediction& p = at_one_step.points[i];
-      if (p.ok) {
-        change(static_cast<Eigen::Index>(i), 0) = p.value - baseline.points[i].prediction;
-        continue;
-      }
+      if (p.ok) continue;
       row_failed[k] = true;
       if (out.first_failure.empty())
         out.first_failure = fmt::format("{} ({}): {}", baseline.points[i].label, baseline.points[i].dataset, p.error);
     }
-  Eigen::VectorXd dR = d.rows.whiten(change).col(0);
+  Eigen::VectorXd dR = d.rows.whitened_change(baseline, at_one_step);
   const Eigen::VectorXd small_step = c.Z * gamma;
   for (Eigen::Index k = 0; k < n; ++k)
     if (row_failed[static_cast<std::size_t>(k)]) {

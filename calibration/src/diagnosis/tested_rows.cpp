@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "tilth/calibration/diagnosis/distributions.hpp"
+#include "tilth/calibration/models/evaluate.hpp"
 #include "tilth/calibration/uncertainty/chi2.hpp"
 
 namespace tilth::calibration {
@@ -217,6 +218,20 @@ Eigen::MatrixXd TestedRows::whiten(const Eigen::MatrixXd& raw) const {
     out.row(static_cast<Eigen::Index>(k)) = acc / (static_cast<double>(rows[k].members.size()) * rows[k].scale);
   }
   return out;
+}
+
+Eigen::VectorXd TestedRows::whitened_change(const FitResult& fit, const Predictions& run,
+                                            const std::vector<bool>& left_out) const {
+  if (run.points.size() != fit.points.size())
+    throw std::invalid_argument("diagnosis: a run gave " + std::to_string(run.points.size()) +
+                                " predictions, the fit has " + std::to_string(fit.points.size()) + " points");
+  Eigen::MatrixXd change = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(fit.points.size()), 1);
+  for (const auto& row : rows)
+    for (std::size_t i : row.members) {
+      const bool out = i < left_out.size() && left_out[i];
+      if (run.points[i].ok && !out) change(static_cast<Eigen::Index>(i), 0) = run.points[i].value - fit.points[i].prediction;
+    }
+  return whiten(change).col(0);
 }
 
 std::vector<Eigen::MatrixXd> TestedRows::whiten_noise(const std::vector<Eigen::MatrixXd>& per_point) const {

@@ -152,11 +152,7 @@ std::size_t rank_by_trial_steps(Diagnosis& d, const Job& job, const FitResult& f
         kept, n_rows, baseline_ss));
   std::vector<double> ss(tried.size(), 0.0);
   for (std::size_t k = 0; k < tried.size(); ++k) {
-    const Predictions& p = preds[k];
-    Eigen::MatrixXd change = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(fit.points.size()), 1);
-    for (std::size_t i : tested)
-      if (!failed_point[i]) change(static_cast<Eigen::Index>(i), 0) = p.points[i].value - fit.points[i].prediction;
-    ss[k] = sum_kept(d.rows.r - d.rows.whiten(change).col(0));
+    ss[k] = sum_kept(d.rows.r - d.rows.whitened_change(fit, preds[k], failed_point));
   }
   for (std::size_t k = 0; k < tried.size(); ++k) {
     Candidate& c = d.candidates[tried[k]];

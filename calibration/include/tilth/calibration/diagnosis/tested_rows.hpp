@@ -23,6 +23,8 @@
 
 namespace tilth::calibration {
 
+struct Predictions;  // models/evaluate.hpp
+
 struct AggregationOptions {
   double steady_fraction = 0.5;  // share of the series axis range counted as steady state
   int max_batches = 10;
@@ -54,6 +56,12 @@ struct TestedRows {
   // Per-point noise covariances of those changes → per-row covariances of the whitened rows. The
   // members of a series row come from one run, so their errors count as fully correlated.
   std::vector<Eigen::MatrixXd> whiten_noise(const std::vector<Eigen::MatrixXd>& per_point) const;
+  // A run's change from the fit's prediction (`run` in fit point order), through the same
+  // whitening and aggregation as r: one entry per row, so a run is weighed as the baseline was.
+  // A point whose run failed, or that `left_out` marks, counts as no change; what a row holding
+  // one means is the caller's to decide (the trial steps drop it, the secant keeps the small step).
+  Eigen::VectorXd whitened_change(const FitResult& fit, const Predictions& run,
+                                  const std::vector<bool>& left_out = {}) const;
   Eigen::Index n_points() const { return n_points_; }
 
   Eigen::Index n_points_ = 0;
