@@ -27,6 +27,10 @@ void register_tool_friction_effect() {
   EffectParameter p;
   p.name = "tool_mu_ratio";
   p.unit = "-";
+  // Bounds from the physics, not from a data set: against the paper's ball-ball mu 0.6, 0.2 is a
+  // tool mu of 0.12, near the slickest soil-tool contacts (PTFE-coated tools, roughly 0.1-0.2;
+  // soil on steel is roughly 0.2-0.6, the soil-metal angle delta of McKyes 1985), and 2.5 a tool
+  // rougher than the soil itself.
   p.lower = 0.2;
   p.upper = 2.5;
   p.neutral = 1.0;
