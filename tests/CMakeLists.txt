@@ -14,6 +14,8 @@ function(tilth_test_folder folder)
     set(name ${folder}_${stem})
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
+    # tests/ itself, for the headers every folder shares (scratch_dir.hpp).
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_compile_definitions(${name} PRIVATE TILTH_SOURCE_DIR="${TILTH_SOURCE_DIR}"
                                TILTH_BINARY="$<TARGET_FILE:tilth>")
     if(name IN_LIST TILTH_SLOW_TESTS)

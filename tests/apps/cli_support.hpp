@@ -15,6 +15,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "scratch_dir.hpp"
+
 namespace cliapp {
 
 namespace fs = std::filesystem;
@@ -62,12 +64,9 @@ inline CmdResult run_in(const std::string& args, const fs::path& cwd) {
 inline nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(std::ifstream(p)); }
 inline void write_json(const fs::path& p, const nlohmann::json& j) { std::ofstream(p) << j.dump(2); }
 
-// A fresh scratch directory per call: tilth_<prefix>_<name>_<clock ticks>.
+// A fresh scratch directory per call: tilth_<prefix>_<name>_<pid>_<n> (scratch_dir.hpp).
 inline fs::path fresh_dir(const std::string& prefix, const std::string& name) {
-  auto p = fs::temp_directory_path() /
-           ("tilth_" + prefix + "_" + name + "_" + std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
-  fs::create_directories(p);
-  return p;
+  return tilth::testing_support::scratch_dir(prefix + "_" + name);
 }
 
 }  // namespace cliapp

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cli_support.hpp"
+#include "scratch_dir.hpp"
 
 namespace fs = std::filesystem;
 
@@ -19,9 +20,7 @@ using cliapp::run_in;
 }  // namespace
 
 TEST(BenchSoilbinBonded, ReducedOneSpeedPrintsItsRowAndBadInputExits2) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("tilth_bench_soilbin_" + std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
-  fs::create_directories(dir);
+  const fs::path dir = tilth::testing_support::scratch_dir("bench_soilbin");
   const CmdResult ok = run_in("bench soilbin-bonded --fidelity reduced --speeds 2.1 --threads 1 --cache-dir cache", dir);
   ASSERT_EQ(ok.status, 0) << ok.err;
   EXPECT_NE(ok.out.find("pstep/s"), std::string::npos) << ok.out;
@@ -36,5 +35,4 @@ TEST(BenchSoilbinBonded, ReducedOneSpeedPrintsItsRowAndBadInputExits2) {
   EXPECT_EQ(deep.status, 2);
   EXPECT_NE(deep.err.find("depth_m"), std::string::npos) << deep.err;
   EXPECT_NE(deep.err.find("deeper than the soil"), std::string::npos) << deep.err;
-  fs::remove_all(dir);
 }

@@ -17,17 +17,13 @@
 #include <string>
 
 #include "cli_support.hpp"
+#include "scratch_dir.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-fs::path fresh_dir() {
-  const fs::path d = fs::temp_directory_path() /
-                     ("tilth_dem_twin_" + std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
-  fs::create_directories(d);
-  return d;
-}
+fs::path fresh_dir() { return tilth::testing_support::scratch_dir("dem_twin"); }
 
 }  // namespace
 
@@ -80,5 +76,4 @@ TEST(DemTwinShearBox, FitRecoversEcPbTauAndMuWithinFivePercentAndInsideTheirInte
   std::cout << "simulations " << simulations << ", chi2 " << report.at("chi2").get<double>() << " on "
             << report.at("dof").get<int>() << " dof, fit wall " << report.at("wall_s").get<double>() << " s\n";
   ::testing::Test::RecordProperty("simulations", simulations);
-  fs::remove_all(dir);
 }

@@ -72,7 +72,6 @@ TEST(DiagnoseCli, FitDiagnoseAddDampingLine) {
   r = run("diagnose " + empty.string() + " --quiet");
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.out.find("no finished fit"), std::string::npos) << r.out;
-  fs::remove_all(dir);
 }
 
 // `--store PATH`: the diagnosis reads and extends the store the fit ran on, wherever it is (a
@@ -98,7 +97,6 @@ TEST(DiagnoseCli, StoreOptionUsesTheGivenRunStore) {
   EXPECT_FALSE(fs::exists(out / "store"));
   EXPECT_GT(entries(), before) << "the sensitivity runs are stored beside the fit's";
   EXPECT_EQ(read_json(out / "diagnosis.json").at("candidates").at(0).at("effect"), "damping_line");
-  fs::remove_all(dir);
 }
 
 // Two effects added in one call: each is refitted from the same baseline and written to its own
@@ -120,5 +118,4 @@ TEST(DiagnoseCli, TwoAddedEffectsAreRefittedAndComparedOnWhatTheRefitsReach) {
   const auto rolling = read_json(out / "add_rolling_resistance" / "before_after.json");
   EXPECT_LT(ba.at("drop").at("rows_weighted_ss_after").get<double>(),
             rolling.at("drop").at("rows_weighted_ss_after").get<double>());
-  fs::remove_all(dir);
 }

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "cli_support.hpp"
+#include "scratch_dir.hpp"
 
 namespace fs = std::filesystem;
 
@@ -19,7 +20,7 @@ using cliapp::run;
 fs::path examples() { return fs::path(TILTH_SOURCE_DIR) / "experiments_data" / "examples"; }
 
 fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("tilth_cli_" + name + "_" + std::to_string(::getpid()));
+  const fs::path d = tilth::testing_support::scratch_path("cli_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

@@ -14,13 +14,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "scratch_dir.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
 fs::path work_dir() {
   static const fs::path d = [] {
-    fs::path p = fs::temp_directory_path() / ("tilth_mpi_fit_" + std::to_string(::getpid()));
+    fs::path p = tilth::testing_support::scratch_path("mpi_fit");
     fs::remove_all(p);
     fs::create_directories(p);
     return p;

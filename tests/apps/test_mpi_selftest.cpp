@@ -16,13 +16,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "scratch_dir.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
 const fs::path& work_dir() {
   static const fs::path d = [] {
-    fs::path p = fs::temp_directory_path() / ("tilth_mpi_test_" + std::to_string(::getpid()));
+    fs::path p = tilth::testing_support::scratch_path("mpi_test");
     fs::remove_all(p);
     fs::create_directories(p);
     return p;

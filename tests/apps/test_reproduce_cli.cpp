@@ -6,6 +6,8 @@
 
 #include "test_reproduce_support.hpp"
 
+// reproapp::tilth is spelt out below: scratch_dir.hpp brings in namespace tilth, which a bare
+// `tilth(...)` would be ambiguous with.
 using namespace reproapp;
 
 namespace {
@@ -22,7 +24,7 @@ fs::path scratch(const std::string& name) {
 
 TEST(ReproduceCli, RunsWritesReportAndResumesFromItsStore) {
   const auto dir = scratch("run");
-  const CmdResult a = tilth("reproduce --plan reference/reproduce_standin.json --out out --quiet", dir);
+  const CmdResult a = reproapp::tilth("reproduce --plan reference/reproduce_standin.json --out out --quiet", dir);
   ASSERT_EQ(a.status, 0) << a.output;
   EXPECT_TRUE(a.output.empty()) << a.output;  // quiet
   for (const char* f : {"out/report.json", "out/report.md", "out/report.html", "out/store/runs"})
@@ -34,23 +36,23 @@ TEST(ReproduceCli, RunsWritesReportAndResumesFromItsStore) {
   EXPECT_NE(md.find("Draft per speed, before and after"), std::string::npos);
 
   // The same output directory again: refused without --resume...
-  const CmdResult b = tilth("reproduce --plan reference/reproduce_standin.json --out out --quiet", dir);
+  const CmdResult b = reproapp::tilth("reproduce --plan reference/reproduce_standin.json --out out --quiet", dir);
   EXPECT_EQ(b.status, 2) << b.output;
   EXPECT_NE(b.output.find("--resume"), std::string::npos) << b.output;
   // ...and with it, every run comes from the store and the values are the same.
-  const CmdResult c = tilth("reproduce --plan reference/reproduce_standin.json --out out --quiet --resume", dir);
+  const CmdResult c =
+      reproapp::tilth("reproduce --plan reference/reproduce_standin.json --out out --quiet --resume", dir);
   ASSERT_EQ(c.status, 0) << c.output;
   const auto again = nlohmann::json::parse(slurp(dir / "out/report.json"));
   EXPECT_EQ(again["timing"]["simulations"], 0);
   EXPECT_GT(again["timing"]["cache_hits"].get<int>(), 0);
   EXPECT_EQ(again["parameters"], report["parameters"]);
-  fs::remove_all(dir);
 }
 
 TEST(ReproduceCli, MissingAndModifiedDataFilesAreNamed) {
   const auto dir = scratch("faults");
   fs::rename(dir / "reference/standin_shear_box.json", dir / "reference/moved.json");
-  const CmdResult a = tilth("reproduce --plan reference/reproduce_standin.json --out out --quiet", dir);
+  const CmdResult a = reproapp::tilth("reproduce --plan reference/reproduce_standin.json --out out --quiet", dir);
   EXPECT_EQ(a.status, 2) << a.output;
   EXPECT_NE(a.output.find("standin_shear_box.json"), std::string::npos) << a.output;
   EXPECT_NE(a.output.find("missing"), std::string::npos) << a.output;
@@ -60,15 +62,14 @@ TEST(ReproduceCli, MissingAndModifiedDataFilesAreNamed) {
   std::string text = slurp(dir / "reference/standin_triaxial.json");
   text.replace(text.find("\"value\": "), 9, "\"value\":  ");  // same JSON, modified file
   std::ofstream(dir / "reference/standin_triaxial.json", std::ios::binary) << text;
-  const CmdResult b = tilth("reproduce --plan reference/reproduce_standin.json --out out --quiet", dir);
+  const CmdResult b = reproapp::tilth("reproduce --plan reference/reproduce_standin.json --out out --quiet", dir);
   EXPECT_EQ(b.status, 2) << b.output;
   EXPECT_NE(b.output.find("standin_triaxial.json"), std::string::npos) << b.output;
   EXPECT_NE(b.output.find("modified"), std::string::npos) << b.output;
 
-  const CmdResult c = tilth("reproduce --plan reference/no_such_plan.json --out out", dir);
+  const CmdResult c = reproapp::tilth("reproduce --plan reference/no_such_plan.json --out out", dir);
   EXPECT_EQ(c.status, 2) << c.output;
   EXPECT_NE(c.output.find("no_such_plan.json"), std::string::npos) << c.output;
-  fs::remove_all(dir);
 }
 
 }  // namespace

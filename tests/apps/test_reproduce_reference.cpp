@@ -51,7 +51,6 @@ TEST(ReproduceReference, RegeneratedFilesAreByteIdenticalToTheCommittedOnes) {
       ASSERT_TRUE(fs::exists(regenerated)) << regenerated;
       EXPECT_EQ(slurp(committed), slurp(regenerated)) << f;
     }
-  fs::remove_all(dir);
 }
 
 TEST(ReproduceReference, EveryCommittedSyntheticFileRecordsItsCommittedSpecAndCommand) {

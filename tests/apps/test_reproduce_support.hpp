@@ -10,6 +10,8 @@
 #include <sstream>
 #include <string>
 
+#include "scratch_dir.hpp"
+
 namespace reproapp {
 
 namespace fs = std::filesystem;
@@ -36,12 +38,7 @@ inline std::string slurp(const fs::path& p) {
   s << in.rdbuf();
   return s.str();
 }
-inline fs::path temp_dir(const std::string& name) {
-  auto p = fs::temp_directory_path() /
-           ("tilth_reproapp_" + name + "_" + std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
-  fs::create_directories(p);
-  return p;
-}
+inline fs::path temp_dir(const std::string& name) { return tilth::testing_support::scratch_dir("reproapp_" + name); }
 inline fs::path source(const std::string& rel) { return fs::path(TILTH_SOURCE_DIR) / rel; }
 
 }  // namespace reproapp

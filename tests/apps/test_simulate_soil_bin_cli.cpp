@@ -51,7 +51,6 @@ TEST(SimulateSoilBinCli, WritesResultAndClampedDampingLineIsOffAboveItsZero) {
   EXPECT_TRUE(damped.at("specimen_from_cache").get<bool>()) << "same soil and seed: the cached specimen";
   EXPECT_EQ(damped.at("damping_c_Ns_m").get<double>(), 0.0);
   EXPECT_EQ(damped.at("draft_N"), printed.at("draft_N")) << "c(2.5) = max(0, 31.5 - 13.6*2.5) = 0";
-  fs::remove_all(dir);
 }
 
 TEST(SimulateSoilBinCli, BadFieldExitsTwoNamingFileAndField) {
@@ -69,5 +68,4 @@ TEST(SimulateSoilBinCli, BadFieldExitsTwoNamingFileAndField) {
   const CmdResult r2 = run_in("simulate neg.json", dir);
   EXPECT_EQ(r2.status, 2);
   EXPECT_NE(r2.err.find("bin.width"), std::string::npos) << r2.err;
-  fs::remove_all(dir);
 }

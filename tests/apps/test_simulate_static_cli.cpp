@@ -46,7 +46,6 @@ TEST(SimulateStaticCli, ShortTriaxialWritesCurveAndResult) {
   EXPECT_EQ(st.at("se_source"), "within_run");
   EXPECT_NEAR(st.at("young_modulus_over_E_c").get<double>(), st.at("young_modulus_Pa").get<double>() / 1e6, 1e-12);
   EXPECT_NE(r.err.find("peak q"), std::string::npos) << "progress on stderr";
-  fs::remove_all(dir);
 }
 
 TEST(SimulateStaticCli, BadFilesExitTwoNamingFileAndField) {
@@ -66,5 +65,4 @@ TEST(SimulateStaticCli, BadFilesExitTwoNamingFileAndField) {
   r = run_in("simulate weak.json --checkpoint x.h5", dir);
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("do not apply"), std::string::npos) << r.err;
-  fs::remove_all(dir);
 }

@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "scratch_dir.hpp"
 #include "tilth/calibration/data/dataset.hpp"
 
 namespace fs = std::filesystem;
@@ -37,12 +38,7 @@ std::string slurp(const fs::path& p) {
   s << in.rdbuf();
   return s.str();
 }
-fs::path temp_dir(const std::string& name) {
-  auto p = fs::temp_directory_path() /
-           ("tilth_synth_" + name + "_" + std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
-  fs::create_directories(p);
-  return p;
-}
+fs::path temp_dir(const std::string& name) { return tilth::testing_support::scratch_dir("synth_" + name); }
 
 TEST(SynthesizeCli, SameSpecGivesByteIdenticalFileWithSyntheticProvenance) {
   const auto dir = temp_dir("det");
@@ -82,7 +78,6 @@ TEST(SynthesizeCli, SameSpecGivesByteIdenticalFileWithSyntheticProvenance) {
     EXPECT_EQ(p.observable, "draft_N");
     EXPECT_NEAR(p.sigma / p.value, 0.02, 0.004);
   }
-  fs::remove_all(dir);
 }
 
 TEST(SynthesizeCli, DifferentNoiseSeedChangesValuesNotModel) {
@@ -104,7 +99,6 @@ TEST(SynthesizeCli, DifferentNoiseSeedChangesValuesNotModel) {
     EXPECT_NEAR(d1.points[i].value, d2.points[i].value, 5 * d1.points[i].sigma);
   }
   EXPECT_EQ(differ, static_cast<int>(d1.points.size()));
-  fs::remove_all(dir);
 }
 
 TEST(SynthesizeCli, BadSpecIsNamedByFileAndField) {
@@ -129,7 +123,6 @@ TEST(SynthesizeCli, BadSpecIsNamedByFileAndField) {
   const CmdResult z = run("synthesize zero.json --out out.json", dir);
   EXPECT_EQ(z.status, 2) << z.output;
   EXPECT_NE(z.output.find("sigma = 0"), std::string::npos) << z.output;
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "scratch_dir.hpp"
 #include "tilth/calibration/builtin_simulators.hpp"
 #include "tilth/calibration/simulation.hpp"
 
@@ -15,7 +16,7 @@ using namespace tilth::calibration;
 namespace {
 
 std::string cache() {
-  static const std::string d = (std::filesystem::temp_directory_path() / ("tilth_dem_sim_" + std::to_string(::getpid()))).string();
+  static const std::string d = tilth::testing_support::scratch_path("dem_sim").string();
   return d;
 }
 

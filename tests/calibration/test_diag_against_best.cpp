@@ -41,7 +41,6 @@ Diagnosis diagnose_planted(const std::map<std::string, double>& strength, std::u
   DiagnosisOptions opt;
   opt.effects = effects;
   Diagnosis d = diagtest::diagnose_printed(f, *exec, opt);
-  std::filesystem::remove_all(dir);
   return d;
 }
 

@@ -42,7 +42,6 @@ TEST(DiagnosisBadInput, DirectoryWithoutFinishedFit) {
   const auto dir = diagtest::temp_dir("nofit");
   const std::string m = message_of([&] { read_fit_directory(dir.string()); });
   EXPECT_NE(m.find(dir.string()), std::string::npos) << m;
-  std::filesystem::remove_all(dir);
 }
 
 TEST(DiagnosisBadInput, UnknownEffect) {
@@ -53,7 +52,6 @@ TEST(DiagnosisBadInput, UnknownEffect) {
   DiagnosisOptions o;
   o.effects = {"moon_phase"};
   EXPECT_THROW(diagnose(s.f.job, s.f.fit, *s.exec, o), std::invalid_argument);
-  std::filesystem::remove_all(s.dir);
 }
 
 TEST(DiagnosisBadInput, EffectAlreadyFreeInTheFit) {
@@ -74,7 +72,6 @@ TEST(DiagnosisBadInput, EffectAlreadyFreeInTheFit) {
   // The diagnosis reports it as in the model, not as a candidate.
   const Diagnosis d = diagnose(f.job, f.fit, *exec);
   EXPECT_EQ(candidate(d, "rolling_resistance").status, "in_model");
-  std::filesystem::remove_all(dir);
 }
 
 TEST(DiagnosisBadInput, FailingSensitivityRunsLeaveTheCandidateUntested) {
@@ -99,7 +96,6 @@ TEST(DiagnosisBadInput, FailingSensitivityRunsLeaveTheCandidateUntested) {
   EXPECT_EQ(d.family_size, 4);  // the untested one is not in the Bonferroni family
   const std::string m = message_of([&] { add_effect(s.f.job, s.f.fit, "test_no_surrogate", *s.exec); });
   EXPECT_NE(m.find("cannot add effect 'test_no_surrogate'"), std::string::npos) << m;
-  std::filesystem::remove_all(s.dir);
 }
 
 // A DEM cut now and then finds no steady state. When one sensitivity run of a candidate fails at
@@ -136,5 +132,4 @@ TEST(DiagnosisBadInput, OneFailedSensitivityRunLeavesOnlyItsPointUntested) {
   EXPECT_TRUE(damping.significant);
   EXPECT_NE(damping.reason.find("points without a sensitivity"), std::string::npos) << damping.reason;
   EXPECT_NE(damping.reason.find("no steady state (test)"), std::string::npos) << damping.reason;
-  std::filesystem::remove_all(dir);
 }

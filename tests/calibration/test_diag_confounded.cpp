@@ -32,7 +32,6 @@ void expect_confounded(const std::string& effect, const std::map<std::string, do
   bool said = false;
   for (const auto& s : d.findings) said |= s.find(effect + " is confounded") != std::string::npos;
   EXPECT_TRUE(said);
-  std::filesystem::remove_all(dir);
 }
 }  // namespace
 

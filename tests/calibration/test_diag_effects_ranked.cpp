@@ -59,7 +59,6 @@ void run_case(const Case& c, std::uint64_t seed, bool check_intervals = true) {
     const double half = 0.5 * (p.interval_hi - p.interval_lo) * 3.5 / 1.96;
     EXPECT_NEAR(p.value, truth_v, half) << p.name;
   }
-  std::filesystem::remove_all(dir);
 }
 }  // namespace
 

@@ -40,7 +40,6 @@ Diagnosis diagnose_planted(const std::string& name, const diagtest::Model& model
   for (std::size_t i = 0; i < std::min<std::size_t>(d.generic.size(), 5); ++i)
     std::cout << "  generic " << i + 1 << ": " << d.generic[i].sentence << "  LM " << d.generic[i].test.LM
               << "  p_bonf " << d.generic[i].p_bonferroni << "\n";
-  std::filesystem::remove_all(dir);
   return d;
 }
 }  // namespace

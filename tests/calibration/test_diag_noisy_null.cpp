@@ -46,7 +46,6 @@ TEST(DiagnosisNoisyNull, ChaoticModelDoesNotMakeEveryEffectSignificant) {
       any = any || c.significant;
     }
     family_rejections += any;
-    std::filesystem::remove_all(dir);
   }
   std::cout << "chaotic model: family-wise rejections " << family_rejections << "/" << seeds << ", raw p<0.01 "
             << raw_rejections << "/" << tests << "\n";

@@ -44,7 +44,6 @@ TEST(DiagnosisNull, FalsePositiveRateIsConsistentWithTheLevel) {
       if (g.significant) any_generic = true;
     family_rejections += any;
     generic_family_rejections += any_generic;
-    std::filesystem::remove_all(dir);
   }
   std::cout << "family-wise rejections " << family_rejections << "/" << seeds << ", raw p<0.01: " << raw_rejections
             << "/" << tests << ", generic family-wise " << generic_family_rejections << "/" << seeds

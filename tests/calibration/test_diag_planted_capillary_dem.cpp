@@ -52,7 +52,6 @@ const PlantedRun& shared() {
     r.f = diagtest::fit_job(job, *exec);
     r.d = diagnose(r.f.job, r.f.fit, *exec);
     std::cout << diagnosis_summary_text(r.d);
-    std::filesystem::remove_all(dir);
     return r;
   }();
   return run;

@@ -40,7 +40,6 @@ Diagnosis diagnose_planted(std::uint64_t seed, int probes, Executor& exec) {
   std::ofstream(job_path) << job.dump(2);
   const auto f = diagtest::fit_job(job_path, exec);
   Diagnosis d = diagnose(f.job, f.fit, exec);
-  std::filesystem::remove_all(dir);
   return d;
 }
 
@@ -95,7 +94,6 @@ TEST(DiagnosisProbedChaos, AddingAnEffectReportsTheTestedRowsWhereTheDropIsCount
   std::ofstream(job_path) << job.dump(2);
   const auto f = diagtest::fit_job(job_path, *exec);
   const AddEffectResult a = add_effect(f.job, f.fit, "damping_line", *exec);
-  std::filesystem::remove_all(dir);
   std::cout << "fit's points: SS " << a.before.weighted_ss << " -> " << a.after.weighted_ss << "; tested rows: SS "
             << a.rows_ss_before << " -> " << a.rows_ss_after << " (" << a.rows_n << " rows)\n";
   ASSERT_TRUE(a.rows_weigh_differently());

@@ -26,7 +26,6 @@ Added add_to_planted(const std::string& effect, const std::map<std::string, doub
   auto exec = diagtest::executor();
   Added out{diagtest::fit_job(diagtest::write_job(dir, data, {"gamma_kg_m3"}), *exec), {}};
   out.a = add_effect(out.f.job, out.f.fit, effect, *exec);
-  std::filesystem::remove_all(dir);
   return out;
 }
 }  // namespace

@@ -64,7 +64,6 @@ TEST(AddEffectVerdict, RefitWorseThanTheBaselineIsFlaggedNotReportedAsAFit) {
   const AddEffectResult b = add_effect(f.job, f.fit, "rolling_resistance", *exec);
   EXPECT_LT(b.rows_ss_after, b.rows_ss_before);
   EXPECT_FALSE(b.refit_worse_than_baseline());
-  std::filesystem::remove_all(dir);
 }
 
 // compare_added_effects on hand-built results: the order follows what the refits reached (BIC on

@@ -170,7 +170,6 @@ Diagnosis diagnose_planted(const std::map<std::string, double>& strength, double
   opt.effects = {"test_kink", "test_positive"};
   opt.generic_tests = false;
   Diagnosis d = diagtest::diagnose_printed(f, *exec, opt);
-  std::filesystem::remove_all(dir);
   return d;
 }
 

@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "scratch_dir.hpp"
 #include "tilth/calibration/builtin_simulators.hpp"
 #include "tilth/calibration/diagnosis/diagnosis.hpp"
 #include "tilth/calibration/effects/analytic_surrogate.hpp"
@@ -45,11 +46,7 @@ inline const std::vector<double> kSpeeds = {0.8, 1.4, 2.1, 2.8, 3.5, 4.1};
 inline const std::vector<double> kDepths = {0.10, 0.175, 0.25, 0.325, 0.40};
 
 inline std::filesystem::path temp_dir(const std::string& name) {
-  auto p = std::filesystem::temp_directory_path() /
-           ("tilth_diag_" + name + "_" +
-            std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
-  std::filesystem::create_directories(p);
-  return p;
+  return tilth::testing_support::scratch_dir("diag_" + name);
 }
 
 // A tool-force model: request → observables (draft_N, vertical_N). Default: a registered simulator.

@@ -111,7 +111,6 @@ Outcome diagnose_both(const std::string& fit_simulator = "test.curved_draft") {
   DiagnosisOptions off = on;
   off.trial_steps = false;
   Outcome o{diagnose(f.job, f.fit, *exec, on), diagnose(f.job, f.fit, *exec, off)};
-  std::filesystem::remove_all(dir);
   return o;
 }
 

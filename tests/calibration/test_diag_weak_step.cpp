@@ -62,7 +62,6 @@ Outcome diagnose_planted(std::uint64_t seed, const std::string& simulator, Execu
   DiagnosisOptions off;
   off.enlarge_weak_steps = false;
   Outcome o{diagnose(f.job, f.fit, exec), diagnose(f.job, f.fit, exec, off)};
-  std::filesystem::remove_all(dir);
   return o;
 }
 

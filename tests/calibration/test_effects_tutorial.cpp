@@ -76,5 +76,4 @@ TEST(EffectsTutorial, FifthEffectIsRegisteredListedAndRankedFirst) {
   EXPECT_LE(a.after.rms, 1.5);
   EXPECT_GT(a.drop_ratio, 0.5);
   EXPECT_LT(a.drop_ratio, 2.0);
-  std::filesystem::remove_all(dir);
 }

@@ -11,6 +11,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "scratch_dir.hpp"
 #include "tilth/calibration/executors.hpp"
 
 namespace fs = std::filesystem;
@@ -66,7 +67,7 @@ ExecutorOptions opts(int threads, const fs::path& store = {}, bool resume = fals
 }
 
 fs::path fresh_dir(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("tilth_exec_" + name + "_" + std::to_string(::getpid()));
+  fs::path d = tilth::testing_support::scratch_path("exec_" + name);
   fs::remove_all(d);
   return d;
 }
@@ -154,7 +155,6 @@ TEST_F(ThreadPool, WhatTheStoreLeavesOfABatchRunsWithTheBatchsThreadCount) {
   resumed->run(batch);
   EXPECT_EQ(resumed->cache_hits(), 3u);
   EXPECT_EQ(threads_seen, std::multiset<int>({1})) << "the 4-request batch gives each run 1 of the 4 threads";
-  fs::remove_all(dir);
 }
 
 // The other half of the same promise: a store filled at one thread count does not answer a job
@@ -174,7 +174,6 @@ TEST_F(ThreadPool, AStoredRunMadeWithOtherThreadsIsRunAgainNotServed) {
   auto same = make_executor(opts(2, dir, true));  // the 2-thread job resumed: served
   EXPECT_TRUE(same->run(one)[0].from_cache);
   EXPECT_EQ(calls.load(), 1);
-  fs::remove_all(dir);
 }
 
 TEST_F(ThreadPool, StoreAnswersRepeatsAndDuplicatesRunOnce) {

@@ -262,7 +262,6 @@ TEST(Failures, FailedSimulationsArePenalisedAndTheFitGoesOn) {
   const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("## Failed simulations"), std::string::npos);
   EXPECT_NE(text.find("solver blew up"), std::string::npos);
-  fs::remove_all(dir);
 }
 
 TEST(FitDirectory, RoundTripAndUnfinishedDetection) {

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include "scratch_dir.hpp"
 #include "tilth/calibration/builtin_simulators.hpp"
 #include "tilth/calibration/executors.hpp"
 #include "tilth/calibration/simulation.hpp"
@@ -20,7 +21,7 @@ namespace tilth::calibration::testing {
 namespace fs = std::filesystem;
 
 inline fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("tilth_" + name + "_" + std::to_string(::getpid()));
+  const fs::path d = tilth::testing_support::scratch_path(name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

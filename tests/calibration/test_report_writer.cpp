@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "scratch_dir.hpp"
 #include "tilth/calibration/report_writer.hpp"
 
 namespace fs = std::filesystem;
@@ -32,7 +33,7 @@ int count(const std::string& s, const std::string& what) {
 }
 
 fs::path fresh_dir(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("tilth_report_" + name + "_" + std::to_string(::getpid()));
+  fs::path d = tilth::testing_support::scratch_path("report_" + name);
   fs::remove_all(d);
   return d;
 }

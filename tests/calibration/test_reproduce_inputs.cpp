@@ -53,7 +53,6 @@ TEST(ReproduceInputs, MissingDataFileIsNamedBeforeAnyRun) {
   const std::string msg = what_of([&] { run_reproduction(plan, exec, o); });
   EXPECT_NE(msg.find("standin_triaxial.json"), std::string::npos) << msg;
   EXPECT_NE(msg.find("missing"), std::string::npos) << msg;
-  fs::remove_all(dir);
 }
 
 TEST(ReproduceInputs, ModifiedDataFileIsNamedWithBothChecksums) {
@@ -74,7 +73,6 @@ TEST(ReproduceInputs, ModifiedDataFileIsNamedWithBothChecksums) {
   // After an intended change, refreshing the checksums makes the plan accept it.
   EXPECT_EQ(refresh_plan_checksums(plan_path), 1);
   EXPECT_NO_THROW(verify_plan_files(load_plan(plan_path)));
-  fs::remove_all(dir);
 }
 
 TEST(ReproduceInputs, BadPlanNamesTheField) {
@@ -92,7 +90,6 @@ TEST(ReproduceInputs, BadPlanNamesTheField) {
   EXPECT_NE(msg.find("static.free"), std::string::npos) << msg;
   EXPECT_NE(msg.find("no_such_parameter"), std::string::npos) << msg;
   EXPECT_NE(msg.find("datasets[0].sha256"), std::string::npos) << msg;
-  fs::remove_all(dir);
 }
 
 TEST(ReproduceInputs, InterruptedRunResumesWithoutRedoingFinishedRuns) {
@@ -127,7 +124,6 @@ TEST(ReproduceInputs, InterruptedRunResumesWithoutRedoingFinishedRuns) {
   EXPECT_EQ(resumed_exec->simulations_run(), total - finished);
   EXPECT_EQ(resumed.report["parameters"], full.report["parameters"]);
   EXPECT_EQ(resumed.report["draft"], full.report["draft"]);
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "scratch_dir.hpp"
 #include "tilth/calibration/data/dataset.hpp"
 #include "tilth/calibration/executors.hpp"
 #include "tilth/calibration/reproduce/pipeline.hpp"
@@ -24,12 +25,7 @@ namespace fs = std::filesystem;
 
 inline fs::path source(const std::string& rel) { return fs::path(TILTH_SOURCE_DIR) / rel; }
 
-inline fs::path temp_dir(const std::string& name) {
-  auto p = fs::temp_directory_path() /
-           ("tilth_repro_" + name + "_" + std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
-  fs::create_directories(p);
-  return p;
-}
+inline fs::path temp_dir(const std::string& name) { return tilth::testing_support::scratch_dir("repro_" + name); }
 
 inline std::unique_ptr<tilth::calibration::Executor> executor(const std::string& store = "", bool resume = false) {
   tilth::calibration::ExecutorOptions o;

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <thread>
 
+#include "scratch_dir.hpp"
 #include "tilth/calibration/executors.hpp"
 #include "tilth/calibration/run_store.hpp"
 
@@ -72,9 +73,9 @@ std::size_t finished_runs(const fs::path& store) {
 
 TEST(StoreKillResume, SigkillMidBatchThenResumeRedoesNoFinishedRun) {
   register_simulator("test.slow", slow_model);
-  const std::string tag = std::to_string(::getpid());
-  const fs::path killed = fs::temp_directory_path() / ("tilth_kill_" + tag);
-  const fs::path clean = fs::temp_directory_path() / ("tilth_clean_" + tag);
+  // Taken before the fork: the registry keeps this process's pid, so the child never removes them.
+  const fs::path killed = tilth::testing_support::scratch_path("kill");
+  const fs::path clean = tilth::testing_support::scratch_path("clean");
   fs::remove_all(killed);
   fs::remove_all(clean);
   fs::create_directories(killed / "runs");
@@ -118,6 +119,4 @@ TEST(StoreKillResume, SigkillMidBatchThenResumeRedoesNoFinishedRun) {
   const RunStore reopened(killed.string(), true);
   EXPECT_EQ(reopened.size(), batch().size());
   EXPECT_TRUE(reopened.corrupt_entries().empty());
-  fs::remove_all(killed);
-  fs::remove_all(clean);
 }

@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "../../calibration/src/store/hdf5_util.hpp"
+#include "scratch_dir.hpp"
 #include "tilth/calibration/run_store.hpp"
 #include "tilth/solver/stable_hash.hpp"
 
@@ -18,7 +19,7 @@ using namespace tilth::calibration;
 namespace {
 
 fs::path fresh_dir(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("tilth_store_" + name + "_" + std::to_string(::getpid()));
+  fs::path d = tilth::testing_support::scratch_path("store_" + name);
   fs::remove_all(d);
   return d;
 }

@@ -8,6 +8,7 @@
 #include <string>
 #include <unistd.h>
 
+#include "scratch_dir.hpp"
 #include "small_scenario.hpp"
 #include "tilth/solver/scenario.hpp"
 #include "tilth/solver/stl.hpp"
@@ -17,8 +18,10 @@ using nlohmann::json;
 
 namespace {
 
+// One scratch directory per process: the same name is the same file.
 std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("tilth_bad_" + std::to_string(::getpid()) + "_" + name)).string();
+  static const std::filesystem::path dir = tilth::testing_support::scratch_dir("bad");
+  return (dir / name).string();
 }
 
 // Expects `f` to throw a std::exception whose message contains every string of `parts`.

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <string>
 
+#include "scratch_dir.hpp"
 #include "small_scenario.hpp"
 #include "tilth/solver/checkpoint.hpp"
 #include "tilth/solver/scenario.hpp"
@@ -31,8 +32,10 @@ std::vector<double> state(const System& s) {
   return out;
 }
 
+// One scratch directory per process: the same name is the same file.
 std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("tilth_test_" + std::to_string(::getpid()) + "_" + name)).string();
+  static const std::filesystem::path dir = tilth::testing_support::scratch_dir("determinism");
+  return (dir / name).string();
 }
 
 constexpr int kSteps = 1500;

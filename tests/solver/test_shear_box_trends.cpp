@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "scratch_dir.hpp"
 #include "tilth/solver/scenarios/shear_box.hpp"
 
 using namespace tilth::solver;
@@ -14,8 +15,8 @@ using namespace tilth::solver;
 namespace {
 
 std::string cache_dir() {
-  static const std::string d =
-      (std::filesystem::temp_directory_path() / ("tilth_shear_test_" + std::to_string(::getpid()))).string();
+  // One cache for the whole process: the second test reuses the first one's specimens.
+  static const std::string d = tilth::testing_support::scratch_path("shear_test").string();
   return d;
 }
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "scratch_dir.hpp"
 #include "tilth/solver/checkpoint.hpp"
 #include "tilth/solver/measure.hpp"
 #include "tilth/solver/specimen.hpp"
@@ -28,7 +29,7 @@ SpecimenSpec small_spec(const std::string& cache = "") {
 }
 
 std::string fresh_dir(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / ("tilth_specimen_" + name + "_" + std::to_string(::getpid()));
+  const auto d = tilth::testing_support::scratch_path("specimen_" + name);
   std::filesystem::remove_all(d);
   return d.string();
 }
@@ -71,7 +72,6 @@ TEST(SpecimenGeneration, ReachesTargetPorosityInEquilibriumAndIsReusedFromCache)
   SpecimenSpec other = spec;
   other.seed = 4;
   EXPECT_NE(specimen_hash(other), a.hash);
-  std::filesystem::remove_all(dir);
 }
 
 TEST(SpecimenGeneration, PouredSpecimenSettlesInsideTheContainerInEquilibriumAndIsCached) {
@@ -111,7 +111,6 @@ TEST(SpecimenGeneration, PouredSpecimenSettlesInsideTheContainerInEquilibriumAnd
             std::string::npos);
   hurried.method = "drop";
   EXPECT_NE(error_of([&] { make_specimen(hurried); }).find("specimen.method"), std::string::npos);
-  std::filesystem::remove_all(dir);
 }
 
 TEST(SpecimenGeneration, BondedSpecimenCheckpointContinuesBitIdentically) {
@@ -132,7 +131,7 @@ TEST(SpecimenGeneration, BondedSpecimenCheckpointContinuesBitIdentically) {
   // Squeeze the box: bonds carry load and some break; checkpoint midway and compare.
   s.walls.back().velocity = Vec3(0.0, 0.0, -0.05);
   s.run(300);
-  const std::string file = (std::filesystem::temp_directory_path() / ("tilth_bonded_" + std::to_string(::getpid()) + ".h5")).string();
+  const std::string file = (tilth::testing_support::scratch_dir("bonded") / "bonded.h5").string();
   save_checkpoint(s, file);
   s.run(700);
   System t;
@@ -142,7 +141,6 @@ TEST(SpecimenGeneration, BondedSpecimenCheckpointContinuesBitIdentically) {
   ASSERT_EQ(s.balls.size(), t.balls.size());
   for (std::size_t i = 0; i < s.balls.size(); ++i) ASSERT_EQ(s.balls.x[i], t.balls.x[i]) << "ball slot " << i;
   EXPECT_EQ(bonds.active(s), find_bond_part(t)->active(t));
-  std::filesystem::remove(file);
 }
 
 TEST(SpecimenGeneration, BadInputGivesClearErrors) {

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <string>
 
+#include "scratch_dir.hpp"
 #include "tilth/solver/scenario.hpp"
 #include "tilth/solver/scenarios/static_scenario.hpp"
 
@@ -133,7 +134,7 @@ TEST(StaticScenarioFiles, MohrCoulombLineRecoversKnownLineAndTextbookErrors) {
 }
 
 TEST(StaticScenarioFiles, SmallSeriesWritesCurvesAndSeedToSeedErrors) {
-  const auto dir = std::filesystem::temp_directory_path() / ("tilth_static_scenario_" + std::to_string(::getpid()));
+  const auto dir = tilth::testing_support::scratch_path("static_scenario");
   std::filesystem::remove_all(dir);
   json j = shear_file();
   j.erase("normal_stress_Pa");
@@ -184,5 +185,4 @@ TEST(StaticScenarioFiles, SmallSeriesWritesCurvesAndSeedToSeedErrors) {
     EXPECT_NE(std::string(e.what()).find("servo cannot hold 60000 Pa"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("consolidation_steps = 50"), std::string::npos) << e.what();
   }
-  std::filesystem::remove_all(dir);
 }

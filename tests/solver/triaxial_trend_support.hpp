@@ -17,6 +17,7 @@
 
 #include <unistd.h>
 
+#include "scratch_dir.hpp"
 #include "tilth/solver/scenarios/triaxial.hpp"
 
 namespace triaxial_trend {
@@ -27,8 +28,7 @@ inline const std::vector<double> kConfining{48698.0, 79352.0};
 inline const std::vector<std::uint64_t> kSeeds{1, 2, 3};
 
 inline std::string cache_dir(const std::string& tag) {
-  static const std::string base = std::filesystem::temp_directory_path().string();
-  return base + "/tilth_triax_" + tag + "_" + std::to_string(::getpid());
+  return tilth::testing_support::scratch_path("triax_" + tag).string();
 }
 
 inline TriaxialResult run(const std::string& cache, double confining, double lambda, double mu, std::uint64_t seed) {
