@@ -39,12 +39,40 @@ void write_report(const std::string& dir, bool quiet) {
   }
 }
 
+// The --add list with "best" replaced by the diagnosis's choice: its first significant candidate and
+// each one whose order against it is not settled (Diagnosis::refit_to_settle), so one command ends
+// on the refit that fits best. The diagnosis is rerun for that (its runs come from the store) and
+// written, as `tilth diagnose DIR` would.
+std::vector<std::string> effects_to_add(const DiagnoseArgs& a, const FitDirectory& fd, Executor& exec,
+                                        const DiagnosisOptions& opt) {
+  if (std::find(a.add.begin(), a.add.end(), "best") == a.add.end()) return a.add;
+  const Diagnosis d = diagnose(fd.job, fd.fit, exec, opt);
+  write_diagnosis(a.dir, d);
+  if (d.refit_to_settle.empty())
+    throw std::runtime_error(fmt::format(
+        "--add best: no registered effect is significant in the diagnosis of '{}' (Bonferroni p < {}), so there is "
+        "nothing to add; see {}, or name an effect (--add EFFECT) to refit with it anyway",
+        a.dir, d.options.alpha, (std::filesystem::path(a.dir) / "diagnosis.md").string()));
+  std::cout << "--add best: " << d.refit_to_settle.front() << " (the diagnosis's first)";
+  for (std::size_t k = 1; k < d.refit_to_settle.size(); ++k)
+    std::cout << (k == 1 ? ", and " : ", ") << d.refit_to_settle[k];
+  if (d.refit_to_settle.size() > 1) std::cout << " (their order against it is not settled): each is refitted";
+  std::cout << "\n";
+  std::vector<std::string> out;
+  for (const auto& e : a.add) {
+    if (e != "best") out.push_back(e);
+    else out.insert(out.end(), d.refit_to_settle.begin(), d.refit_to_settle.end());
+  }
+  return out;
+}
+
 int run(const DiagnoseArgs& a) {
   register_builtin_simulators();
   register_effect_simulators();
   register_builtin_effects();
   if (tilth::app::ran_as_mpi_worker()) return 0;
-  for (const auto& e : a.add) find_effect(e);  // unknown effect: fail before reading anything else
+  for (const auto& e : a.add)
+    if (e != "best") find_effect(e);  // unknown effect: fail before reading anything else
   for (const auto& e : a.effects) find_effect(e);
   const FitDirectory fd = read_fit_directory(a.dir);  // no finished fit → clear error
   ExecutorOptions eo = tilth::app::executor_options(a.threads, a.quiet);
@@ -68,7 +96,7 @@ int run(const DiagnoseArgs& a) {
     // directory's (DIR/before_after.json).
     std::vector<AddEffectResult> results;
     std::vector<std::string> seen;
-    for (const auto& effect : a.add) {
+    for (const auto& effect : effects_to_add(a, fd, *exec, opt)) {
       if (std::find(seen.begin(), seen.end(), effect) != seen.end()) continue;  // named twice: one refit
       seen.push_back(effect);
       results.push_back(add_effect(fd.job, fd.fit, effect, *exec, opt));
@@ -94,7 +122,8 @@ tilth::app::Registration reg{
        sub.add_option("DIR", a->dir, "output directory of `tilth fit` (holds fit.json and job.json)")->required();
        sub.add_option("--add", a->add,
                       "refit with this effect's parameters freed and compare before/after; repeat it (--add A --add B) "
-                      "to refit each and compare what the refits reach")
+                      "to refit each and compare what the refits reach; 'best' = the diagnosis's first significant "
+                      "effect and every one whose order against it is not settled")
            ->allow_extra_args(false);
        sub.add_option("--effects", a->effects, "test only these registered effects (default: all)");
        sub.add_option("--threads", a->threads, "threads of the local pool (0 = all cores)");

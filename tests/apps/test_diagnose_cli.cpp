@@ -119,3 +119,33 @@ TEST(DiagnoseCli, TwoAddedEffectsAreRefittedAndComparedOnWhatTheRefitsReach) {
   EXPECT_LT(ba.at("drop").at("rows_weighted_ss_after").get<double>(),
             rolling.at("drop").at("rows_weighted_ss_after").get<double>());
 }
+
+// `--add best` refits the diagnosis's choice without the user naming it; with nothing significant
+// (data from the baseline model itself) it says so and exits 2, adding nothing.
+TEST(DiagnoseCli, AddBestRefitsTheDiagnosisChoiceAndRefusesWhenNothingIsSignificant) {
+  diagtest::register_all();
+  const fs::path dir = diagtest::temp_dir("cli_best");
+  const fs::path out = fit_undamped_baseline(dir, 304);
+  ASSERT_TRUE(fs::exists(out / "fit.json"));
+  CliRun r = run("diagnose " + out.string() + " --add best --threads 2 --no-store --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("--add best: damping_line (the diagnosis's first)"), std::string::npos) << r.out;
+  const auto dg = read_json(out / "diagnosis.json");
+  const auto& settle = dg.at("rules").at("refit_to_settle");
+  ASSERT_FALSE(settle.empty());
+  EXPECT_EQ(settle.front(), "damping_line");
+  const auto ba = read_json(out / "before_after.json");
+  EXPECT_EQ(ba.at("effect"), "damping_line");
+  for (const auto& e : settle) EXPECT_TRUE(fs::exists(out / ("add_" + e.get<std::string>()) / "before_after.json")) << e;
+
+  const fs::path null_dir = diagtest::temp_dir("cli_best_null");
+  const std::string data = diagtest::write_draft_data(null_dir, diagtest::soil(), 305);
+  const std::string job = diagtest::write_job(null_dir, data, {"gamma_kg_m3"});
+  const fs::path null_fit = null_dir / "fit";
+  r = run("fit " + job + " --out " + null_fit.string() + " --threads 2 --store none --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = run("diagnose " + null_fit.string() + " --add best --threads 2 --no-store --quiet");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--add best: no registered effect is significant"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(null_fit / "before_after.json"));
+}

@@ -150,6 +150,11 @@ TEST(TrialSteps, ALawTheStraightLineUnderStatesIsRankedByWhatItsRunReaches) {
   bool said = false;
   for (const auto& f : o.with.findings) said = said || f.find("trial steps") != std::string::npos;
   EXPECT_TRUE(said);
+  // The mimic is straight: its run reached what its line predicted, so it cannot go much past its
+  // trial, and the curved law's lead is settled; `--add best` refits the first alone.
+  EXPECT_LT(straight_line_miss(mimic), mimic.trial.weighted_ss - curved.trial.weighted_ss);
+  EXPECT_FALSE(mimic.order_unsettled);
+  EXPECT_EQ(o.with.refit_to_settle, std::vector<std::string>{"test_curved"});
 }
 
 // A trial run that fails at some points is weighed on the rows every trial succeeded on, the

@@ -323,6 +323,7 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
     if (c.status == "ranked") c.rank = ++rank;
 
   compare_with_best(d.candidates, rows, so, opt.alpha);  // encompassing.hpp
+  mark_unsettled_orders(d);                               // trial_step.hpp
 
   // Generic covariate tests against the fitted model. (What remains once an effect is added is
   // tested on the refit's own residuals by add_effect, not on a linearisation.)
@@ -369,6 +370,15 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
                                   "compares what the refits reach",
                                   best->effect, c.effect, p_text(c.p_beyond_best), c.effect, best->effect,
                                   p_text(c.p_best_beyond), best->effect, c.effect));
+        else if (c.p_beyond_best >= opt.alpha && c.order_unsettled)
+          F.push_back(fmt::format("{} explains nothing significant beyond {} on the straight line (p = {}), but the "
+                                  "trials do not settle their order: {}'s run reached weighted SS {:.4g} against {}'s "
+                                  "{:.4g}, a gap of {:.3g}, while {}'s straight line missed what its run reached by "
+                                  "{:.3g}: its law curves, and refitted it may still go past {}",
+                                  c.effect, best->effect, p_text(c.p_beyond_best), best->effect,
+                                  best->trial.weighted_ss, c.effect, c.trial.weighted_ss,
+                                  c.trial.weighted_ss - best->trial.weighted_ss, c.effect, straight_line_miss(c),
+                                  best->effect));
         else if (c.p_beyond_best >= opt.alpha)
           F.push_back(fmt::format("{} explains nothing significant beyond {} (p = {}), {} a significant part beyond "
                                   "it (p = {}): a runner-up that correlates with the same miss",
@@ -379,6 +389,14 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
                                   "`tilth diagnose DIR --add {} --add {}` refits each and compares what the refits reach",
                                   c.effect, best->effect, p_text(c.p_beyond_best), best->effect, c.effect));
       }
+    if (d.refit_to_settle.size() > 1) {
+      std::string others;
+      for (std::size_t k = 1; k < d.refit_to_settle.size(); ++k)
+        others += (others.empty() ? "" : ", ") + d.refit_to_settle[k];
+      F.push_back(fmt::format("the order of {} against {} is not settled by these data and trials; `tilth diagnose DIR "
+                              "--add best` refits each of them and keeps the one whose refit fits best",
+                              best->effect, others));
+    }
   } else {
     F.push_back(fmt::format("no registered effect is significant at Bonferroni p < {} ({} tested)", opt.alpha,
                             d.family_size));

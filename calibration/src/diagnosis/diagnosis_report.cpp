@@ -107,6 +107,7 @@ nlohmann::json diagnosis_to_json(const Diagnosis& d) {
                             "linearised step"},
                 {"trial_steps", d.options.trial_steps},
                 {"trial_reranked", d.trial_reranked},
+                {"refit_to_settle", d.refit_to_settle},
                 {"steady_fraction", d.options.aggregation.steady_fraction},
                 {"max_batches", d.options.aggregation.max_batches}};
   nlohmann::json cands = nlohmann::json::array();
@@ -135,7 +136,9 @@ nlohmann::json diagnosis_to_json(const Diagnosis& d) {
                      {"delta_bic", num(c.trial.delta_bic)},
                      {"rows_compared", c.trial.rows_compared},
                      {"baseline_ss_compared", num(c.trial.baseline_ss)},
-                     {"ranking_delta_bic", num(ranking_delta_bic(c))}};
+                     {"ranking_delta_bic", num(ranking_delta_bic(c))},
+                     {"straight_line_miss", num(straight_line_miss(c))},
+                     {"order_unsettled", c.order_unsettled}};
     if (c.tested_against_best)
       cj["against_best"] = {{"p_beyond_best", num(c.p_beyond_best)},
                             {"p_best_beyond", num(c.p_best_beyond)},

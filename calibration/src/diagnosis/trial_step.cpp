@@ -47,6 +47,30 @@ double realised_delta_bic(const Diagnosis& d, double ss_trial, double ss_baselin
 
 }  // namespace
 
+double straight_line_miss(const Candidate& c) {
+  if (!c.trial.run) return 0.0;
+  return std::abs((c.trial.baseline_ss - c.trial.weighted_ss) - c.test.predicted_drop);
+}
+
+void mark_unsettled_orders(Diagnosis& d) {
+  d.refit_to_settle.clear();
+  if (d.candidates.empty() || !d.candidates.front().significant) return;
+  const Candidate& first = d.candidates.front();
+  d.refit_to_settle.push_back(first.effect);
+  for (std::size_t i = 1; i < d.candidates.size(); ++i) {
+    Candidate& c = d.candidates[i];
+    if (!c.significant) continue;
+    // Trials weighed on the same rows supersede the linearisation (as they do for the order itself);
+    // without them, the linear comparisons with the first decide.
+    const bool trials_compared =
+        first.trial.run && c.trial.run && c.trial.rows_compared == first.trial.rows_compared;
+    c.order_unsettled = trials_compared && c.trial.weighted_ss - first.trial.weighted_ss < straight_line_miss(c);
+    const bool both_beyond = c.tested_against_best && c.p_beyond_best < d.options.alpha;
+    const bool linear_doubt = c.indistinguishable_from_best || both_beyond;
+    if (c.order_unsettled || (!trials_compared && linear_doubt)) d.refit_to_settle.push_back(c.effect);
+  }
+}
+
 double ranking_delta_bic(const Candidate& c) {
   return c.trial.run ? std::min(c.trial.delta_bic, c.test.delta_bic) : c.test.delta_bic;
 }

@@ -23,6 +23,8 @@ EffectRegistry& effect_registry() {
 void validate(const Effect& e) {
   const std::string where = "effect '" + e.name + "'";
   if (e.name.empty()) throw std::invalid_argument("effect registration: name is empty");
+  // `tilth diagnose DIR --add best` means the diagnosis's choice, never an effect of that name.
+  if (e.name == "best") throw std::invalid_argument("effect registration: 'best' is reserved (--add best)");
   if (e.parameters.empty()) throw std::invalid_argument(where + ": parameters: expected at least one");
   if (e.citation.empty()) throw std::invalid_argument(where + ": citation: expected the published model it follows");
   std::set<std::string> seen;

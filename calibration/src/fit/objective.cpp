@@ -21,13 +21,8 @@ StageObjective::StageObjective(const Job& job, const ParameterSpace& space, Data
     : job_(job), space_(space), selection_(std::move(selection)), executor_(executor), stage_(std::move(stage_name)) {
   free_ = space_.free_names();
   points_ = selected_points(job_, selection_);
-  auto name_points = [&](std::size_t d) {
+  for (std::size_t d : covered_datasets(job_, selection_))
     for (const auto& p : job_.datasets.at(d).data.points) point_names_.push_back(job_.datasets[d].id + " " + p.label);
-  };
-  if (selection_.empty())
-    for (std::size_t d = 0; d < job_.datasets.size(); ++d) name_points(d);
-  else
-    for (std::size_t d : selection_) name_points(d);
   best_ = std::numeric_limits<double>::infinity();
 }
 

@@ -45,15 +45,17 @@ bool interpolate(const std::vector<double>& xs, const std::vector<double>& ys, d
 
 }  // namespace
 
+DataSelection covered_datasets(const Job& job, const DataSelection& sel) {
+  if (!sel.empty()) return sel;
+  DataSelection all(job.datasets.size());
+  for (std::size_t d = 0; d < all.size(); ++d) all[d] = d;
+  return all;
+}
+
 std::vector<const DataPoint*> selected_points(const Job& job, const DataSelection& sel) {
   std::vector<const DataPoint*> out;
-  auto add = [&](std::size_t d) {
+  for (std::size_t d : covered_datasets(job, sel))
     for (const auto& p : job.datasets.at(d).data.points) out.push_back(&p);
-  };
-  if (sel.empty())
-    for (std::size_t d = 0; d < job.datasets.size(); ++d) add(d);
-  else
-    for (std::size_t d : sel) add(d);
   return out;
 }
 
@@ -73,12 +75,8 @@ DataSelection select_datasets(const Job& job, const std::vector<std::string>& id
 
 RequestPlan plan_requests(const Job& job, const ParameterMap& full_params, const DataSelection& sel) {
   RequestPlan plan;
-  DataSelection all;
-  if (sel.empty())
-    for (std::size_t d = 0; d < job.datasets.size(); ++d) all.push_back(d);
-  const DataSelection& use = sel.empty() ? all : sel;
   std::map<std::string, std::size_t> by_key;  // request JSON dump → index (dedupe identical runs)
-  for (std::size_t d : use) {
+  for (std::size_t d : covered_datasets(job, sel)) {
     const auto& jd = job.datasets.at(d);
     // Group this data set's points by their request covariates; collect the observables asked for.
     std::map<std::map<std::string, double>, std::set<std::string>> groups;

@@ -108,6 +108,10 @@ struct Candidate {
     int rows_compared = 0;
     double baseline_ss = 0.0;
   } trial;
+  // A significant runner-up whose order against the first its trial does not settle: its trial
+  // is short of the first's by less than its own straight line missed what that trial reached
+  // (its law curves, so a refit may still go past the first; mark_unsettled_orders, trial_step.hpp).
+  bool order_unsettled = false;
   Eigen::MatrixXd Z;                // whitened sensitivities on the tested rows (not serialised)
   SensitivityNoise Z_noise;         // whitened noise of Z's rows (empty: exact; not serialised)
   Restriction restriction;          // the γ its test admits (bounds, measured side; not serialised)
@@ -144,6 +148,11 @@ struct Diagnosis {
   // Trial steps (trial_step.hpp): whether they changed the first, and what they found.
   bool trial_reranked = false;
   std::vector<std::string> trial_findings;
+  // What `tilth diagnose DIR --add best` refits: the first significant candidate, and beside it
+  // every significant one whose order against it is not settled (unsettled by the trials, or,
+  // without comparable trials, indistinguishable or both beyond each other). Empty when no
+  // candidate is significant.
+  std::vector<std::string> refit_to_settle;
   double wall_s = 0;
   TestedRows rows;                         // what was tested (not serialised)
 };

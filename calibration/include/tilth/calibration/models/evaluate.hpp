@@ -60,6 +60,8 @@ Predictions evaluate(const Job& job, const ParameterMap& full_params, Executor& 
 std::vector<Predictions> evaluate_batch(const Job& job, const std::vector<ParameterMap>& params,
                                         Executor& executor, const DataSelection& sel = {});
 
+// The data sets a selection covers, in its order (every data set, in job order, when it is empty).
+DataSelection covered_datasets(const Job& job, const DataSelection& sel = {});
 // Selected points in data order.
 std::vector<const DataPoint*> selected_points(const Job& job, const DataSelection& sel = {});
 // Indices of the data sets with the given ids (throws std::invalid_argument on an unknown id).
