@@ -6,7 +6,7 @@
 #     SET: standin | reduced | paper | planted | planted:EFFECT   (default: standin reduced planted)
 #          planted: the planted-effect DEM data of issue 6, in experiments_data/planted/
 #          planted:EFFECT: one of them only (EFFECT: rolling, capillary, rolling_strong,
-#          tool_friction, capillary_weak, null, damping), e.g. planted:capillary
+#          tool_friction, tool_friction_replicated, capillary_weak, null, damping), e.g. planted:capillary
 #     --tilth BIN  the tilth binary (default build/apps/tilth)
 #     --into DIR   write into DIR/experiments_data/reference/ (specs copied there) instead of the
 #                  source tree; the commands, run from DIR, are byte-for-byte the committed ones,
@@ -22,7 +22,7 @@ while [ $# -gt 0 ]; do
     --tilth) tilth="$(cd "$(dirname "$2")" && pwd)/$(basename "$2")"; shift 2 ;;
     --into) into="$2"; shift 2 ;;
     standin|reduced|paper|planted) sets+=("$1"); shift ;;
-    planted:rolling|planted:capillary|planted:rolling_strong|planted:tool_friction|planted:capillary_weak|planted:null|planted:damping)
+    planted:rolling|planted:capillary|planted:rolling_strong|planted:tool_friction|planted:tool_friction_replicated|planted:capillary_weak|planted:null|planted:damping)
       sets+=("$1"); shift ;;
     *) echo "regenerate_reference.sh: unknown argument '$1' (expected --tilth BIN, --into DIR, standin, reduced, paper, planted, planted:EFFECT)" >&2; exit 2 ;;
   esac
@@ -48,6 +48,7 @@ synth() {  # the committed command of one data set: synth NAME [FOLDER]
 planted() {  # one planted-effect set: its soil bin and, where it has one, its shear box
   case "$1" in
     damping) synth planted_damping_soil_bin planted ;;  # its job takes the tool-friction set's shear box (no tool there)
+    tool_friction_replicated) synth planted_tool_friction_replicated_shear_box planted ;;  # four specimens; the soil bin is tool_friction's
     *)
       synth "planted_$1_soil_bin" planted
       synth "planted_$1_shear_box" planted
@@ -68,7 +69,7 @@ for set in "${sets[@]}"; do
       synth soil_bin_reduced
       ;;
     planted)
-      for effect in rolling capillary rolling_strong tool_friction capillary_weak null damping; do planted "$effect"; done
+      for effect in rolling capillary rolling_strong tool_friction tool_friction_replicated capillary_weak null damping; do planted "$effect"; done
       ;;
     planted:*) planted "${set#planted:}" ;;
     paper)
@@ -79,6 +80,7 @@ for set in "${sets[@]}"; do
   esac
   if [ -z "$into" ]; then
     plan="experiments_data/reference/reproduce_$set.json"
-    [ -f "$plan" ] && "$tilth" reproduce --plan "$plan" --refresh-checksums
+    # (An if, not `[ -f ] &&`: a set without a plan, such as planted, must not end the script with status 1.)
+    if [ -f "$plan" ]; then "$tilth" reproduce --plan "$plan" --refresh-checksums; fi
   fi
 done

@@ -72,7 +72,7 @@ TEST(ReproduceReference, EveryCommittedSyntheticFileRecordsItsCommittedSpecAndCo
       ++checked;
     }
   }
-  EXPECT_GE(checked, 22) << "the committed synthetic files: 9 of experiments_data/reference, 13 of planted";
+  EXPECT_GE(checked, 23) << "the committed synthetic files: 9 of experiments_data/reference, 14 of planted";
 }
 
 TEST(ReproduceReference, CommittedPlansMatchTheirDataFiles) {
