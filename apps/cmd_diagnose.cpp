@@ -41,18 +41,21 @@ void write_report(const std::string& dir, bool quiet) {
 
 // The --add list with "best" replaced by the diagnosis's choice: its first significant candidate and
 // each one whose order against it is not settled (Diagnosis::refit_to_settle), so one command ends
-// on the refit that fits best. The diagnosis is rerun for that (its runs come from the store) and
-// written, as `tilth diagnose DIR` would.
+// on the refit that fits best. The diagnosis is rerun for that (from the run store, unless
+// --no-store) and written with the directory's report, as `tilth diagnose DIR` would.
 std::vector<std::string> effects_to_add(const DiagnoseArgs& a, const FitDirectory& fd, Executor& exec,
                                         const DiagnosisOptions& opt) {
   if (std::find(a.add.begin(), a.add.end(), "best") == a.add.end()) return a.add;
   const Diagnosis d = diagnose(fd.job, fd.fit, exec, opt);
   write_diagnosis(a.dir, d);
-  if (d.refit_to_settle.empty())
+  if (d.refit_to_settle.empty()) {
+    if (!a.no_report) write_report(a.dir, a.quiet);  // the report shows the diagnosis just written
     throw std::runtime_error(fmt::format(
-        "--add best: no registered effect is significant in the diagnosis of '{}' (Bonferroni p < {}), so there is "
-        "nothing to add; see {}, or name an effect (--add EFFECT) to refit with it anyway",
-        a.dir, d.options.alpha, (std::filesystem::path(a.dir) / "diagnosis.md").string()));
+        "--add best: no {}effect is significant in the diagnosis of '{}' (Bonferroni p < {}), so there is nothing "
+        "to add; see {}, or name an effect (--add EFFECT) to refit with it anyway",
+        a.effects.empty() ? "registered " : "tested ", a.dir, d.options.alpha,
+        (std::filesystem::path(a.dir) / "diagnosis.md").string()));
+  }
   std::cout << "--add best: " << d.refit_to_settle.front() << " (the diagnosis's first)";
   for (std::size_t k = 1; k < d.refit_to_settle.size(); ++k)
     std::cout << (k == 1 ? ", and " : ", ") << d.refit_to_settle[k];

@@ -6,6 +6,8 @@
 // curves); one whose trial landed on its line cannot go much past it, so the first's lead is settled.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "tilth/calibration/diagnosis/diagnosis.hpp"
 #include "tilth/calibration/diagnosis/trial_step.hpp"
 
@@ -25,6 +27,7 @@ Candidate tried(const std::string& name, double predicted, double trial_ss) {
   c.trial.run = true;
   c.trial.weighted_ss = trial_ss;
   c.trial.baseline_ss = kBaselineSS;
+  c.trial.predicted_ss = kBaselineSS - predicted;  // the straight line's SS at the trial point
   c.trial.rows_compared = 24;
   return c;
 }
@@ -90,12 +93,13 @@ TEST(UnsettledOrders, WithoutComparableTrialsOnlyTheLinearComparisonsCount) {
   Candidate both_beyond = no_trial;
   both_beyond.effect = "both_beyond";
   both_beyond.tested_against_best = true;
-  both_beyond.p_beyond_best = 0.001;
+  both_beyond.p_beyond_best = 0.001;  // significant beyond the first (and the first beyond it)
   both_beyond.p_best_beyond = 0.002;
   Candidate weak = tried("not_significant", 150.0, 150.0);
   weak.significant = false;
   Diagnosis d = with({first, no_trial, other_rows, indistinguishable, both_beyond, weak});
   mark_unsettled_orders(d);
+  EXPECT_TRUE(std::isnan(straight_line_miss(d.candidates[1]))) << "no trial, no miss";
   EXPECT_FALSE(d.candidates[1].order_unsettled);
   EXPECT_FALSE(d.candidates[2].order_unsettled) << "trials weighed on other rows are not compared";
   EXPECT_FALSE(d.candidates[5].order_unsettled) << "only significant runner-ups are weighed";

@@ -371,14 +371,16 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
                                   best->effect, c.effect, p_text(c.p_beyond_best), c.effect, best->effect,
                                   p_text(c.p_best_beyond), best->effect, c.effect));
         else if (c.p_beyond_best >= opt.alpha && c.order_unsettled)
-          F.push_back(fmt::format("{} explains nothing significant beyond {} on the straight line (p = {}), but the "
-                                  "trials do not settle their order: {}'s run reached weighted SS {:.4g} against {}'s "
-                                  "{:.4g}, a gap of {:.3g}, while {}'s straight line missed what its run reached by "
-                                  "{:.3g}: its law curves, and refitted it may still go past {}",
-                                  c.effect, best->effect, p_text(c.p_beyond_best), best->effect,
-                                  best->trial.weighted_ss, c.effect, c.trial.weighted_ss,
-                                  c.trial.weighted_ss - best->trial.weighted_ss, c.effect, straight_line_miss(c),
-                                  best->effect));
+          F.push_back(fmt::format(
+              "{} explains nothing significant beyond {} on the straight line (p = {}), but the trials do not settle "
+              "their order: {}'s run reached weighted SS {:.4g} against {}'s {:.4g}{}, while {}'s straight line missed "
+              "what its run reached by {:.3g}: its law curves, and refitted it may still go past {}",
+              c.effect, best->effect, p_text(c.p_beyond_best), best->effect, best->trial.weighted_ss, c.effect,
+              c.trial.weighted_ss,
+              c.trial.weighted_ss > best->trial.weighted_ss
+                  ? fmt::format(", a gap of {:.3g}", c.trial.weighted_ss - best->trial.weighted_ss)
+                  : std::string(" (already lower)"),
+              c.effect, straight_line_miss(c), best->effect));
         else if (c.p_beyond_best >= opt.alpha)
           F.push_back(fmt::format("{} explains nothing significant beyond {} (p = {}), {} a significant part beyond "
                                   "it (p = {}): a runner-up that correlates with the same miss",

@@ -137,6 +137,7 @@ nlohmann::json diagnosis_to_json(const Diagnosis& d) {
                      {"rows_compared", c.trial.rows_compared},
                      {"baseline_ss_compared", num(c.trial.baseline_ss)},
                      {"ranking_delta_bic", num(ranking_delta_bic(c))},
+                     {"predicted_weighted_ss_compared", num(c.trial.predicted_ss)},
                      {"straight_line_miss", num(straight_line_miss(c))},
                      {"order_unsettled", c.order_unsettled}};
     if (c.tested_against_best)

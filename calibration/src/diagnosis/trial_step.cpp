@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <stdexcept>
 
@@ -48,12 +49,13 @@ double realised_delta_bic(const Diagnosis& d, double ss_trial, double ss_baselin
 }  // namespace
 
 double straight_line_miss(const Candidate& c) {
-  if (!c.trial.run) return 0.0;
-  return std::abs((c.trial.baseline_ss - c.trial.weighted_ss) - c.test.predicted_drop);
+  if (!c.trial.run) return std::numeric_limits<double>::quiet_NaN();
+  return std::abs(c.trial.weighted_ss - c.trial.predicted_ss);
 }
 
 void mark_unsettled_orders(Diagnosis& d) {
   d.refit_to_settle.clear();
+  for (auto& c : d.candidates) c.order_unsettled = false;
   if (d.candidates.empty() || !d.candidates.front().significant) return;
   const Candidate& first = d.candidates.front();
   d.refit_to_settle.push_back(first.effect);
@@ -65,8 +67,8 @@ void mark_unsettled_orders(Diagnosis& d) {
     const bool trials_compared =
         first.trial.run && c.trial.run && c.trial.rows_compared == first.trial.rows_compared;
     c.order_unsettled = trials_compared && c.trial.weighted_ss - first.trial.weighted_ss < straight_line_miss(c);
-    const bool both_beyond = c.tested_against_best && c.p_beyond_best < d.options.alpha;
-    const bool linear_doubt = c.indistinguishable_from_best || both_beyond;
+    const bool beyond_first = c.tested_against_best && c.p_beyond_best < d.options.alpha;
+    const bool linear_doubt = c.indistinguishable_from_best || beyond_first;
     if (c.order_unsettled || (!trials_compared && linear_doubt)) d.refit_to_settle.push_back(c.effect);
   }
 }
@@ -178,6 +180,20 @@ std::size_t rank_by_trial_steps(Diagnosis& d, const Job& job, const FitResult& f
   for (std::size_t k = 0; k < tried.size(); ++k) {
     ss[k] = sum_kept(d.rows.r - d.rows.whitened_change(fit, preds[k], failed_point));
   }
+  // The straight line's prediction at each trial point, on the same rows: r − Zγ − JΔθ with the
+  // trial's own γ (the clamped start) and Δθ (the re-tuned parameters as run).
+  std::vector<double> predicted_ss(tried.size(), 0.0);
+  for (std::size_t k = 0; k < tried.size(); ++k) {
+    const Candidate& c = d.candidates[tried[k]];
+    Eigen::VectorXd step = Eigen::VectorXd::Zero(d.rows.r.size());
+    for (std::size_t j = 0; j < c.parameters.size(); ++j)
+      step += c.Z.col(static_cast<Eigen::Index>(j)) * (c.parameters[j].start - c.parameters[j].neutral);
+    for (std::size_t j = 0; j < fit.free_parameters.size(); ++j) {
+      const std::string& name = fit.free_parameters[j];
+      step += d.rows.J.col(static_cast<Eigen::Index>(j)) * (maps[k].at(name) - fit.parameter(name).value);
+    }
+    predicted_ss[k] = sum_kept(d.rows.r - step);
+  }
   for (std::size_t k = 0; k < tried.size(); ++k) {
     Candidate& c = d.candidates[tried[k]];
     c.trial.run = true;
@@ -185,6 +201,7 @@ std::size_t rank_by_trial_steps(Diagnosis& d, const Job& job, const FitResult& f
     c.trial.weighted_ss = ss[k];
     c.trial.rows_compared = kept;
     c.trial.baseline_ss = baseline_ss;
+    c.trial.predicted_ss = predicted_ss[k];
     c.trial.delta_bic = realised_delta_bic(d, ss[k], baseline_ss, kept, c.parameters.size());
   }
 

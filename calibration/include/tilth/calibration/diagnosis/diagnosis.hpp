@@ -107,6 +107,9 @@ struct Candidate {
     // then the rows where every trial succeeded (weighted_ss and baseline_ss on those alone).
     int rows_compared = 0;
     double baseline_ss = 0.0;
+    // What the score test's straight line predicts at the trial point on those rows:
+    // Σ (r − Zγ − JΔθ)², γ and Δθ the trial's own step (its effect and re-tuned parameters).
+    double predicted_ss = 0.0;
   } trial;
   // A significant runner-up whose order against the first its trial does not settle: its trial
   // is short of the first's by less than its own straight line missed what that trial reached
@@ -150,7 +153,7 @@ struct Diagnosis {
   std::vector<std::string> trial_findings;
   // What `tilth diagnose DIR --add best` refits: the first significant candidate, and beside it
   // every significant one whose order against it is not settled (unsettled by the trials, or,
-  // without comparable trials, indistinguishable or both beyond each other). Empty when no
+  // without comparable trials, indistinguishable from it or significant beyond it). Empty when no
   // candidate is significant.
   std::vector<std::string> refit_to_settle;
   double wall_s = 0;

@@ -54,8 +54,8 @@ double ranking_delta_bic(const Candidate& c);
 // and appends its finding to d.trial_findings. Returns the simulations it ran.
 std::size_t rank_by_trial_steps(Diagnosis& d, const Job& job, const FitResult& fit, Executor& executor);
 
-// How far a trial's straight line missed what its run reached: |realised drop − predicted drop|,
-// the realised drop on the rows the trials were compared on. 0 without a trial.
+// How far a trial's straight line missed what its run reached, |weighted_ss − predicted_ss|, both
+// on the rows the trials were compared on (Candidate::Trial). NaN without a trial.
 double straight_line_miss(const Candidate& c);
 
 // After the trials and compare_with_best: which significant runner-ups the data do not yet put
@@ -64,11 +64,11 @@ double straight_line_miss(const Candidate& c);
 // its trial, so a first whose trial beat it is settled. One whose line missed its trial by more
 // than the gap to the first's may still pass it when refitted: measured on rolling resistance
 // planted at μ_r 0.06 over depth and speed (DEM, session 16), capillary's trial reached weighted SS
-// 101.9 and rolling's 157.8 (gap 55.9, rolling's line missed by 87.8); refitted, rolling reached
+// 101.9 and rolling's 157.8 (gap 55.9, rolling's line missed by 106.6); refitted, rolling reached
 // 28.6 and capillary 82.7. Sets Candidate::order_unsettled and Diagnosis::refit_to_settle. Trials
 // weighed on the same rows supersede the linearisation; a runner-up without one is refitted beside
-// the first when compare_with_best found the two indistinguishable or each significant beyond the
-// other.
+// the first when compare_with_best found the two indistinguishable, or the runner-up significant
+// beyond the first (whether or not the first is beyond it too).
 void mark_unsettled_orders(Diagnosis& d);
 
 }  // namespace tilth::calibration
