@@ -12,6 +12,16 @@
 
 namespace tilth::calibration {
 
+namespace {
+// γ of a candidate's one-step start: each effect parameter's clamped start less its neutral value.
+Eigen::VectorXd start_step(const Candidate& c) {
+  Eigen::VectorXd gamma(static_cast<Eigen::Index>(c.parameters.size()));
+  for (std::size_t j = 0; j < c.parameters.size(); ++j)
+    gamma(static_cast<Eigen::Index>(j)) = c.parameters[j].start - c.parameters[j].neutral;
+  return gamma;
+}
+}  // namespace
+
 ParameterMap joint_linearised_step(const ParameterMap& one_step, const FitResult& baseline, const TestedRows& rows,
                                    const Candidate& c, const ParameterSpace& space) {
   const Eigen::Index q = static_cast<Eigen::Index>(c.parameters.size());
@@ -19,12 +29,7 @@ ParameterMap joint_linearised_step(const ParameterMap& one_step, const FitResult
   if (rows.J.cols() != p || c.Z.cols() != q || c.Z.rows() != rows.r.size()) return {};
   ParameterMap out = one_step;
   if (p == 0) return out;  // nothing is re-tuned: the joint step is the one-step start
-  Eigen::VectorXd gamma(q);
-  for (Eigen::Index j = 0; j < q; ++j) {
-    const CandidateParameter& cp = c.parameters[static_cast<std::size_t>(j)];
-    gamma(j) = cp.start - cp.neutral;
-  }
-  const Eigen::VectorXd dtheta = rows.J.completeOrthogonalDecomposition().solve(rows.r - c.Z * gamma);
+  const Eigen::VectorXd dtheta = rows.J.completeOrthogonalDecomposition().solve(rows.r - c.Z * start_step(c));
   if (!dtheta.allFinite()) return {};
   for (Eigen::Index k = 0; k < p; ++k) {
     const std::string& name = baseline.free_parameters[static_cast<std::size_t>(k)];
@@ -185,9 +190,7 @@ std::size_t rank_by_trial_steps(Diagnosis& d, const Job& job, const FitResult& f
   std::vector<double> predicted_ss(tried.size(), 0.0);
   for (std::size_t k = 0; k < tried.size(); ++k) {
     const Candidate& c = d.candidates[tried[k]];
-    Eigen::VectorXd step = Eigen::VectorXd::Zero(d.rows.r.size());
-    for (std::size_t j = 0; j < c.parameters.size(); ++j)
-      step += c.Z.col(static_cast<Eigen::Index>(j)) * (c.parameters[j].start - c.parameters[j].neutral);
+    Eigen::VectorXd step = c.Z * start_step(c);
     for (std::size_t j = 0; j < fit.free_parameters.size(); ++j) {
       const std::string& name = fit.free_parameters[j];
       step += d.rows.J.col(static_cast<Eigen::Index>(j)) * (maps[k].at(name) - fit.parameter(name).value);
