@@ -141,7 +141,14 @@ TEST(TrialSteps, ALawTheStraightLineUnderStatesIsRankedByWhatItsRunReaches) {
   EXPECT_LT(curved.trial.weighted_ss, 0.5 * (o.with.rss - curved.test.predicted_drop));
   EXPECT_NEAR(mimic.trial.weighted_ss, o.with.rss - mimic.test.predicted_drop, 0.05 * o.with.rss);
   EXPECT_LT(curved.trial.weighted_ss, mimic.trial.weighted_ss);
-  EXPECT_DOUBLE_EQ(ranking_delta_bic(curved), std::min(curved.trial.delta_bic, curved.test.delta_bic));
+  // The secant through each trial (the trial's change less the re-tuning's JΔθ) replaces the small
+  // step's straight line as the prediction: for the linear mimic the two agree, for the curved law
+  // the secant predicts beyond its own trial (the refit goes on down the chord).
+  ASSERT_TRUE(std::isfinite(curved.trial.secant_delta_bic));
+  ASSERT_TRUE(std::isfinite(mimic.trial.secant_delta_bic));
+  EXPECT_NEAR(mimic.trial.secant_drop, mimic.test.predicted_drop, 0.05 * mimic.test.predicted_drop);
+  EXPECT_GT(curved.trial.secant_drop, o.with.rss - curved.trial.weighted_ss);
+  EXPECT_DOUBLE_EQ(ranking_delta_bic(curved), std::min(curved.trial.delta_bic, curved.trial.secant_delta_bic));
   // The trial point is the effect at its clamped one-step estimate.
   EXPECT_DOUBLE_EQ(curved.trial.point.at("test_curved_a"), curved.parameters[0].start);
   // Cost: the sensitivity run and the trial, 2 evaluations for the one parameter.

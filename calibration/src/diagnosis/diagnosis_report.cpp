@@ -139,6 +139,7 @@ nlohmann::json diagnosis_to_json(const Diagnosis& d) {
                      {"ranking_delta_bic", num(ranking_delta_bic(c))},
                      {"predicted_weighted_ss_compared", num(c.trial.predicted_ss)},
                      {"straight_line_miss", num(straight_line_miss(c))},
+                     {"secant_predicted_drop", num(c.trial.secant_drop)},
                      {"order_unsettled", c.order_unsettled}};
     if (c.tested_against_best)
       cj["against_best"] = {{"p_beyond_best", num(c.p_beyond_best)},
@@ -204,7 +205,8 @@ std::string diagnosis_markdown(const Diagnosis& d) {
   for (const auto& f : d.findings) s += "- " + f + "\n";
   s += fmt::format("\n## Candidate effects\n\nSignificance: Bonferroni-adjusted p < {} over {} tested candidates; "
                    "confounded when nu < {}; ranked by predicted delta BIC; two or more significant ones then by the "
-                   "better of predicted and realised delta BIC (trial: a run at the linearised step).\n\n",
+                   "better of the secant's predicted and the realised delta BIC (trial: a run at the linearised step; the "
+                   "secant: the score test with the signature put through that run).\n\n",
                    d.options.alpha, d.family_size, d.options.nu_threshold);
   s += "| rank | effect | status | LM | p | Bonferroni p | F | p(F) | predicted drop | nu | delta AIC | delta BIC | trial SS "
        "(delta BIC) | one-step |\n"

@@ -11,10 +11,36 @@ namespace tilth::calibration {
 
 SecantPrediction secant_prediction(const Diagnosis& d, const Candidate& c, const FitResult& baseline,
                                    const Predictions& at_one_step) {
+  const Eigen::Index n = d.rows.r.size();
+  if (at_one_step.points.size() != baseline.points.size()) {
+    SecantPrediction out;
+    out.reason = "the one-step run does not match the diagnosis's rows";
+    return out;
+  }
+  // A tested point whose run failed (a cut without a steady state) says nothing of the law there:
+  // its row keeps the small step's signature, and the update acts on the other rows alone.
+  std::vector<bool> row_failed(static_cast<std::size_t>(n), false);
+  std::string first_failure;
+  for (std::size_t k = 0; k < row_failed.size(); ++k)
+    for (std::size_t i : d.rows.rows[k].members) {
+      const Prediction& p = at_one_step.points[i];
+      if (p.ok) continue;
+      row_failed[k] = true;
+      if (first_failure.empty())
+        first_failure = fmt::format("{} ({}): {}", baseline.points[i].label, baseline.points[i].dataset, p.error);
+    }
+  return secant_prediction_from_change(d, c, d.rows.whitened_change(baseline, at_one_step), row_failed,
+                                       first_failure);
+}
+
+SecantPrediction secant_prediction_from_change(const Diagnosis& d, const Candidate& c, Eigen::VectorXd dR,
+                                               const std::vector<bool>& row_failed, const std::string& first_failure) {
   SecantPrediction out;
+  out.first_failure = first_failure;
   const Eigen::Index q = static_cast<Eigen::Index>(c.parameters.size());
   const Eigen::Index n = d.rows.r.size();
-  if (q == 0 || c.Z.cols() != q || c.Z.rows() != n || at_one_step.points.size() != baseline.points.size()) {
+  if (q == 0 || c.Z.cols() != q || c.Z.rows() != n || dR.size() != n ||
+      row_failed.size() != static_cast<std::size_t>(n)) {
     out.reason = "the one-step run does not match the diagnosis's rows";
     return out;
   }
@@ -30,18 +56,6 @@ SecantPrediction secant_prediction(const Diagnosis& d, const Candidate& c, const
     out.reason = "the one-step start is the neutral value";
     return out;
   }
-  // A tested point whose run failed (a cut without a steady state) says nothing of the law there:
-  // its row keeps the small step's signature, and the update acts on the other rows alone.
-  std::vector<bool> row_failed(static_cast<std::size_t>(n), false);
-  for (std::size_t k = 0; k < row_failed.size(); ++k)
-    for (std::size_t i : d.rows.rows[k].members) {
-      const Prediction& p = at_one_step.points[i];
-      if (p.ok) continue;
-      row_failed[k] = true;
-      if (out.first_failure.empty())
-        out.first_failure = fmt::format("{} ({}): {}", baseline.points[i].label, baseline.points[i].dataset, p.error);
-    }
-  Eigen::VectorXd dR = d.rows.whitened_change(baseline, at_one_step);
   const Eigen::VectorXd small_step = c.Z * gamma;
   for (Eigen::Index k = 0; k < n; ++k)
     if (row_failed[static_cast<std::size_t>(k)]) {
@@ -64,6 +78,7 @@ SecantPrediction secant_prediction(const Diagnosis& d, const Candidate& c, const
   const ScoreTest t = score_test(d.rows.r, ResidualProjector(d.rows.J), Z_secant, so, {}, c.restriction);
   out.available = true;
   out.predicted_drop = t.predicted_drop;
+  out.delta_bic = t.delta_bic;
   return out;
 }
 

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "tilth/calibration/diagnosis/secant_prediction.hpp"
 #include "tilth/calibration/models/evaluate.hpp"
 
 namespace tilth::calibration {
@@ -79,7 +80,9 @@ void mark_unsettled_orders(Diagnosis& d) {
 }
 
 double ranking_delta_bic(const Candidate& c) {
-  return c.trial.run ? std::min(c.trial.delta_bic, c.test.delta_bic) : c.test.delta_bic;
+  if (!c.trial.run) return c.test.delta_bic;
+  const double predicted = std::isfinite(c.trial.secant_delta_bic) ? c.trial.secant_delta_bic : c.test.delta_bic;
+  return std::min(c.trial.delta_bic, predicted);
 }
 
 std::size_t rank_by_trial_steps(Diagnosis& d, const Job& job, const FitResult& fit, Executor& executor) {
@@ -186,16 +189,27 @@ std::size_t rank_by_trial_steps(Diagnosis& d, const Job& job, const FitResult& f
     ss[k] = sum_kept(d.rows.r - d.rows.whitened_change(fit, preds[k], failed_point));
   }
   // The straight line's prediction at each trial point, on the same rows: r − Zγ − JΔθ with the
-  // trial's own γ (the clamped start) and Δθ (the re-tuned parameters as run).
-  std::vector<double> predicted_ss(tried.size(), 0.0);
+  // trial's own γ (the clamped start) and Δθ (the re-tuned parameters as run). And the secant's
+  // prediction through the trial: its change less the re-tuning's linearised share JΔθ is the
+  // effect's own chord from neutral to γ (a row some trial failed on keeps the small step's Z).
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> predicted_ss(tried.size(), 0.0), secant_drop(tried.size(), nan), secant_bic(tried.size(), nan);
+  std::vector<bool> row_left_out(keep.size());
+  for (std::size_t r = 0; r < keep.size(); ++r) row_left_out[r] = !keep[r];
   for (std::size_t k = 0; k < tried.size(); ++k) {
     const Candidate& c = d.candidates[tried[k]];
-    Eigen::VectorXd step = c.Z * start_step(c);
+    Eigen::VectorXd retune = Eigen::VectorXd::Zero(d.rows.r.size());
     for (std::size_t j = 0; j < fit.free_parameters.size(); ++j) {
       const std::string& name = fit.free_parameters[j];
-      step += d.rows.J.col(static_cast<Eigen::Index>(j)) * (maps[k].at(name) - fit.parameter(name).value);
+      retune += d.rows.J.col(static_cast<Eigen::Index>(j)) * (maps[k].at(name) - fit.parameter(name).value);
     }
-    predicted_ss[k] = sum_kept(d.rows.r - step);
+    predicted_ss[k] = sum_kept(d.rows.r - c.Z * start_step(c) - retune);
+    const SecantPrediction s =
+        secant_prediction_from_change(d, c, d.rows.whitened_change(fit, preds[k], failed_point) - retune, row_left_out);
+    if (s.available) {
+      secant_drop[k] = s.predicted_drop;
+      secant_bic[k] = s.delta_bic;
+    }
   }
   for (std::size_t k = 0; k < tried.size(); ++k) {
     Candidate& c = d.candidates[tried[k]];
@@ -205,11 +219,19 @@ std::size_t rank_by_trial_steps(Diagnosis& d, const Job& job, const FitResult& f
     c.trial.rows_compared = kept;
     c.trial.baseline_ss = baseline_ss;
     c.trial.predicted_ss = predicted_ss[k];
+    c.trial.secant_drop = secant_drop[k];
+    c.trial.secant_delta_bic = secant_bic[k];
     c.trial.delta_bic = realised_delta_bic(d, ss[k], baseline_ss, kept, c.parameters.size());
   }
 
   // Reorder the significant candidates among their own places, each by the better of its
-  // predicted and its realised ΔBIC. A realised SS is a point the model with the effect reaches:
+  // predicted and its realised ΔBIC. The prediction is the secant's through the trial (the small
+  // step's straight line where the secant is not available): the trial is a point on the law's
+  // curve, and a refit goes on along it. Measured on rolling resistance planted weak (μ_r 0.03,
+  // DEM, session 17): the trials reached 68.9 (capillary) and 73.3 (rolling), their secants
+  // predicted drops of 166.8 and 184.5 from 229.3; refitted, rolling reached 23.6 and capillary
+  // 42.3. On the other DEM sets (capillary 0.06 and weak, rolling over depth) the order is the same
+  // as by the straight line. A realised SS is a point the model with the effect reaches:
   // the effect explains at least that much, so a trial that beats the prediction (a law the straight
   // line under-states) counts. A trial that falls short of it proves less: one Gauss-Newton step
   // can overshoot a curved law that a refit still fits (measured: rolling resistance planted
@@ -243,6 +265,9 @@ std::size_t rank_by_trial_steps(Diagnosis& d, const Job& job, const FitResult& f
       each += fmt::format("; {}: weighted SS {:.4g} there on the compared rows (baseline {:.4g}), delta BIC {:.4g} "
                           "(predicted {:.4g} on all rows)",
                           c.effect, c.trial.weighted_ss, c.trial.baseline_ss, c.trial.delta_bic, c.test.delta_bic);
+    if (std::isfinite(c.trial.secant_drop))
+      each += fmt::format(", the secant through it predicts a drop of {:.4g} (delta BIC {:.4g})", c.trial.secant_drop,
+                          c.trial.secant_delta_bic);
   }
   d.trial_findings.push_back(fmt::format(
       "trial steps: each significant candidate was run once at its joint linearised step (the effect at its "
@@ -250,11 +275,11 @@ std::size_t rank_by_trial_steps(Diagnosis& d, const Job& job, const FitResult& f
       "weighted SS {:.4g}{}; {}",
       d.rss, each,
       d.trial_reranked
-          ? fmt::format("each ranks by the better of the two (what its model reached is at least what it can "
-                        "explain): {} is first, where the score test's straight-line prediction put {} first",
+          ? fmt::format("each ranks by the better of what its model reached (at least what it can explain) "
+                        "and the secant's prediction through that run: {} is first, where the score test's straight-line prediction put {} first",
                         first.effect, first_before)
-          : fmt::format("each ranks by the better of the two (what its model reached is at least what it can "
-                        "explain): {} stays first",
+          : fmt::format("each ranks by the better of what its model reached (at least what it can explain) "
+                        "and the secant's prediction through that run: {} stays first",
                         first.effect)));
   return sims;
 }

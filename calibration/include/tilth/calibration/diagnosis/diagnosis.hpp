@@ -29,6 +29,7 @@
 //  - one-sided: an estimate outside the effect's bounds, measured side or domain is tested at the
 //    best admissible point (restriction.hpp), with the chi-bar-squared tail of that statistic.
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -110,6 +111,11 @@ struct Candidate {
     // What the score test's straight line predicts at the trial point on those rows:
     // Σ (r − Zγ − JΔθ)², γ and Δθ the trial's own step (its effect and re-tuned parameters).
     double predicted_ss = 0.0;
+    // The secant's predicted drop on every tested row (secant_prediction.hpp): the signature put
+    // through the trial's own change of the rows less the re-tuning's linearised share JΔθ.
+    // NaN when not available.
+    double secant_drop = std::numeric_limits<double>::quiet_NaN();
+    double secant_delta_bic = std::numeric_limits<double>::quiet_NaN();
   } trial;
   // A significant runner-up whose order against the first its trial does not settle: its trial
   // is short of the first's by less than its own straight line missed what that trial reached

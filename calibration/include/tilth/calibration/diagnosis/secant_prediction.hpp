@@ -22,6 +22,7 @@
 // the count and the first failure are reported. Not available (with the reason) when γ̂ is
 // neutral, the run failed on every tested row, or the shapes do not match.
 #include <string>
+#include <vector>
 
 #include "tilth/calibration/diagnosis/diagnosis.hpp"
 #include "tilth/calibration/fit/fit_result.hpp"
@@ -32,6 +33,7 @@ namespace tilth::calibration {
 struct SecantPrediction {
   bool available = false;
   double predicted_drop = 0.0;  // on the diagnosis's tested rows, like ScoreTest::predicted_drop
+  double delta_bic = 0.0;       // the score test's ΔBIC on the secant's signature
   std::string reason;           // why it is not available
   Eigen::Index rows_kept = 0;   // rows whose run failed, left at the small step's signature
   std::string first_failure;    // the first failed point and its error ("" when none failed)
@@ -41,5 +43,12 @@ struct SecantPrediction {
 // predictions at the candidate's one-step start, point for point with `baseline.points`.
 SecantPrediction secant_prediction(const Diagnosis& diagnosis, const Candidate& candidate, const FitResult& baseline,
                                    const Predictions& at_one_step);
+
+// The same from the effect's change of the tested rows itself, ΔR (one entry per row of
+// diagnosis.rows); a row marked in `row_failed` keeps the small step's signature. The trial steps
+// (trial_step.hpp) give it the trial's change less the re-tuning's linearised share, JΔθ.
+SecantPrediction secant_prediction_from_change(const Diagnosis& diagnosis, const Candidate& candidate,
+                                               Eigen::VectorXd dR, const std::vector<bool>& row_failed,
+                                               const std::string& first_failure = "");
 
 }  // namespace tilth::calibration

@@ -16,9 +16,12 @@
 // least-squares re-tuning that goes with γ̂ in the score test's own linearisation. There the
 // linearisation predicts weighted SS rss − predicted_drop; the run says what the model really
 // gives. Its realised ΔBIC is (SS_trial − rss)/σ² + q ln n on the diagnosis's tested rows (σ
-// unknown: n ln(SS_trial/rss) + q ln n). The significant candidates are ordered among themselves by
-// the better of the predicted and the realised ΔBIC (ranking_delta_bic, and why in trial_step.cpp);
-// the rest of the ranking is left as it was.
+// unknown: n ln(SS_trial/rss) + q ln n). The trial also gives a second prediction: its change of the
+// tested rows less the re-tuning's linearised share JΔθ is the law's chord from neutral to γ̂, and
+// the score test with the signature put through it (secant_prediction_from_change) predicts what a
+// refit along that chord reaches (Trial::secant_drop). The significant candidates are ordered among
+// themselves by the better of that predicted and the realised ΔBIC (ranking_delta_bic, and why in
+// trial_step.cpp); the rest of the ranking is left as it was.
 //
 // When: only with two or more significant candidates (with one, there is nothing to order), and
 // only when each of them has room left in the budget of issue 6: at most 2 evaluations per
@@ -45,8 +48,9 @@ namespace tilth::calibration {
 ParameterMap joint_linearised_step(const ParameterMap& one_step, const FitResult& baseline, const TestedRows& rows,
                                    const Candidate& c, const ParameterSpace& space);
 
-// The key the significant candidates are ordered by: min(realised, predicted ΔBIC) with a trial,
-// the predicted ΔBIC without.
+// The key the significant candidates are ordered by: with a trial, min(realised ΔBIC, the secant's
+// predicted ΔBIC), the straight line's where the secant is not available; without, the straight
+// line's predicted ΔBIC.
 double ranking_delta_bic(const Candidate& c);
 
 // Runs the trials and reorders the significant candidates of `d` (already sorted and promoted) by
