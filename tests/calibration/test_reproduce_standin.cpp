@@ -59,6 +59,28 @@ TEST(ReproduceStandin, DiagnosisRanksThePlantedEffectFirstAndItIsAdded) {
   EXPECT_EQ(r.effect, "damping_line");
 }
 
+// The plan's "add": "best" refits the first and each runner-up the trials leave unsettled, and keeps
+// the refit that fits best: the planted damping line, against every other refit's SS.
+TEST(ReproduceStandin, AddBestRefitsTheUnsettledRunnerUpsAndKeepsThePlantedEffect) {
+  const auto& r = shared().r;
+  ASSERT_EQ(r.plan.add_effect, "best");
+  const auto& settle = r.diagnosis.refit_to_settle;
+  ASSERT_FALSE(settle.empty());
+  EXPECT_EQ(settle.front(), "damping_line");
+  // Every unsettled runner-up was refitted beside it, and nothing else.
+  EXPECT_EQ(r.also_refitted, std::vector<std::string>(settle.begin() + 1, settle.end()));
+  EXPECT_EQ(r.report["also_refitted"].size(), r.also_refitted.size());
+  if (r.also_refitted.empty()) return;
+  EXPECT_FALSE(r.settle_finding.empty());
+  for (const auto& e : r.also_refitted) {
+    const auto other = read_json_file((shared().dir / "out" / "dynamic" / ("add_" + e) / "before_after.json").string());
+    EXPECT_GT(other.at("drop").at("rows_weighted_ss_after").get<double>(), r.added.rows_ss_after) << e;
+  }
+  // dynamic/before_after.json is the kept refit's.
+  const auto kept = read_json_file((shared().dir / "out" / "dynamic" / "before_after.json").string());
+  EXPECT_EQ(kept.at("effect").get<std::string>(), "damping_line");
+}
+
 TEST(ReproduceStandin, ReportSetsThePapersValuesBesideTheFittedOnes) {
   // The paper's column carries section 3.9's values for the refit's parameters.
   EXPECT_DOUBLE_EQ(row("damping_c0", "refit")["paper"].get<double>(), 31.5);

@@ -10,6 +10,9 @@
 #include <filesystem>
 #include <memory>
 #include <mutex>
+#include <vector>
+
+#include <fmt/format.h>
 
 #include "tilth/calibration/effects/effect.hpp"
 #include "tilth/calibration/fit/fit.hpp"
@@ -219,23 +222,53 @@ Reproduction run_reproduction(const ReproducePlan& plan, Executor& executor, con
   r.diagnosis = diagnose(r.diagnosis_job, r.diagnosis_fit, exec, dopt);
   write_diagnosis((out / (plan.diagnosis_all_datasets ? "diagnosis" : "dynamic")).string(), r.diagnosis);
 
-  // 4. Add the effect and refit.
-  if (plan.add_effect == "top") {
+  // 4. Add the effect and refit: "top" the diagnosis's first significant candidate; "best" that one
+  // and every runner-up whose order against it the trials do not settle (Diagnosis::refit_to_settle,
+  // trial_step.hpp), each refitted and the best refit kept, as `tilth diagnose DIR --add best`
+  // does; otherwise the effect the plan names.
+  std::vector<std::string> to_refit;
+  if (plan.add_effect == "top" || plan.add_effect == "best") {
     for (const auto& c : r.diagnosis.candidates)
-      if (c.rank == 1 && c.significant) r.effect = c.effect;
+      if (c.rank == 1 && c.significant) to_refit = {c.effect};
+    if (plan.add_effect == "best" && !to_refit.empty()) to_refit = r.diagnosis.refit_to_settle;
   } else {
-    r.effect = plan.add_effect;
+    to_refit = {plan.add_effect};
   }
-  if (!r.effect.empty()) {
-    say(options, "adding '" + r.effect + "' and refitting");
-    r.added = add_effect(r.dynamic_job, r.baseline, r.effect, exec, dopt);
+  std::vector<AddEffectResult> refits;
+  for (std::size_t k = 0; k < to_refit.size(); ++k) {
+    const std::string& effect = to_refit[k];
+    say(options, "adding '" + effect + "' and refitting" +
+                     (to_refit.size() > 1 ? fmt::format(" ({} of {}: the order is not settled)", k + 1, to_refit.size())
+                                          : std::string()));
+    AddEffectResult added = add_effect(r.dynamic_job, r.baseline, effect, exec, dopt);
     // A refit that stopped short of half the predicted drop gets one space-filling restart
-    // (refit_restart.hpp): at a clamped law its start can sit on the flat side.
+    // (refit_restart.hpp): at a clamped law its start can sit on the flat side. The first effect's
+    // restart keeps the directory it always had.
+    const std::string restart_dir = k == 0 ? "restart" : "restart_" + effect;
     restart_short_refit(
-        r.added, r.baseline, dopt,
-        [&](const Job& j) { return fit_stage(j, exec, (out / "dynamic" / "restart").string(), options, "refit restart"); },
+        added, r.baseline, dopt,
+        [&](const Job& j) { return fit_stage(j, exec, (out / "dynamic" / restart_dir).string(), options, "refit restart"); },
         [&](const std::string& s) { say(options, s); });
-    write_add_effect((out / "dynamic").string(), r.added, r.baseline);
+    refits.push_back(std::move(added));
+  }
+  if (!refits.empty()) {
+    std::size_t keep = 0;
+    if (refits.size() > 1) {
+      const AddedComparison c = compare_added_effects(refits);
+      keep = c.order.front();
+      r.settle_finding = c.finding;
+      say(options, c.finding);
+      write_file_atomically((out / "dynamic" / "compare_added.md").string(), c.markdown);
+    }
+    // The kept refit is written last, so dynamic/before_after.json is its.
+    for (std::size_t k = 0; k < refits.size(); ++k)
+      if (k != keep) {
+        write_add_effect((out / "dynamic").string(), refits[k], r.baseline);
+        r.also_refitted.push_back(refits[k].effect);
+      }
+    write_add_effect((out / "dynamic").string(), refits[keep], r.baseline);
+    r.added = std::move(refits[keep]);
+    r.effect = r.added.effect;
     r.effect_added = true;
   } else {
     say(options, "no registered effect is significant: nothing added");

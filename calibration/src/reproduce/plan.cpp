@@ -162,7 +162,7 @@ ReproducePlan load_plan(const std::string& path) {
   p.dynamic_stage = parse_stage(doc, "dynamic", path, faults, ids);
   if (doc.contains("diagnosis")) {
     const auto& d = doc.at("diagnosis");
-    if (!d.is_object()) fault("diagnosis", "expected {\"effects\": [...], \"add\": \"top\" | effect}");
+    if (!d.is_object()) fault("diagnosis", "expected {\"effects\": [...], \"add\": \"top\" | \"best\" | effect}");
     else {
       for (const auto& [k, v] : d.items())
         if (k != "effects" && k != "add" && k != "datasets")
@@ -174,7 +174,7 @@ ReproducePlan load_plan(const std::string& path) {
       }
       if (d.contains("effects")) p.diagnosis_effects = string_list(d.at("effects"), "diagnosis.effects", path, faults);
       if (d.contains("add")) {
-        if (!d.at("add").is_string()) fault("diagnosis.add", "expected \"top\" or an effect name");
+        if (!d.at("add").is_string()) fault("diagnosis.add", "expected \"top\", \"best\" or an effect name");
         else p.add_effect = d.at("add").get<std::string>();
       }
     }

@@ -133,7 +133,8 @@ nlohmann::json reproduction_json(const Reproduction& r) {
                       {"plan", plan.path},
                       {"plan_name", plan.name},
                       {"fidelity", plan.fidelity},
-                      {"effect_added", r.effect_added ? nlohmann::json(r.effect) : nlohmann::json(nullptr)}};
+                      {"effect_added", r.effect_added ? nlohmann::json(r.effect) : nlohmann::json(nullptr)},
+                      {"also_refitted", r.also_refitted}};
   nlohmann::json data = nlohmann::json::array();
   for (const auto& d : plan.datasets) {
     nlohmann::json e = {{"id", d.id}, {"file", d.file_as_written}, {"simulator", d.simulator}, {"sha256", d.sha256}};
@@ -283,7 +284,15 @@ nlohmann::json reproduction_json(const Reproduction& r) {
                                        : std::string("): the data do not show it above their noise, so nothing is added.")));
   else findings.push_back("The diagnosis of the baseline ranks no registered effect.");
   // The plan may name the effect to add (the paper's choice); say where the diagnosis put it.
-  if (r.effect_added && r.effect != top) {
+  if (!r.also_refitted.empty()) {
+    std::string others;
+    for (const auto& e : r.also_refitted) others += (others.empty() ? "'" : ", '") + e + "'";
+    findings.push_back("The trials did not settle the order of '" + top + "' against the runner-ups, so each was " +
+                       "refitted (plan diagnosis.add \"best\"): '" + r.effect + "' is kept, " + others +
+                       " also refitted. " + r.settle_finding);
+  }
+  const bool named = r.plan.add_effect != "top" && r.plan.add_effect != "best";
+  if (r.effect_added && r.effect != top && named) {
     std::string where = "The plan adds '" + r.effect + "' by name (the paper's choice)";
     for (const auto& c : r.diagnosis.candidates)
       if (c.effect == r.effect && c.status == "ranked")

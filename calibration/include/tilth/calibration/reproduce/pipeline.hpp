@@ -6,8 +6,10 @@
 //   3. dynamic baseline: fit plan.dynamic.free on the soil bin with the static values held and no
 //      effect on (the paper's undamped model);
 //   4. diagnosis of the baseline (diagnosis/diagnosis.hpp): which registered effect is missing;
-//   5. add the effect (plan.diagnosis.add: "top" = the first ranked significant candidate, or a
-//      name) and refit its parameters with the dynamic free ones (diagnosis/add_effect.hpp);
+//   5. add the effect (plan.diagnosis.add: "top" = the first ranked significant candidate; "best" =
+//      that one and each runner-up whose order against it is not settled, each refitted and the
+//      best refit kept; or a name) and refit its parameters with the dynamic free ones
+//      (diagnosis/add_effect.hpp);
 //   6. the report: every fitted value beside the paper's, with intervals, and the draft error per
 //      speed before and after (reproduce/report.hpp).
 // Layout of OUT: store/ (run store: cache and resume), static/, dynamic/ (fit directories; the
@@ -48,6 +50,10 @@ struct Reproduction {
   bool effect_added = false;
   std::string effect;               // the effect added ("" if none was significant)
   AddEffectResult added;            // valid when effect_added
+  // plan diagnosis.add "best": the other effects refitted because their order against the first was
+  // not settled (Diagnosis::refit_to_settle), and which refit was kept and why.
+  std::vector<std::string> also_refitted;
+  std::string settle_finding;
   std::size_t simulations = 0;      // executed by this call (not cache hits)
   std::size_t cache_hits = 0;
   double simulation_wall_s = 0.0;   // summed wall time of the executed simulations
