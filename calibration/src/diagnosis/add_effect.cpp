@@ -150,7 +150,14 @@ void adopt_refit(AddEffectResult& out, Job job, FitResult refit, const FitResult
                                      "actual drop {:.4g} vs predicted {:.4g} (ratio {:.3g})",
                                      effect_name, out.before.weighted_ss, out.after.weighted_ss, out.before.rms,
                                      out.after.rms, out.actual_drop, out.predicted_drop, out.drop_ratio));
-  if (std::isfinite(out.predicted_drop_secant))
+  if (std::isfinite(out.predicted_drop_secant) && !(out.predicted_drop_secant > 0.0))
+    out.findings.push_back(fmt::format(
+        "through the run at the one-step start (a secant instead of the small step's straight line; "
+        "secant_prediction.hpp) the score test predicts no drop: that run's change of the tested rows does not point "
+        "along the residual inside the effect's admissible side (a chaotic draw, or a law that turns back before the "
+        "one-step estimate), so there is no ratio against it; the refit's actual drop is {:.4g}{}",
+        out.actual_drop, out.secant_note.empty() ? "" : "; " + out.secant_note));
+  else if (std::isfinite(out.predicted_drop_secant))
     out.findings.push_back(fmt::format(
         "through the run at the one-step start (the score test with its signature put through that run, a secant "
         "instead of the small step's straight line; secant_prediction.hpp) the predicted drop is {:.4g} (actual "
@@ -320,9 +327,11 @@ std::string before_after_markdown(const AddEffectResult& r) {
   s += "\n";
   s += fmt::format("Drop in weighted SS: actual {:.4g}, predicted by the score test {:.4g} (ratio {:.3g})", r.actual_drop,
                    r.predicted_drop, r.drop_ratio);
-  if (std::isfinite(r.predicted_drop_secant))
+  if (std::isfinite(r.predicted_drop_secant) && r.predicted_drop_secant > 0.0)
     s += fmt::format(", by its secant through the one-step start's run {:.4g} (ratio {:.3g})", r.predicted_drop_secant,
                      r.drop_ratio_secant);
+  else if (std::isfinite(r.predicted_drop_secant))
+    s += ", none by its secant through the one-step start's run (that run's change does not point along the residual)";
   s += ".\n\n";
   s += "| parameter | one-step start | fitted | 95% interval |\n|---|---|---|---|\n";
   for (std::size_t i = 0; i < r.effect_parameters.size(); ++i) {
