@@ -83,8 +83,10 @@ TEST(PlantedCapillaryDem, TrialStepsRanOnEverySignificantCandidateAndOrderThem) 
     if (!c.significant) continue;
     ASSERT_TRUE(c.trial.run) << c.effect;
     EXPECT_TRUE(std::isfinite(c.trial.weighted_ss)) << c.effect;
-    // Ordered by the better of the predicted (the secant through the trial) and realised ΔBIC.
-    const double key = ranking_delta_bic(c);
+    // Ordered by the better of the realised ΔBIC and the secant's through the trial (the straight
+    // line's where the secant is not available).
+    const double predicted = std::isfinite(c.trial.secant_delta_bic) ? c.trial.secant_delta_bic : c.test.delta_bic;
+    const double key = std::min(c.trial.delta_bic, predicted);
     EXPECT_GE(key, previous) << c.effect;
     previous = key;
   }

@@ -70,7 +70,9 @@ TEST(ReproduceStandin, AddBestRefitsTheUnsettledRunnerUpsAndKeepsThePlantedEffec
   // Every unsettled runner-up was refitted beside it, and nothing else.
   EXPECT_EQ(r.also_refitted, std::vector<std::string>(settle.begin() + 1, settle.end()));
   EXPECT_EQ(r.report["also_refitted"].size(), r.also_refitted.size());
-  if (r.also_refitted.empty()) return;
+  // The stand-ins' straight lines miss their trials by far (README, "The closed-form stand-ins"), so
+  // at least one runner-up is unsettled and this path runs.
+  ASSERT_FALSE(r.also_refitted.empty());
   EXPECT_FALSE(r.settle_finding.empty());
   for (const auto& e : r.also_refitted) {
     const auto other = read_json_file((shared().dir / "out" / "dynamic" / ("add_" + e) / "before_after.json").string());

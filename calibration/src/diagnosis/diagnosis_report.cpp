@@ -140,6 +140,7 @@ nlohmann::json diagnosis_to_json(const Diagnosis& d) {
                      {"predicted_weighted_ss_compared", num(c.trial.predicted_ss)},
                      {"straight_line_miss", num(straight_line_miss(c))},
                      {"secant_predicted_drop", num(c.trial.secant_drop)},
+                     {"secant_delta_bic", num(c.trial.secant_delta_bic)},
                      {"order_unsettled", c.order_unsettled}};
     if (c.tested_against_best)
       cj["against_best"] = {{"p_beyond_best", num(c.p_beyond_best)},

@@ -190,8 +190,10 @@ std::size_t rank_by_trial_steps(Diagnosis& d, const Job& job, const FitResult& f
   }
   // The straight line's prediction at each trial point, on the same rows: r − Zγ − JΔθ with the
   // trial's own γ (the clamped start) and Δθ (the re-tuned parameters as run). And the secant's
-  // prediction through the trial: its change less the re-tuning's linearised share JΔθ is the
-  // effect's own chord from neutral to γ (a row some trial failed on keeps the small step's Z).
+  // prediction through the trial, on the same rows too (a row some trial failed on is left out): its
+  // change less the re-tuning's linearised share JΔθ is the effect's own chord from neutral to γ. Its
+  // ΔBIC is put through the trials' own formula, so the two sides of the ranking key are in the same
+  // units whether σ is known or not.
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> predicted_ss(tried.size(), 0.0), secant_drop(tried.size(), nan), secant_bic(tried.size(), nan);
   std::vector<bool> row_left_out(keep.size());
@@ -204,11 +206,11 @@ std::size_t rank_by_trial_steps(Diagnosis& d, const Job& job, const FitResult& f
       retune += d.rows.J.col(static_cast<Eigen::Index>(j)) * (maps[k].at(name) - fit.parameter(name).value);
     }
     predicted_ss[k] = sum_kept(d.rows.r - c.Z * start_step(c) - retune);
-    const SecantPrediction s =
-        secant_prediction_from_change(d, c, d.rows.whitened_change(fit, preds[k], failed_point) - retune, row_left_out);
+    const SecantPrediction s = secant_prediction_from_change(
+        d, c, d.rows.whitened_change(fit, preds[k], failed_point) - retune, row_left_out, "", FailedRows::leave_out);
     if (s.available) {
       secant_drop[k] = s.predicted_drop;
-      secant_bic[k] = s.delta_bic;
+      secant_bic[k] = realised_delta_bic(d, baseline_ss - s.predicted_drop, baseline_ss, kept, c.parameters.size());
     }
   }
   for (std::size_t k = 0; k < tried.size(); ++k) {
@@ -230,13 +232,15 @@ std::size_t rank_by_trial_steps(Diagnosis& d, const Job& job, const FitResult& f
   // curve, and a refit goes on along it. Measured on rolling resistance planted weak (μ_r 0.03,
   // DEM, session 17): the trials reached 68.9 (capillary) and 73.3 (rolling), their secants
   // predicted drops of 166.8 and 184.5 from 229.3; refitted, rolling reached 23.6 and capillary
-  // 42.3. On the other DEM sets (capillary 0.06 and weak, rolling over depth) the order is the same
-  // as by the straight line. A realised SS is a point the model with the effect reaches:
+  // 42.3. On the other DEM sets (capillary 0.06 and weak, rolling over depth) the order is the one
+  // the trials alone gave. A realised SS is a point the model with the effect reaches:
   // the effect explains at least that much, so a trial that beats the prediction (a law the straight
   // line under-states) counts. A trial that falls short of it proves less: one Gauss-Newton step
   // can overshoot a curved law that a refit still fits (measured: rolling resistance planted
   // strong on the analytic soil bin, predicted SS 40.8, reached 162 at the step, 135 and less when
-  // refitted), so the prediction stands. One without a trial keeps its prediction.
+  // refitted), so the prediction stands (the straight line's then; the secant's since session 17, with
+  // which the analytic battery EffectsRanked.* still puts the true effect first on every set). One
+  // without a trial keeps its prediction.
   const std::string first_before = d.candidates[significant.front()].effect;
   std::vector<Candidate> block;
   for (std::size_t i : significant) block.push_back(std::move(d.candidates[i]));

@@ -2,6 +2,7 @@
 // before and after the added effect, the diagnosis and the time spent.
 #include "tilth/calibration/reproduce/report.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -283,14 +284,17 @@ nlohmann::json reproduction_json(const Reproduction& r) {
                        (r.effect_added ? std::string("): the data do not show it above their noise.")
                                        : std::string("): the data do not show it above their noise, so nothing is added.")));
   else findings.push_back("The diagnosis of the baseline ranks no registered effect.");
-  // The plan may name the effect to add (the paper's choice); say where the diagnosis put it.
+  // plan diagnosis.add "best": the runners-up refitted beside the first, and which refit was kept.
   if (!r.also_refitted.empty()) {
     std::string others;
     for (const auto& e : r.also_refitted) others += (others.empty() ? "'" : ", '") + e + "'";
-    findings.push_back("The trials did not settle the order of '" + top + "' against the runner-ups, so each was " +
-                       "refitted (plan diagnosis.add \"best\"): '" + r.effect + "' is kept, " + others +
-                       " also refitted. " + r.settle_finding);
+    std::string how = r.settle_finding;
+    if (!how.empty()) how[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(how[0])));
+    findings.push_back("The diagnosis did not settle the order of '" + top + "' against " + others +
+                       ", so each was refitted (plan diagnosis.add \"best\") and the best refit, '" + r.effect +
+                       "', is kept. " + how + ".");
   }
+  // The plan may name the effect to add (the paper's choice); say where the diagnosis put it.
   const bool named = r.plan.add_effect != "top" && r.plan.add_effect != "best";
   if (r.effect_added && r.effect != top && named) {
     std::string where = "The plan adds '" + r.effect + "' by name (the paper's choice)";

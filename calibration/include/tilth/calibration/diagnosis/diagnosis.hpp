@@ -111,9 +111,9 @@ struct Candidate {
     // What the score test's straight line predicts at the trial point on those rows:
     // Σ (r − Zγ − JΔθ)², γ and Δθ the trial's own step (its effect and re-tuned parameters).
     double predicted_ss = 0.0;
-    // The secant's predicted drop on every tested row (secant_prediction.hpp): the signature put
-    // through the trial's own change of the rows less the re-tuning's linearised share JΔθ.
-    // NaN when not available.
+    // The secant's predicted drop on the rows the trials were compared on (secant_prediction.hpp):
+    // the signature put through the trial's own change of the rows less the re-tuning's linearised
+    // share JΔθ; its ΔBIC by the trials' own formula. NaN when not available.
     double secant_drop = std::numeric_limits<double>::quiet_NaN();
     double secant_delta_bic = std::numeric_limits<double>::quiet_NaN();
   } trial;

@@ -44,11 +44,19 @@ struct SecantPrediction {
 SecantPrediction secant_prediction(const Diagnosis& diagnosis, const Candidate& candidate, const FitResult& baseline,
                                    const Predictions& at_one_step);
 
+// What becomes of a row marked in `row_failed`: it keeps the small step's signature (`--add`: the
+// prediction is on every tested row, like the score test's), or it is left out with its residual
+// (the trial steps: the prediction is on the rows the trials were compared on, like their SS).
+enum class FailedRows { keep_small_step, leave_out };
+
 // The same from the effect's change of the tested rows itself, ΔR (one entry per row of
-// diagnosis.rows); a row marked in `row_failed` keeps the small step's signature. The trial steps
-// (trial_step.hpp) give it the trial's change less the re-tuning's linearised share, JΔθ.
+// diagnosis.rows). The trial steps (trial_step.hpp) give it the trial's change less the re-tuning's
+// linearised share JΔθ. (The drop and ΔBIC do not depend on that share, which the projector
+// orthogonal to J removes; the confounding ν does.) The run is one chaotic draw on the DEM, taken as
+// exact, as its realised SS is: no sensitivity noise enters this test.
 SecantPrediction secant_prediction_from_change(const Diagnosis& diagnosis, const Candidate& candidate,
                                                Eigen::VectorXd dR, const std::vector<bool>& row_failed,
-                                               const std::string& first_failure = "");
+                                               const std::string& first_failure = "",
+                                               FailedRows failed_rows = FailedRows::keep_small_step);
 
 }  // namespace tilth::calibration

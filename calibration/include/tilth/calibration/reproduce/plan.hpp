@@ -13,7 +13,9 @@
 //   "optimiser": {...}, "uncertainty": {...},               // job defaults for every stage
 //   "static":  {"datasets": ["shear_box", "triaxial"], "free": ["E_c", "pb_tau", "mu"], "optimiser": {...}},
 //   "dynamic": {"datasets": ["soil_bin"], "free": ["E_c"], "optimiser": {...}},
-//   "diagnosis": {"effects": [...] (optional restriction), "add": "top" | "<effect name>",
+//   "diagnosis": {"effects": [...] (optional restriction), "add": "top" | "best" | "<effect name>",
+//                 ("best": the first significant effect and every runner-up in refit_to_settle,
+//                 each refitted and the best refit kept; pipeline.hpp),
 //                 "datasets": "all" (default: every effect tested against every data set, the
 //                 static and dynamic parameters re-tunable) | "dynamic" (the dynamic stage's only)},
 //   "compare": [ {"parameter": "E_c", "paper": "parameter_sets.final_fitted.values.E_c_Pa"} ...],
