@@ -106,6 +106,28 @@ TEST(UnsettledOrders, WithoutComparableTrialsOnlyTheLinearComparisonsCount) {
   EXPECT_EQ(d.refit_to_settle, (std::vector<std::string>{"first", "indistinguishable", "both_beyond"}));
 }
 
+// Beside a significant first, a runner-up short of Bonferroni but at raw p < α is a plausible
+// alternative (which effect is missing is a choice, the first's significance the discovery); one at
+// raw p ≥ α is not.
+TEST(UnsettledOrders, ARunnerUpAtRawPBelowAlphaBesideASignificantFirstIsRefittedToo) {
+  Candidate first = tried("first", 160.0, 100.0);
+  Candidate plausible = tried("plausible", 40.0, 380.0);
+  plausible.significant = false;
+  plausible.trial.run = false;
+  plausible.test.p_value = 0.004;
+  Candidate far = plausible;
+  far.effect = "far";
+  far.test.p_value = 0.05;
+  Diagnosis d = with({first, plausible, far});
+  mark_unsettled_orders(d);
+  EXPECT_EQ(d.refit_to_settle, (std::vector<std::string>{"first", "plausible"}));
+  // Without a significant first there is nothing to choose among.
+  Candidate alone = plausible;
+  Diagnosis none = with({alone, far});
+  mark_unsettled_orders(none);
+  EXPECT_TRUE(none.refit_to_settle.empty());
+}
+
 TEST(UnsettledOrders, NothingSignificantLeavesNothingToRefit) {
   Candidate c = tried("weak", 10.0, 390.0);
   c.significant = false;

@@ -67,7 +67,16 @@ void mark_unsettled_orders(Diagnosis& d) {
   d.refit_to_settle.push_back(first.effect);
   for (std::size_t i = 1; i < d.candidates.size(); ++i) {
     Candidate& c = d.candidates[i];
-    if (!c.significant) continue;
+    if (!c.significant) {
+      // Short of Bonferroni, yet at raw p < α beside a significant first: the first's significance
+      // already says an effect is missing, and which one is a choice among the plausible, not a new
+      // discovery. Measured (session 17, capillary planted at w 0.06 against a shear box of four
+      // other packings, not committed): rolling resistance significant (Bonferroni p 0.0016),
+      // capillary not (0.017, raw 0.004); refitted, capillary reached weighted SS 13.9 against
+      // rolling's 21.4.
+      if (c.status == "ranked" && c.test.p_value < d.options.alpha) d.refit_to_settle.push_back(c.effect);
+      continue;
+    }
     // Trials weighed on the same rows supersede the linearisation (as they do for the order itself);
     // without them, the linear comparisons with the first decide.
     const bool trials_compared =

@@ -72,7 +72,8 @@ double straight_line_miss(const Candidate& c);
 // 28.6 and capillary 82.7. Sets Candidate::order_unsettled and Diagnosis::refit_to_settle. Trials
 // weighed on the same rows supersede the linearisation; a runner-up without one is refitted beside
 // the first when compare_with_best found the two indistinguishable, or the runner-up significant
-// beyond the first (whether or not the first is beyond it too).
+// beyond the first (whether or not the first is beyond it too). A runner-up short of Bonferroni but
+// at raw p < α is refitted beside a significant first too (why in trial_step.cpp).
 void mark_unsettled_orders(Diagnosis& d);
 
 }  // namespace tilth::calibration
