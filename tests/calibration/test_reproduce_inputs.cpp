@@ -82,6 +82,7 @@ TEST(ReproduceInputs, BadPlanNamesTheField) {
   doc["static"]["free"] = {"E_c", "no_such_parameter"};
   doc["datasets"][0].erase("sha256");
   doc["uncertainty"] = {{"birge_ratio", "yes"}};
+  doc["diagnosis"]["add"] = "moon_phase";  // a misspelt effect fails with the plan, before any stage
   std::ofstream(plan_path) << doc.dump(2);
   const std::string msg = what_of([&] { load_plan(plan_path); });
   // The uncertainty block is checked with the plan (naming the plan), not first by a stage's job.
@@ -90,6 +91,8 @@ TEST(ReproduceInputs, BadPlanNamesTheField) {
   EXPECT_NE(msg.find("static.free"), std::string::npos) << msg;
   EXPECT_NE(msg.find("no_such_parameter"), std::string::npos) << msg;
   EXPECT_NE(msg.find("datasets[0].sha256"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("diagnosis.add"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("moon_phase"), std::string::npos) << msg;
 }
 
 TEST(ReproduceInputs, InterruptedRunResumesWithoutRedoingFinishedRuns) {

@@ -76,25 +76,19 @@ SecantPrediction secant_prediction_from_change(const Diagnosis& d, const Candida
   ScoreTestOptions so;
   so.sigma2 = d.sigma2;
   so.nu_threshold = d.options.nu_threshold;
-  if (failed_rows == FailedRows::leave_out && out.rows_kept > 0) {
-    // The rows the run could be weighed on, alone: r, J and the secant's signature restricted to them.
-    const Eigen::Index m = n - out.rows_kept;
-    Eigen::VectorXd r(m);
-    Eigen::MatrixXd J(m, d.rows.J.cols()), Z(m, q);
-    for (Eigen::Index k = 0, i = 0; k < n; ++k) {
-      if (row_failed[static_cast<std::size_t>(k)]) continue;
-      r(i) = d.rows.r(k);
-      J.row(i) = d.rows.J.row(k);
-      Z.row(i) = Z_secant.row(k);
-      ++i;
-    }
-    const ScoreTest t = score_test(r, ResidualProjector(J), Z, so, {}, c.restriction);
-    out.available = true;
-    out.predicted_drop = t.predicted_drop;
-    out.delta_bic = t.delta_bic;
-    return out;
+  // Left out, a failed row goes with its residual: r, J and the secant's signature on the rest.
+  const bool subset = failed_rows == FailedRows::leave_out && out.rows_kept > 0;
+  const Eigen::Index m = subset ? n - out.rows_kept : n;
+  Eigen::VectorXd r(m);
+  Eigen::MatrixXd J(m, d.rows.J.cols()), Z(m, q);
+  for (Eigen::Index k = 0, i = 0; k < n; ++k) {
+    if (subset && row_failed[static_cast<std::size_t>(k)]) continue;
+    r(i) = d.rows.r(k);
+    J.row(i) = d.rows.J.row(k);
+    Z.row(i) = Z_secant.row(k);
+    ++i;
   }
-  const ScoreTest t = score_test(d.rows.r, ResidualProjector(d.rows.J), Z_secant, so, {}, c.restriction);
+  const ScoreTest t = score_test(r, ResidualProjector(J), Z, so, {}, c.restriction);
   out.available = true;
   out.predicted_drop = t.predicted_drop;
   out.delta_bic = t.delta_bic;

@@ -194,8 +194,10 @@ std::size_t rank_by_trial_steps(Diagnosis& d, const Job& job, const FitResult& f
         "{:.4g} there)",
         kept, n_rows, baseline_ss));
   std::vector<double> ss(tried.size(), 0.0);
+  std::vector<Eigen::VectorXd> change(tried.size());  // each trial's change of the tested rows
   for (std::size_t k = 0; k < tried.size(); ++k) {
-    ss[k] = sum_kept(d.rows.r - d.rows.whitened_change(fit, preds[k], failed_point));
+    change[k] = d.rows.whitened_change(fit, preds[k], failed_point);
+    ss[k] = sum_kept(d.rows.r - change[k]);
   }
   // The straight line's prediction at each trial point, on the same rows: r − Zγ − JΔθ with the
   // trial's own γ (the clamped start) and Δθ (the re-tuned parameters as run). And the secant's
@@ -216,7 +218,7 @@ std::size_t rank_by_trial_steps(Diagnosis& d, const Job& job, const FitResult& f
     }
     predicted_ss[k] = sum_kept(d.rows.r - c.Z * start_step(c) - retune);
     const SecantPrediction s = secant_prediction_from_change(
-        d, c, d.rows.whitened_change(fit, preds[k], failed_point) - retune, row_left_out, "", FailedRows::leave_out);
+        d, c, change[k] - retune, row_left_out, "", FailedRows::leave_out);
     if (s.available) {
       secant_drop[k] = s.predicted_drop;
       secant_bic[k] = realised_delta_bic(d, baseline_ss - s.predicted_drop, baseline_ss, kept, c.parameters.size());

@@ -7,6 +7,7 @@
 
 #include "tilth/calibration/data/dataset.hpp"
 #include "tilth/calibration/data/faults.hpp"
+#include "tilth/calibration/effects/effect.hpp"
 #include "tilth/calibration/fit/fit_result.hpp"
 #include "tilth/calibration/reproduce/sha256.hpp"
 
@@ -177,6 +178,19 @@ ReproducePlan load_plan(const std::string& path) {
         if (!d.at("add").is_string()) fault("diagnosis.add", "expected \"top\", \"best\" or an effect name");
         else p.add_effect = d.at("add").get<std::string>();
       }
+      // Effect names are checked with the plan, so a misspelt one fails before the stages run (on
+      // the DEM, minutes before the diagnosis would have found it).
+      register_builtin_effects();
+      const auto check_effect = [&](const std::string& field, const std::string& name) {
+        try {
+          find_effect(name);
+        } catch (const std::invalid_argument& e) {
+          fault(field, e.what());
+        }
+      };
+      if (p.add_effect != "top" && p.add_effect != "best") check_effect("diagnosis.add", p.add_effect);
+      for (std::size_t k = 0; k < p.diagnosis_effects.size(); ++k)
+        check_effect("diagnosis.effects[" + std::to_string(k) + "]", p.diagnosis_effects[k]);
     }
   }
   if (doc.contains("compare")) {
