@@ -20,64 +20,31 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <filesystem>
 
-#include "test_diag_support.hpp"
-#include "tilth/calibration/diagnosis/add_effect.hpp"
-#include "tilth/calibration/diagnosis/diagnosis.hpp"
-#include "tilth/calibration/diagnosis/trial_step.hpp"
+#include "planted_dem_support.hpp"
 
 using namespace tilth::calibration;
 
 namespace {
 
-struct PlantedRun {
-  diagtest::Fitted f;
-  Diagnosis d;
-  AddEffectResult added;  // `--add capillary`
-};
-
-const PlantedRun& shared() {
-  static const PlantedRun run = [] {
-    diagtest::register_all();
-    const auto dir = diagtest::temp_dir("planted_capillary_dem");
-    ExecutorOptions o;
-    o.threads = 2;
-    o.quiet = true;
-    o.store_path = (dir / "store").string();
-    auto exec = make_executor(o);
-    PlantedRun r;
-    const std::string job =
-        (std::filesystem::path(TILTH_SOURCE_DIR) / "experiments_data/planted/jobs/capillary_baseline_plain.json").string();
-    r.f = diagtest::fit_job(job, *exec);
-    r.d = diagnose(r.f.job, r.f.fit, *exec);
-    std::cout << diagnosis_summary_text(r.d);
-    r.added = add_effect(r.f.job, r.f.fit, "capillary", *exec);
-    std::cout << before_after_markdown(r.added);
-    return r;
-  }();
+const planteddem::PlantedRun& shared() {
+  static const planteddem::PlantedRun run =
+      planteddem::run_planted("capillary_baseline_plain.json", "capillary", "planted_capillary_dem");
   return run;
 }
 
 }  // namespace
 
 TEST(PlantedCapillaryDem, BaselineMissesAndCapillaryRanksFirstWithPBelowOnePercent) {
-  const PlantedRun& r = shared();
-  EXPECT_LT(r.f.fit.p_value, 1e-4) << "the baseline must miss the planted bridges";
-  ASSERT_FALSE(r.d.candidates.empty());
-  const Candidate& top = r.d.candidates.front();
-  EXPECT_EQ(top.effect, "capillary");
-  EXPECT_EQ(top.rank, 1);
-  EXPECT_TRUE(top.significant);
-  EXPECT_LT(top.p_bonferroni, 0.01);
+  const auto& r = shared();
+  planteddem::expect_baseline_misses_and_effect_ranks_first(r, "capillary");
   // The one-step estimate switches the bridges on.
-  EXPECT_GT(top.parameters.at(0).one_step, 0.0);
-  // Cost: at most 2 evaluations per parameter of each candidate, the trial runs included.
-  for (const auto& c : r.d.candidates) EXPECT_LE(c.evaluations, 2 * c.parameters.size()) << c.effect;
+  ASSERT_FALSE(r.d.candidates.empty());
+  EXPECT_GT(r.d.candidates.front().parameters.at(0).one_step, 0.0);
 }
 
 TEST(PlantedCapillaryDem, TrialStepsRanOnEverySignificantCandidateAndOrderThem) {
-  const PlantedRun& r = shared();
+  const auto& r = shared();
   double previous = -INFINITY;
   for (const auto& c : r.d.candidates) {
     if (!c.significant) continue;
@@ -98,25 +65,13 @@ TEST(PlantedCapillaryDem, TrialStepsRanOnEverySignificantCandidateAndOrderThem) 
 // w = 0.005 under-states a law that saturates once a bridge forms (its ratio is printed, and was 1.97
 // on the build of 20 Dec 2026), while the secant passes through a run at the one-step estimate.
 TEST(PlantedCapillaryDem, AddCapillaryFallsToTheNoiseWithTheDropTheDiagnosisPredicted) {
-  const PlantedRun& r = shared();
-  const AddEffectResult& a = r.added;
-  ASSERT_FALSE(a.refit_worse_than_baseline());
-  EXPECT_GT(a.before.rms, 3.0) << "the baseline misses the bridges";
-  EXPECT_LE(a.after.rms, 1.5);
-  const Candidate& diagnosed = r.d.candidates.front();
-  ASSERT_EQ(diagnosed.effect, "capillary");
-  ASSERT_TRUE(std::isfinite(diagnosed.trial.secant_drop));
-  const double ratio = a.actual_drop / diagnosed.trial.secant_drop;
-  std::cout << "actual drop " << a.actual_drop << "; diagnosis's secant " << diagnosed.trial.secant_drop
-            << " (ratio " << ratio << "), straight line " << a.predicted_drop << " (ratio " << a.drop_ratio
-            << "), refit start's secant " << a.predicted_drop_secant << " (ratio " << a.drop_ratio_secant << ")\n";
-  EXPECT_GT(ratio, 0.5);
-  EXPECT_LT(ratio, 2.0);
-  // The refit's own secant (through the one-step start's run, the re-tuned parameters at θ̂) agrees.
-  EXPECT_GT(a.drop_ratio_secant, 0.5);
-  EXPECT_LT(a.drop_ratio_secant, 2.0);
+  const auto& r = shared();
+  ASSERT_FALSE(r.d.candidates.empty());
+  ASSERT_TRUE(r.d.candidates.front().trial.run) << "capillary's trial ran on the committed set";
+  planteddem::expect_add_falls_to_the_noise_with_the_predicted_drop(r, "capillary");
+  EXPECT_GT(r.added.before.rms, 3.0) << "the baseline misses the bridges";
   // The bridges are on: the water content is off its neutral 0 and inside its bounds.
-  ASSERT_EQ(a.effect_parameters.size(), 1u);
-  EXPECT_GT(a.effect_parameters[0].value, 0.0);
-  EXPECT_LT(a.effect_parameters[0].value, 0.4);
+  ASSERT_EQ(r.added.effect_parameters.size(), 1u);
+  EXPECT_GT(r.added.effect_parameters[0].value, 0.0);
+  EXPECT_LT(r.added.effect_parameters[0].value, 0.4);
 }

@@ -22,14 +22,17 @@ class Interrupting final : public Executor {
   std::vector<SimulationResult> run(const std::vector<SimulationRequest>& batch) override {
     if (left_ == 0) throw std::runtime_error("interrupted (test)");
     if (left_ > 0) --left_;
+    ++batches_;
     return inner_.run(batch);
   }
+  int batches() const { return batches_; }
   std::size_t simulations_run() const override { return inner_.simulations_run(); }
   std::size_t cache_hits() const override { return inner_.cache_hits(); }
 
  private:
   Executor& inner_;
   int left_;
+  int batches_ = 0;
 };
 
 std::string what_of(const std::function<void()>& f) {
@@ -127,6 +130,43 @@ TEST(ReproduceInputs, InterruptedRunResumesWithoutRedoingFinishedRuns) {
   EXPECT_EQ(resumed_exec->simulations_run(), total - finished);
   EXPECT_EQ(resumed.report["parameters"], full.report["parameters"]);
   EXPECT_EQ(resumed.report["draft"], full.report["draft"]);
+}
+
+// The stand-in plan's "add": "best" refits two effects (the diagnosis leaves tool friction's order
+// against the damping line unsettled). A kill inside the second refit, the last stage there is,
+// must lose none of the first's runs, and the resumed reproduction must end on the same kept effect,
+// the same runner-up figures and the same report as an uninterrupted one.
+TEST(ReproduceInputs, InterruptedInTheLastAddedRefitResumesToTheSameChoice) {
+  const auto dir = reprotest::temp_dir("resume_best");
+  const auto plan = load_plan(reprotest::scratch_standin(dir));
+  ReproduceOptions o;
+  o.progress.quiet = true;
+
+  o.out_dir = (dir / "full").string();
+  auto full_inner = reprotest::executor((dir / "full" / "store").string());
+  Interrupting counting(*full_inner, -1);
+  const Reproduction full = run_reproduction(plan, counting, o);
+  const std::size_t total = full_inner->simulations_run();
+  ASSERT_FALSE(full.also_refitted.empty()) << "the stand-in's best refits more than one effect";
+  ASSERT_GT(counting.batches(), 4);
+
+  o.out_dir = (dir / "cut").string();
+  const std::string store = (dir / "cut" / "store").string();
+  {
+    auto inner = reprotest::executor(store);
+    Interrupting exec(*inner, counting.batches() - 2);  // two batches before the end: the last refit
+    EXPECT_THROW(run_reproduction(plan, exec, o), std::runtime_error);
+  }
+  const std::size_t finished = RunStore(store, true).size();
+  ASSERT_LT(finished, total);
+
+  auto resumed_exec = reprotest::executor(store, true);
+  const Reproduction resumed = run_reproduction(plan, *resumed_exec, o);
+  EXPECT_EQ(resumed_exec->simulations_run(), total - finished) << "no finished run is redone";
+  EXPECT_EQ(resumed.report["parameters"], full.report["parameters"]);
+  EXPECT_EQ(resumed.report["draft"], full.report["draft"]);
+  EXPECT_EQ(resumed.report["also_refitted"], full.report["also_refitted"]);
+  EXPECT_EQ(resumed.effect, full.effect);
 }
 
 }  // namespace
