@@ -2,7 +2,8 @@
 // soil-bin data generated in the test with the damping line on (c0 = 30, c1 = −8, 2% noise); `tilth
 // fit` without it misses; the diagnosis written to DIR ranks damping_line first, significant; the
 // refit brings the RMS whitened residual to ≤ 1.5 with the drop within ×2 of the predicted one and
-// writes the before/after files and the side-by-side report. Bad input: unknown effect, no fit.
+// writes the before/after files and the side-by-side report; diagnosing the refit's directory (the
+// next round) finds nothing else missing. Bad input: unknown effect, no fit.
 #include <gtest/gtest.h>
 
 #include "../calibration/test_diag_support.hpp"
@@ -62,6 +63,24 @@ TEST(DiagnoseCli, FitDiagnoseAddDampingLine) {
   EXPECT_LT(ratio, 2.0);
   EXPECT_TRUE(fs::exists(out / "add_damping_line" / "fit.json"));
   EXPECT_TRUE(fs::exists(out / "report.html"));
+
+  // The next round: the refit's directory is a fit directory, so the user asks what is still
+  // missing with the damping line in the model. The data have nothing else: no candidate is
+  // significant, and the damping line is listed as in the model, not tested again.
+  const fs::path refit = out / "add_damping_line";
+  r = run("diagnose " + refit.string() + " --threads 2 --no-store --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto next = read_json(refit / "diagnosis.json");
+  bool listed_in_model = false;
+  for (const auto& c : next.at("candidates")) {
+    if (c.at("effect") == "damping_line") {
+      listed_in_model = true;
+      EXPECT_EQ(c.at("status"), "in_model") << c;
+      continue;
+    }
+    EXPECT_FALSE(c.at("significant").get<bool>()) << c.at("effect") << " after the planted effect was added";
+  }
+  EXPECT_TRUE(listed_in_model);
 
   // Bad input: an unknown effect and a directory with no finished fit are clear errors.
   r = run("diagnose " + out.string() + " --add no_such_effect --quiet");
