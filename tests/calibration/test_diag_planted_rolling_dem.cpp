@@ -7,7 +7,8 @@
 // `tilth fit` → `tilth diagnose` → `tilth diagnose --add rolling_resistance` in process.
 //
 // Measured by the CLI (session 18, `tilth fit JOB --out rs --threads 2 && tilth diagnose rs &&
-// tilth diagnose rs --add rolling_resistance`): see the README's planted-effects table. Rolling is
+// tilth diagnose rs --add rolling_resistance`): RMS 5.47 → 1.11, drop 516.1 against 425.4 (ratio 1.21),
+// mu_r 0.1041 [0.0926, 0.1157] (experiments_data/README.md, planted/, strong rolling). Rolling is
 // first at Bonferroni p 6e-23; two of the three significant candidates have no budget left for a
 // trial run, so the order is the score test's and its straight line is the prediction compared.
 #include <gtest/gtest.h>
