@@ -7,6 +7,10 @@ include(GoogleTest)
 # `ctest -LE slow` runs the quick suite and `ctest -L slow` only these.
 set(TILTH_SLOW_TESTS apps_test_dem_twin_shear_box calibration_test_reproduce_reduced_dem
     calibration_test_diag_planted_capillary_dem calibration_test_diag_planted_rolling_dem)
+# Quick executables whose tests share one expensive run (a static `shared()`): one ctest entry
+# each, so the run is made once rather than once per discovered test (the stand-in reproduction
+# took ~7 s in each of its 12 processes).
+set(TILTH_WHOLE_EXECUTABLE_TESTS calibration_test_reproduce_standin)
 function(tilth_test_folder folder)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
   foreach(src ${sources})
@@ -25,6 +29,9 @@ function(tilth_test_folder folder)
       # 1800 s: the reduced reproduction takes ~9 min alone, and ctest -j2 runs it beside others.
       # COST: ctest -j starts the costliest first, so no long test is left to run alone at the end.
       set_tests_properties(${name} PROPERTIES TIMEOUT 1800 COST 600 LABELS "${folder};slow")
+    elseif(name IN_LIST TILTH_WHOLE_EXECUTABLE_TESTS)
+      add_test(NAME ${name} COMMAND ${name})
+      set_tests_properties(${name} PROPERTIES TIMEOUT 900 LABELS ${folder})
     else()
       gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
                            PROPERTIES TIMEOUT 900 LABELS ${folder})
@@ -36,6 +43,10 @@ tilth_test_folder(solver tilth_solver)
 tilth_test_folder(calibration tilth_calibration)
 # App tests run the built `tilth` binary.
 tilth_test_folder(apps tilth_calibration)
+# Costs in core-seconds as measured (tests/README.md): ctest -j2 starts the reproduction, the
+# longest, first, so it does not end the suite alone.
+set_tests_properties(calibration_test_reproduce_reduced_dem PROPERTIES COST 900)
+set_tests_properties(apps_test_dem_twin_shear_box PROPERTIES COST 250)
 file(GLOB app_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
 foreach(src ${app_tests})
   get_filename_component(stem ${src} NAME_WE)
