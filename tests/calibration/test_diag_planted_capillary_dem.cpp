@@ -68,6 +68,8 @@ TEST(PlantedCapillaryDem, AddCapillaryFallsToTheNoiseWithTheDropTheDiagnosisPred
   const auto& r = shared();
   ASSERT_FALSE(r.d.candidates.empty());
   ASSERT_TRUE(r.d.candidates.front().trial.run) << "capillary's trial ran on the committed set";
+  // So the prediction compared is the secant through it, not the straight line's fallback.
+  ASSERT_TRUE(std::isfinite(r.d.candidates.front().trial.secant_drop));
   planteddem::expect_add_falls_to_the_noise_with_the_predicted_drop(r, "capillary");
   EXPECT_GT(r.added.before.rms, 3.0) << "the baseline misses the bridges";
   // The bridges are on: the water content is off its neutral 0 and inside its bounds.

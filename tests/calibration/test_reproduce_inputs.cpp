@@ -86,6 +86,9 @@ TEST(ReproduceInputs, BadPlanNamesTheField) {
   doc["datasets"][0].erase("sha256");
   doc["uncertainty"] = {{"birge_ratio", "yes"}};
   doc["diagnosis"]["add"] = "moon_phase";  // a misspelt effect fails with the plan, before any stage
+  // A bad stage optimiser fails with the plan too, not after the stages before it have run.
+  doc["dynamic"]["optimiser"] = {{"method", "lmx"}};
+  doc["optimiser"] = {{"method", "bobyqa"}, {"max_evaluations", -3}};
   std::ofstream(plan_path) << doc.dump(2);
   const std::string msg = what_of([&] { load_plan(plan_path); });
   // The uncertainty block is checked with the plan (naming the plan), not first by a stage's job.
@@ -96,6 +99,9 @@ TEST(ReproduceInputs, BadPlanNamesTheField) {
   EXPECT_NE(msg.find("datasets[0].sha256"), std::string::npos) << msg;
   EXPECT_NE(msg.find("diagnosis.add"), std::string::npos) << msg;
   EXPECT_NE(msg.find("moon_phase"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("dynamic.optimiser.method"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("lmx"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("optimiser.max_evaluations"), std::string::npos) << msg;
 }
 
 TEST(ReproduceInputs, InterruptedRunResumesWithoutRedoingFinishedRuns) {

@@ -9,6 +9,7 @@
 #include "tilth/calibration/data/faults.hpp"
 #include "tilth/calibration/effects/effect.hpp"
 #include "tilth/calibration/fit/fit_result.hpp"
+#include "tilth/calibration/fit/job.hpp"
 #include "tilth/calibration/reproduce/sha256.hpp"
 
 namespace tilth::calibration {
@@ -64,7 +65,12 @@ PlanStage parse_stage(const nlohmann::json& doc, const char* key, const std::str
       else if (!doc.at("parameters").at(p).is_object() || !doc.at("parameters").at(p).contains("bounds"))
         faults.push_back({file, "parameters." + p, "is free in stage '" + k + "': needs {\"bounds\": [lo, hi], \"start\": x}"});
     }
-  if (j.contains("optimiser")) s.optimiser = j.at("optimiser");
+  if (j.contains("optimiser")) {
+    s.optimiser = j.at("optimiser");
+    // Checked here, as a job would check it, so a bad field names the plan before any stage runs
+    // (at paper fidelity the static stage before the dynamic one takes minutes).
+    parse_optimiser(s.optimiser, file, k + ".optimiser", faults);
+  }
   return s;
 }
 }  // namespace
@@ -154,6 +160,7 @@ ReproducePlan load_plan(const std::string& path) {
   if (!doc.contains("parameters") || !doc.at("parameters").is_object()) fault("parameters", "missing; expected the job parameter block");
   else p.parameters = doc.at("parameters");
   p.optimiser = doc.value("optimiser", nlohmann::json());
+  if (!p.optimiser.is_null()) parse_optimiser(p.optimiser, path, "optimiser", faults);
   p.uncertainty = doc.value("uncertainty", nlohmann::json());
   if (!p.uncertainty.is_null()) {
     UncertaintyOptions checked;  // checked here so a bad block names the plan, before any stage runs
