@@ -6,7 +6,8 @@ include(GoogleTest)
 # Tests listed here take minutes (DEM fits): they also carry the label "slow", so
 # `ctest -LE slow` runs the quick suite and `ctest -L slow` only these.
 set(TILTH_SLOW_TESTS apps_test_dem_twin_shear_box calibration_test_reproduce_reduced_dem
-    calibration_test_diag_planted_capillary_dem)
+    calibration_test_diag_planted_capillary_dem calibration_test_diag_planted_rolling_dem
+    calibration_test_diag_planted_tool_friction_dem)
 # Quick executables whose tests share one expensive run (a static `shared()`): one ctest entry
 # each, so the run is made once rather than once per discovered test (the stand-in reproduction
 # took ~7 s in each of its 12 processes).
