@@ -48,6 +48,8 @@ tilth_test_folder(apps tilth_calibration)
 # longest, first, so it does not end the suite alone.
 set_tests_properties(calibration_test_reproduce_reduced_dem PROPERTIES COST 900)
 set_tests_properties(apps_test_dem_twin_shear_box PROPERTIES COST 250)
+set_tests_properties(calibration_test_diag_planted_tool_friction_dem PROPERTIES COST 450)
+set_tests_properties(calibration_test_diag_planted_rolling_dem PROPERTIES COST 110)
 file(GLOB app_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
 foreach(src ${app_tests})
   get_filename_component(stem ${src} NAME_WE)
