@@ -10,18 +10,19 @@
 // `tilth diagnose` → `tilth diagnose --add tool_friction` in process.
 //
 // Why two specimens: the same job on four (tool_friction_baseline_replicated.json) meets the same
-// points and identifies the ratio (0.248 [0.173, 0.322]), but costs about 850 core-seconds, more
-// than the CI's 30 minutes hold beside the reproduction; on two, about 450. The price: each
-// two-specimen mean is a chaotic draw of about 4%, larger than the 2.5% a finite-difference step of
-// the ratio moves the draft, so the refit's Jacobian, corrected for that noise, does not identify
-// the ratio (README, planted effects). The shear box stays: it holds E_c, which a soil bin alone
-// lets mimic half the tool's signature (experiments_data/README.md).
+// points (0.248 [0.173, 0.322]) but costs about 850 core-seconds, more than the CI's 30 minutes
+// hold beside the reproduction; on two, about 450. The price: a two-specimen mean scatters about
+// 4%, more than the ratio's finite difference at the job's step 0.05 moves the draft, so the
+// refit's final column for the ratio is the scatter's (signal/noise energy 0.91) and the final
+// Jacobian measures it again at 0.2 (4.46; fit.cpp, widen_noise_dominated_steps), which is where
+// its interval comes from. The shear box stays: it holds E_c, which a soil bin alone lets mimic
+// half the tool's signature (experiments_data/README.md).
 //
 // Measured by the CLI (20 Dec 2026, `tilth fit JOB --out tf2 --threads 2 && tilth diagnose tf2 &&
 // tilth diagnose tf2 --add tool_friction`, 3 min 46 s on 2 cores): tool friction first and alone
 // significant, Bonferroni p 1.0e-5, one-step estimate 0.209; RMS 1.97 → 1.07, drop 65.9 against
-// the straight line's 92.6 (ratio 0.71) and the refit start's secant 67.6 (0.98); the ratio 0.241,
-// not identified.
+// the straight line's 92.6 (ratio 0.71) and the refit start's secant 67.6 (0.98); the ratio 0.241
+// [0.134, 0.349], the planted 0.25 inside; E_c 5.47e5 [5.24e5, 5.70e5].
 #include <gtest/gtest.h>
 
 #include "planted_dem_support.hpp"
@@ -50,10 +51,22 @@ TEST(PlantedToolFrictionDem, BaselineMissesAndToolFrictionRanksFirstWithPBelowOn
 TEST(PlantedToolFrictionDem, AddToolFrictionFallsToTheNoiseWithTheDropTheDiagnosisPredicted) {
   const auto& r = shared();
   planteddem::expect_add_falls_to_the_noise_with_the_predicted_drop(r, "tool_friction");
-  // A smoother tool, inside the registered bounds, no further from the planted 0.25 than the
-  // one-step estimate's neighbourhood (the ratio is not identified on two specimens: see above).
+  // A smoother tool, the planted ratio 0.25 inside the refit's 95% interval, which the widened
+  // final difference gives.
   ASSERT_EQ(r.added.effect_parameters.size(), 1u);
   const auto& ratio = r.added.effect_parameters[0];
-  EXPECT_LT(ratio.value, 0.5);
-  EXPECT_GE(ratio.value, 0.2);
+  EXPECT_TRUE(ratio.identified);
+  EXPECT_LT(ratio.value, 1.0);
+  EXPECT_LE(ratio.interval_lo, 0.25) << ratio.value;
+  EXPECT_GE(ratio.interval_hi, 0.25) << ratio.value;
+  bool widened = false;
+  for (const auto& w : r.added.fit.identifiability.widened_steps) widened = widened || w.parameter == "tool_mu_ratio";
+  EXPECT_TRUE(widened) << "the ratio's column at the job's step is the two-specimen scatter's";
+  // E_c, held by the shear box, stays identified and holds the planted 5.5e5.
+  for (const auto& p : r.added.after_parameters)
+    if (p.name == "E_c") {
+      EXPECT_TRUE(p.identified);
+      EXPECT_LE(p.interval_lo, 5.5e5);
+      EXPECT_GE(p.interval_hi, 5.5e5);
+    }
 }

@@ -214,6 +214,64 @@ std::vector<double> probe_scatter(const Job& job, const ParameterMap& at, const 
   return out;
 }
 
+// A stochastic prediction (a mean of replicate DEM specimens) scatters by its se at every parameter
+// set, so a difference over the step h carries a noise energy N = Σ_i 2 se_i²/(σ_i² + se_i²) in
+// whitened units, and a column's energy S = h² Σ_i (∂r_i/∂u)² is about its signal's plus N. When
+// S ≤ N the column is indistinguishable from the scatter: the information corrected for it
+// (final_evaluation) is zero there and the parameter would be reported not identified, although a
+// wider step may resolve it (a tool-friction ratio refitted on two-specimen soil-bin means had
+// S/N 0.91 at the job's 0.05). Such a column is measured again at kWideStepFactor × its step, and
+// again, until S > kResolvedSignalToNoise · N (the diagnosis's threshold for a difference that
+// stands out) or the step reaches kMaxWideStep; the other columns' points are memo hits. A column
+// with any information left keeps its step: a wider one is a secant, less local than the
+// linearisation the intervals stand on. A deterministic model (se = 0) is never widened.
+constexpr double kWideStepFactor = 4.0, kResolvedSignalToNoise = 4.0, kMaxWideStep = 0.25;
+
+std::vector<WidenedStep> widen_noise_dominated_steps(StageObjective& fobj, const std::vector<double>& u, double step,
+                                                     const Predictions& centre, const std::vector<std::string>& cols,
+                                                     const std::vector<double>& sigma,
+                                                     std::vector<std::vector<double>>& J, std::vector<double>& spacing) {
+  double noise = 0.0;
+  for (std::size_t i = 0; i < sigma.size(); ++i) {
+    const auto& pred = centre.points[i];
+    if (!pred.ok || !(pred.std_error > 0.0)) continue;
+    noise += 2.0 * pred.std_error * pred.std_error / (sigma[i] * sigma[i] + pred.std_error * pred.std_error);
+  }
+  std::vector<WidenedStep> widened;
+  if (!(noise > 0.0)) return widened;
+  auto signal_to_noise = [&](const std::vector<std::vector<double>>& M, const std::vector<double>& h, std::size_t j) {
+    double e = 0.0;
+    for (const auto& row : M) e += row[j] * row[j];
+    return e * h[j] * h[j] / noise;
+  };
+  const std::size_t p = cols.size();
+  std::vector<double> steps(p, step);
+  std::vector<bool> widening(p, false);
+  std::vector<std::size_t> record(p, 0);
+  for (std::size_t j = 0; j < p; ++j) {
+    if (!(signal_to_noise(J, spacing, j) <= 1.0) || step >= kMaxWideStep) continue;
+    widening[j] = true;
+    record[j] = widened.size();
+    widened.push_back({cols[j], step, step, signal_to_noise(J, spacing, j), signal_to_noise(J, spacing, j)});
+  }
+  while (std::find(widening.begin(), widening.end(), true) != widening.end()) {
+    for (std::size_t j = 0; j < p; ++j)
+      if (widening[j]) steps[j] = std::min(kMaxWideStep, kWideStepFactor * steps[j]);
+    std::vector<double> wide_spacing;
+    const auto Jw = unit_jacobian(fobj, u, steps, &wide_spacing);
+    for (std::size_t j = 0; j < p; ++j) {
+      if (!widening[j]) continue;
+      for (std::size_t i = 0; i < J.size(); ++i) J[i][j] = Jw[i][j];
+      spacing[j] = wide_spacing[j];
+      auto& w = widened[record[j]];
+      w.widened_step = steps[j];
+      w.widened_signal_to_noise = signal_to_noise(J, spacing, j);
+      if (w.widened_signal_to_noise > kResolvedSignalToNoise || steps[j] >= kMaxWideStep) widening[j] = false;
+    }
+  }
+  return widened;
+}
+
 // The final evaluation at `current` and the Jacobian over all data and the parameters in
 // `ever_free` (kept in the job's order): χ², covariance, intervals, per-point results, and the
 // tally's history, requests and failures.
@@ -231,6 +289,11 @@ void final_evaluation(const Job& job, const ParameterMap& current, const std::ve
   auto Jr = cols.empty() ? std::vector<std::vector<double>>(fobj.n_residuals())
                                : unit_jacobian(fobj, u_star, job.optimiser.diff_step, &spacing);
   const std::size_t n = points.size(), p = cols.size();
+  std::vector<double> sigma(n);
+  for (std::size_t i = 0; i < n; ++i) sigma[i] = points[i]->sigma;
+  const auto widened = cols.empty() ? std::vector<WidenedStep>{}
+                                    : widen_noise_dominated_steps(fobj, u_star, job.optimiser.diff_step,
+                                                                  centre.predictions, cols, sigma, Jr, spacing);
   // A stochastic prediction (a mean of replicate DEM specimens, se > 0) scatters by its se at
   // every parameter set, so each difference quotient carries noise of variance
   // (se₊² + se₋²)/((σ² + se²) h²) ≈ 2 se²/((σ² + se²) h²), which inflates JᵀJ and would make the
@@ -281,6 +344,7 @@ void final_evaluation(const Job& job, const ParameterMap& current, const std::ve
   res.covariance = cov.covariance;
   res.correlation = cov.correlation;
   res.identifiability = cov.identifiability;
+  res.identifiability.widened_steps = widened;
   // fit.json's J = L⁻¹ ∂f/∂θ = −∂r/∂θ, in physical units of θ.
   res.jacobian.assign(n, std::vector<double>(p, 0.0));
   for (std::size_t i = 0; i < n; ++i)

@@ -98,6 +98,13 @@ nlohmann::json fit_result_to_json(const FitResult& r) {
   for (double s : r.identifiability.singular_values) sv.push_back(num(s));
   j["identifiability"] = {{"rank", r.identifiability.rank}, {"n_free", r.identifiability.n_free}, {"space", "unit box"},
                           {"singular_values", sv}, {"null_space", ns}};
+  if (!r.identifiability.widened_steps.empty()) {
+    nlohmann::json ws = nlohmann::json::array();
+    for (const auto& w : r.identifiability.widened_steps)
+      ws.push_back({{"parameter", w.parameter}, {"step", num(w.step)}, {"widened_step", num(w.widened_step)},
+                    {"signal_to_noise", num(w.signal_to_noise)}, {"widened_signal_to_noise", num(w.widened_signal_to_noise)}});
+    j["identifiability"]["widened_steps"] = ws;
+  }
   nlohmann::json pts = nlohmann::json::array();
   for (const auto& p : r.points)
     pts.push_back({{"dataset", p.dataset}, {"label", p.label}, {"observable", p.observable}, {"covariates", p.covariates},
@@ -191,6 +198,10 @@ FitResult fit_result_from_json(const nlohmann::json& j) {
   for (const auto& d : id.at("null_space"))
     r.identifiability.null_space.push_back(
         {d.at("log_vector").get<std::map<std::string, double>>(), d.value("combination", ""), d.value("description", "")});
+  if (id.contains("widened_steps"))
+    for (const auto& w : id.at("widened_steps"))
+      r.identifiability.widened_steps.push_back({w.value("parameter", ""), num(w.at("step")), num(w.at("widened_step")),
+                                                 num(w.at("signal_to_noise")), num(w.at("widened_signal_to_noise"))});
   for (const auto& p : j.at("points")) {
     PointResult q;
     q.dataset = p.value("dataset", "");

@@ -101,10 +101,16 @@ std::vector<StageObjective::Evaluation> StageObjective::evaluate(const std::vect
 
 std::vector<std::vector<double>> unit_jacobian(StageObjective& objective, const std::vector<double>& u, double step,
                                                std::vector<double>* spacing) {
+  return unit_jacobian(objective, u, std::vector<double>(u.size(), step), spacing);
+}
+
+std::vector<std::vector<double>> unit_jacobian(StageObjective& objective, const std::vector<double>& u,
+                                               const std::vector<double>& steps, std::vector<double>* spacing) {
   const std::size_t p = u.size();
   std::vector<std::vector<double>> pts;
   std::vector<double> h(p), up_of(p), dn_of(p);  // h = up − dn, the quotient's spacing
   for (std::size_t j = 0; j < p; ++j) {
+    const double step = steps.at(j);
     // Shift the stencil inside the box at an edge; the quotient uses the actual spacing.
     double up = std::min(1.0, u[j] + step), dn = std::max(0.0, u[j] - step);
     if (up - dn < step) {  // pinned at an edge: one-sided of full width

@@ -155,6 +155,12 @@ void identifiability_section(Context& c, const nlohmann::json& fit) {
       rows.push_back({text(d, "combination"), text(d, "description"), vec});
     }
     if (!rows.empty()) c.doc.table({"combination", "reading", "direction in ln θ"}, rows);
+    for (const auto& w : field(id, "widened_steps"))
+      c.doc.paragraph(text(w, "parameter") + ": its final difference was within the prediction's scatter (signal/noise " +
+                      "energy " + show(number(field(w, "signal_to_noise")), "%.3g") + " at step " +
+                      show(number(field(w, "step")), "%.3g") + " of the unit box); measured again at " +
+                      show(number(field(w, "widened_step")), "%.3g") + " (" +
+                      show(number(field(w, "widened_signal_to_noise")), "%.3g") + ").");
   }
   if (not_identified.is_array())
     for (const auto& d : not_identified)

@@ -71,11 +71,20 @@ struct NullDirection {
   std::string description;  // e.g. "E_c·mu: only the product is identified"
 };
 
+// A column of the final Jacobian whose difference was within the noise it carries (a stochastic
+// prediction's scatter), measured again at a wider step (fit.cpp, widen_noise_dominated_steps).
+struct WidenedStep {
+  std::string parameter;
+  double step = 0, widened_step = 0;        // in the unit box
+  double signal_to_noise = 0, widened_signal_to_noise = 0;  // energy of the difference over its noise's
+};
+
 struct Identifiability {
   int rank = 0;
   int n_free = 0;
   std::vector<double> singular_values;
   std::vector<NullDirection> null_space;
+  std::vector<WidenedStep> widened_steps;
 };
 
 struct PointResult {

@@ -72,5 +72,8 @@ class StageObjective {
 // spacing (optional): receives u_up − u_down per column, the quotient's denominator.
 std::vector<std::vector<double>> unit_jacobian(StageObjective& objective, const std::vector<double>& u,
                                                double step, std::vector<double>* spacing = nullptr);
+// The same with a step per column (steps.size() == u.size()).
+std::vector<std::vector<double>> unit_jacobian(StageObjective& objective, const std::vector<double>& u,
+                                               const std::vector<double>& steps, std::vector<double>* spacing = nullptr);
 
 }  // namespace tilth::calibration
