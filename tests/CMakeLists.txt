@@ -7,7 +7,7 @@ include(GoogleTest)
 # `ctest -LE slow` runs the quick suite and `ctest -L slow` only these.
 set(TILTH_SLOW_TESTS apps_test_dem_twin_shear_box calibration_test_reproduce_reduced_dem
     calibration_test_diag_planted_capillary_dem calibration_test_diag_planted_rolling_dem
-    calibration_test_diag_planted_tool_friction_dem)
+    calibration_test_diag_planted_tool_friction_dem calibration_test_diag_planted_null_dem)
 # Quick executables whose tests share one expensive run (a static `shared()`): one ctest entry
 # each, so the run is made once rather than once per discovered test (the stand-in reproduction
 # took ~7 s in each of its 12 processes).
@@ -50,6 +50,7 @@ set_tests_properties(calibration_test_reproduce_reduced_dem PROPERTIES COST 900)
 set_tests_properties(apps_test_dem_twin_shear_box PROPERTIES COST 250)
 set_tests_properties(calibration_test_diag_planted_tool_friction_dem PROPERTIES COST 450)
 set_tests_properties(calibration_test_diag_planted_rolling_dem PROPERTIES COST 110)
+set_tests_properties(calibration_test_diag_planted_null_dem PROPERTIES COST 60)
 file(GLOB app_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
 foreach(src ${app_tests})
   get_filename_component(stem ${src} NAME_WE)
