@@ -7,7 +7,8 @@
 #          planted: the planted-effect DEM data of issue 6, in experiments_data/planted/
 #          planted:EFFECT: one of them only (EFFECT: rolling, capillary, rolling_strong,
 #          tool_friction, tool_friction_replicated, capillary_weak, null, damping,
-#          rolling_strong_shear_box, null_shear_box: their shear boxes alone), e.g. planted:capillary
+#          rolling_strong_shear_box, null_shear_box, capillary_shear_box: their shear boxes alone),
+#          e.g. planted:capillary
 #     --tilth BIN  the tilth binary (default build/apps/tilth)
 #     --into DIR   write into DIR/experiments_data/reference/ (specs copied there) instead of the
 #                  source tree; the commands, run from DIR, are byte-for-byte the committed ones,
@@ -23,7 +24,7 @@ while [ $# -gt 0 ]; do
     --tilth) tilth="$(cd "$(dirname "$2")" && pwd)/$(basename "$2")"; shift 2 ;;
     --into) into="$2"; shift 2 ;;
     standin|reduced|paper|planted) sets+=("$1"); shift ;;
-    planted:rolling|planted:capillary|planted:rolling_strong|planted:tool_friction|planted:tool_friction_replicated|planted:rolling_strong_shear_box|planted:null_shear_box|planted:capillary_weak|planted:null|planted:damping)
+    planted:rolling|planted:capillary|planted:rolling_strong|planted:tool_friction|planted:tool_friction_replicated|planted:rolling_strong_shear_box|planted:null_shear_box|planted:capillary_shear_box|planted:capillary_weak|planted:null|planted:damping)
       sets+=("$1"); shift ;;
     *) echo "regenerate_reference.sh: unknown argument '$1' (expected --tilth BIN, --into DIR, standin, reduced, paper, planted, planted:EFFECT)" >&2; exit 2 ;;
   esac
@@ -50,8 +51,8 @@ planted() {  # one planted-effect set: its soil bin and, where it has one, its s
   case "$1" in
     damping) synth planted_damping_soil_bin planted ;;  # its job takes the tool-friction set's shear box (no tool there)
     tool_friction_replicated) synth planted_tool_friction_replicated_shear_box planted ;;  # four specimens; the soil bin is tool_friction's
-    rolling_strong_shear_box) synth planted_rolling_strong_shear_box planted ;;  # the shear box of rolling_strong alone (PlantedRollingDem's)
-    null_shear_box) synth planted_null_shear_box planted ;;  # the null set's shear box alone (PlantedNullDem's)
+    # A set's shear box alone (the slow tests PlantedRollingDem, PlantedNullDem, PlantedCapillaryDem fit only it).
+    rolling_strong_shear_box|null_shear_box|capillary_shear_box) synth "planted_$1" planted ;;
     *)
       synth "planted_$1_soil_bin" planted
       synth "planted_$1_shear_box" planted
