@@ -4,7 +4,6 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
-#include <sstream>
 
 #include "command.hpp"
 #include "executor_setup.hpp"
@@ -34,14 +33,7 @@ void print_summary(const FitResult& r, std::ostream& os) {
     if (p.at_bound) os << " at bound";
     os << " " << p.unit << "\n";
   }
-  for (const auto& w : r.identifiability.widened_steps) {
-    std::ostringstream line;  // its own precision, so the lines below keep theirs
-    line << std::setprecision(3) << "  ~ " << w.parameter
-         << ": its final difference was within the prediction's scatter (signal/noise energy " << w.signal_to_noise
-         << " at step " << w.step << " of the unit box); measured again at " << w.widened_step << " ("
-         << w.widened_signal_to_noise << ")\n";
-    os << line.str();
-  }
+  for (const auto& w : r.identifiability.widened_steps) os << "  ~ " << describe_widened_step(w) << "\n";
   for (const auto& d : r.identifiability.null_space) os << "  ! " << d.description << "\n";
   os << "  chi2 " << r.chi2 << " on " << r.dof << " dof, p = " << r.p_value << "; " << r.simulations << " simulations ("
      << r.failed_simulations << " failed), " << std::setprecision(3) << r.wall_s << " s\n";

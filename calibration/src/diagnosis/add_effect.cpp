@@ -183,10 +183,7 @@ void adopt_refit(AddEffectResult& out, Job job, FitResult refit, const FitResult
     out.findings.push_back(fmt::format("{} = {:.4g} {} (95% interval [{:.4g}, {:.4g}]{})", p.name, p.value, p.unit,
                                        p.interval_lo, p.interval_hi, p.identified ? "" : ", not identified"));
   for (const auto& w : out.fit.identifiability.widened_steps)
-    out.findings.push_back(fmt::format("{}: the refit's final difference was within the prediction's scatter "
-                                       "(signal/noise energy {:.3g} at step {:.3g} of the unit box); measured again at "
-                                       "{:.3g} ({:.3g}), where its interval comes from",
-                                       w.parameter, w.signal_to_noise, w.step, w.widened_step, w.widened_signal_to_noise));
+    out.findings.push_back("refit: " + describe_widened_step(w) + ", where its interval comes from");
   int shown = 0;
   for (const auto& g : out.generic_after) {
     if (!g.significant || !g.best_for_covariate || shown >= 3) continue;

@@ -244,15 +244,17 @@ std::vector<WidenedStep> widen_noise_dominated_steps(StageObjective& fobj, const
     for (const auto& row : M) e += row[j] * row[j];
     return e * h[j] * h[j] / noise;
   };
+  if (step >= kMaxWideStep) return widened;
   const std::size_t p = cols.size();
   std::vector<double> steps(p, step);
   std::vector<bool> widening(p, false);
-  std::vector<std::size_t> record(p, 0);
+  std::vector<std::size_t> record(p, 0);  // column → its entry in `widened`
   for (std::size_t j = 0; j < p; ++j) {
-    if (!(signal_to_noise(J, spacing, j) <= 1.0) || step >= kMaxWideStep) continue;
+    const double sn = signal_to_noise(J, spacing, j);
+    if (!(sn <= 1.0)) continue;
     widening[j] = true;
     record[j] = widened.size();
-    widened.push_back({cols[j], step, step, signal_to_noise(J, spacing, j), signal_to_noise(J, spacing, j)});
+    widened.push_back({cols[j], step, step, sn, sn});
   }
   while (std::find(widening.begin(), widening.end(), true) != widening.end()) {
     for (std::size_t j = 0; j < p; ++j)

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -68,6 +69,15 @@ std::vector<std::pair<std::string, std::size_t>> failure_reasons(const std::vect
     else ++it->second;
   }
   return out;
+}
+
+std::string describe_widened_step(const WidenedStep& w) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                ": its final difference was within the prediction's scatter (signal/noise energy %.3g at step %.3g "
+                "of the unit box); measured again at %.3g (%.3g)",
+                w.signal_to_noise, w.step, w.widened_step, w.widened_signal_to_noise);
+  return w.parameter + buf;
 }
 
 nlohmann::json fit_result_to_json(const FitResult& r) {

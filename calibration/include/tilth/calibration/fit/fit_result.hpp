@@ -79,6 +79,10 @@ struct WidenedStep {
   double signal_to_noise = 0, widened_signal_to_noise = 0;  // energy of the difference over its noise's
 };
 
+// "PARAM: its final difference was within the prediction's scatter (...); measured again at X (S/N)",
+// the one sentence the fit summary and `--add`'s findings both print.
+std::string describe_widened_step(const WidenedStep& w);
+
 struct Identifiability {
   int rank = 0;
   int n_free = 0;
