@@ -201,8 +201,9 @@ TEST(RunStore, ARunIsServedOnlyAtTheThreadCountItRanWith) {
 }
 
 // Stores written before thread counts were recorded (format 1: no "threads" attribute, a checksum
-// without it) stay readable, as 1-thread runs under the key they always had.
-TEST(RunStore, AFormatOneEntryIsReadAsAOneThreadRun) {
+// without it) stay readable and verified, but their entries are never served: the thread count a
+// run's chaos depends on is unknown, so it is rerun (and stored again in format 2).
+TEST(RunStore, AFormatOneEntryIsReadButNeverServed) {
   namespace h5 = tilth::calibration::h5;
   const fs::path dir = fresh_dir("format1");
   const SimulationRequest req = sample_request(1e8);
@@ -223,7 +224,14 @@ TEST(RunStore, AFormatOneEntryIsReadAsAOneThreadRun) {
   RunStore store(dir.string(), true);
   EXPECT_TRUE(store.corrupt_entries().empty());
   ASSERT_EQ(store.size(), 1u);
-  EXPECT_EQ(store.runs()[0].threads, 1);
-  EXPECT_TRUE(store.find(req, 1).has_value());
+  EXPECT_EQ(store.runs()[0].threads, 0);
+  EXPECT_FALSE(store.find(req, 1).has_value());
   EXPECT_FALSE(store.find(req, 2).has_value());
+  // Rerun and stored again, the entry is format 2 and served at its thread count.
+  store.put(req, sample_result(), "2026-01-02T03:04:05Z", 1);
+  EXPECT_TRUE(store.find(req, 1).has_value());
+  RunStore reopened(dir.string(), true);
+  ASSERT_EQ(reopened.size(), 1u);
+  EXPECT_EQ(reopened.runs()[0].threads, 1);
+  EXPECT_TRUE(reopened.find(req, 1).has_value());
 }

@@ -119,8 +119,11 @@ StoredRun RunStore::read_run_file(const std::string& path) {
       const long long format = h5::read_int64_attr(root, "format");
       if (format != kFormat && format != kFormatWithoutThreads)
         throw std::runtime_error("unknown format " + std::to_string(format) + " (this build reads 1 and 2)");
-      run.threads = format == kFormatWithoutThreads ? 1 : static_cast<int>(h5::read_int64_attr(root, "threads"));
-      if (run.threads < 1) throw std::runtime_error("threads " + std::to_string(run.threads) + " is not >= 1");
+      // Format 1 did not record the thread count, and a run's chaos depends on it: such an entry is
+      // kept and listed (threads 0, "not recorded") but never served, so it is rerun.
+      run.threads = format == kFormatWithoutThreads ? 0 : static_cast<int>(h5::read_int64_attr(root, "threads"));
+      if (format != kFormatWithoutThreads && run.threads < 1)
+        throw std::runtime_error("threads " + std::to_string(run.threads) + " is not >= 1");
       run.key = h5::read_string_attr(root, "key");
       run.timestamp = h5::read_string_attr(root, "timestamp");
       const std::string checksum = h5::read_string_attr(root, "checksum");

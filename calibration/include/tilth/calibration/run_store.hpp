@@ -16,11 +16,11 @@
 //   /           attributes format=2 (int), key, simulator, solver_version, timestamp (ISO 8601 UTC),
 //               checksum (16 hex), seed (uint64), ok (int 0/1), wall_s (double), threads (int: the
 //               threads the run had; its chaos depends on them). Format 1 files (written before
-//               threads were recorded) are read as 1 thread, which is true of tilth reproduce
-//               (pinned) and of every batch at least as large as the pool. Not of a smaller batch
-//               under the automatic split (a single-point BOBYQA evaluation, say): such an entry
-//               answers a 1-thread request as before this change, and the request it really ran
-//               for, now keyed by its thread count, misses and is rerun.
+//               threads were recorded) are read with threads 0 ("not recorded") and never served:
+//               a format-1 entry may have run on more than one thread under the automatic split
+//               (a single-point BOBYQA evaluation, say) while its key is a 1-thread request's, so
+//               serving it could answer a 1-thread request with another thread count's chaos.
+//               Such entries are rerun, once, and stored again in format 2.
 //   /request_json   string dataset: SimulationRequest::to_json() (parameters, scenario, fidelity, seed)
 //   /error          string dataset (empty when ok)
 //   /parameters     group, one double attribute per parameter (for browsing; request_json is authoritative)
@@ -45,7 +45,7 @@ struct StoredRun {
   nlohmann::json request;  // SimulationRequest::to_json()
   SimulationResult result;
   std::string timestamp;   // ISO 8601 UTC, when the run finished
-  int threads = 1;         // threads the simulation ran on (part of the key)
+  int threads = 1;         // threads the simulation ran on (part of the key); 0 = not recorded (format 1)
 };
 
 class RunStore {
