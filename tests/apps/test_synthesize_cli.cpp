@@ -2,42 +2,23 @@
 // provenance block, a valid data set, and bad specs named by file and field.
 #include <gtest/gtest.h>
 
-#include <chrono>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "scratch_dir.hpp"
+#include "test_reproduce_support.hpp"
 #include "tilth/calibration/data/dataset.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct CmdResult {
-  int status = -1;
-  std::string output;
-};
-CmdResult run(const std::string& args, const fs::path& cwd) {
-  const std::string cmd = "cd '" + cwd.string() + "' && '" + std::string(TILTH_BINARY) + "' " + args + " 2>&1";
-  CmdResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  char buf[4096];
-  while (p && fgets(buf, sizeof buf, p)) r.output += buf;
-  const int st = p ? pclose(p) : -1;
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using reproapp::CmdResult;
+using reproapp::slurp;
+CmdResult run(const std::string& args, const fs::path& cwd) { return reproapp::tilth(args, cwd); }
 fs::path temp_dir(const std::string& name) { return tilth::testing_support::scratch_dir("synth_" + name); }
 
 TEST(SynthesizeCli, SameSpecGivesByteIdenticalFileWithSyntheticProvenance) {
