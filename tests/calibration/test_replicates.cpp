@@ -21,12 +21,19 @@ SimulationResult noisy_line(const SimulationRequest& r, int) {
   SimulationResult s;
   const double v = r.scenario.at("speed_m_s").get<double>();
   const double within = r.scenario.value("within", 0.0);
+  // A specimen whose cut finds no steady state, as a DEM cut now and then does.
+  if (r.scenario.contains("fail_seed") && r.seed == r.scenario.at("fail_seed").get<std::uint64_t>()) {
+    s.ok = false;
+    s.error = "no steady state: the force keeps changing";
+    return s;
+  }
   s.observables["draft_N"] = {r.parameters.at("cohesion_Pa") + 10.0 * v + draw(r.seed), within};
   s.ok = true;
   return s;
 }
 
-Job noisy_job(const std::string& name, int replicates, double within, std::uint64_t seed) {
+Job noisy_job(const std::string& name, int replicates, double within, std::uint64_t seed,
+              const nlohmann::json& entry_extra = nlohmann::json::object()) {
   register_simulator("test.noisy_line", noisy_line);
   const auto dir = temp_dir("replicates_" + name);
   nlohmann::json pts = nlohmann::json::array();
@@ -37,6 +44,10 @@ Job noisy_job(const std::string& name, int replicates, double within, std::uint6
                                 {"points", pts}});
   nlohmann::json ds = {{"file", "bin.json"}, {"scenario", {{"within", within}}}};
   if (replicates > 0) ds["replicates"] = replicates;
+  for (const auto& [k, v] : entry_extra.items()) {
+    if (k == "fail_seed") ds["scenario"][k] = v;
+    else ds[k] = v;
+  }
   write_json(dir / "job.json", {{"simulator", "test.noisy_line"}, {"datasets", {ds}},
                                 {"parameters", {{"cohesion_Pa", {{"bounds", {0, 100}}, {"start", 50}}}}}, {"seed", seed}});
   return load_job((dir / "job.json").string());
@@ -110,6 +121,72 @@ TEST(Replicates, BadValueIsNamedWithItsField) {
       const std::string what = e.what();
       EXPECT_NE(what.find("datasets[0].replicates"), std::string::npos) << what;
       EXPECT_NE(what.find((dir / "job.json").string()), std::string::npos) << what;
+    }
+  }
+}
+
+// "min_replicates": m lets a point stand on the replicates that succeeded, if at least m did.
+// Seeds 20..23 draw 3, −3, −2, −1; seed 21 fails. The survivors 3, −2, −1 have mean 0 and sample
+// sd √7, so the point is 50 + 10 v with standard error √7/√3.
+TEST(Replicates, MinReplicatesAveragesTheSurvivorsAndFailsBelowIt) {
+  auto ex = executor(2);
+  const Job strict = noisy_job("min_strict", 4, 0.0, 20, {{"fail_seed", 21}});
+  const auto f = evaluate(strict, {{"cohesion_Pa", 50}}, *ex);
+  ASSERT_EQ(f.points.size(), 2u);
+  EXPECT_FALSE(f.points[0].ok) << "without min_replicates one failed specimen fails the point";
+  EXPECT_NE(f.points[0].error.find("no steady state"), std::string::npos) << f.points[0].error;
+
+  const Job lenient = noisy_job("min_three", 4, 0.0, 20, {{"fail_seed", 21}, {"min_replicates", 3}});
+  EXPECT_EQ(lenient.datasets[0].min_replicates, 3);
+  const auto p = evaluate(lenient, {{"cohesion_Pa", 50}}, *ex);
+  for (std::size_t i = 0; i < 2; ++i) {
+    ASSERT_TRUE(p.points[i].ok) << p.points[i].error;
+    EXPECT_NEAR(p.points[i].value, 50 + 10.0 * static_cast<double>(i + 1), 1e-12);
+    EXPECT_NEAR(p.points[i].std_error, std::sqrt(7.0) / std::sqrt(3.0), 1e-12);
+  }
+  EXPECT_EQ(p.failed_requests, 2u) << "the failed specimens are still counted";
+  // The job written back keeps the field.
+  EXPECT_EQ(lenient.to_json().at("datasets").at(0).at("min_replicates"), 3);
+
+  const Job all = noisy_job("min_four", 4, 0.0, 20, {{"fail_seed", 21}, {"min_replicates", 4}});
+  EXPECT_FALSE(evaluate(all, {{"cohesion_Pa", 50}}, *ex).points[0].ok) << "3 survivors < min_replicates 4";
+}
+
+TEST(Replicates, CombineNeverStandsOnOneSurvivor) {
+  Prediction good{5.0, 2.0, true, ""}, bad;
+  bad.error = "simulation failed: unstable";
+  // min_ok 1 is read as 2: a single survivor has no spread to measure its error by.
+  EXPECT_FALSE(combine_replicates({good, bad, bad}, 1).ok);
+  const Prediction two = combine_replicates({good, good, bad}, 2);
+  ASSERT_TRUE(two.ok);
+  EXPECT_DOUBLE_EQ(two.value, 5.0);
+  EXPECT_NEAR(two.std_error, std::sqrt(4.0 / 2.0), 1e-12);  // the within-run floor over √2
+}
+
+TEST(Replicates, BadMinReplicatesIsNamedWithItsField) {
+  register_simulator("test.noisy_line", noisy_line);
+  struct Case {
+    nlohmann::json replicates, min;
+    const char* expect;
+  };
+  for (const Case& c : {Case{4, 1, "from 2 to 4"}, Case{4, 5, "from 2 to 4"}, Case{4, "three", "from 2 to 4"},
+                        Case{nullptr, 2, "needs replicates >= 2"}}) {
+    const auto dir = temp_dir("min_replicates_bad");
+    write_json(dir / "bin.json", {{"kind", "soil_bin"},
+                                  {"provenance", provenance_synthetic(1, 0.0, {{"cohesion_Pa", 0}})},
+                                  {"units", {{"draft_N", "N"}, {"speed_m_s", "m/s"}}},
+                                  {"points", {{{"observable", "draft_N"}, {"value", 1.0}, {"sigma", 1.0}, {"covariates", {{"speed_m_s", 1.0}}}}}}});
+    nlohmann::json entry = {{"file", "bin.json"}, {"min_replicates", c.min}};
+    if (!c.replicates.is_null()) entry["replicates"] = c.replicates;
+    write_json(dir / "job.json", {{"simulator", "test.noisy_line"}, {"datasets", {entry}},
+                                  {"parameters", {{"cohesion_Pa", {{"bounds", {0, 100}}, {"start", 50}}}}}});
+    try {
+      load_job((dir / "job.json").string());
+      ADD_FAILURE() << "min_replicates " << c.min.dump() << " was accepted";
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("datasets[0].min_replicates"), std::string::npos) << what;
+      EXPECT_NE(what.find(c.expect), std::string::npos) << what;
     }
   }
 }

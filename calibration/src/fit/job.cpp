@@ -156,8 +156,9 @@ Job parse_job(const nlohmann::json& doc, const std::string& file, std::vector<Fa
         rel = ds[i].get<std::string>();
       } else if (ds[i].is_object()) {
         for (const auto& [k, v] : ds[i].items())
-          if (k != "file" && k != "id" && k != "simulator" && k != "scenario" && k != "replicates" && k != "scatter_probes")
-            fault(at + "." + k, "unknown field; expected file, id, simulator, scenario, replicates, scatter_probes");
+          if (k != "file" && k != "id" && k != "simulator" && k != "scenario" && k != "replicates" && k != "min_replicates" &&
+              k != "scatter_probes")
+            fault(at + "." + k, "unknown field; expected file, id, simulator, scenario, replicates, min_replicates, scatter_probes");
         if (!ds[i].contains("file") || !ds[i].at("file").is_string()) {
           fault(at + ".file", "missing; expected the data-set path");
           continue;
@@ -175,9 +176,10 @@ Job parse_job(const nlohmann::json& doc, const std::string& file, std::vector<Fa
           if (!ds[i].at("scenario").is_object()) fault(at + ".scenario", "expected an object");
           else entry_scenario = ds[i].at("scenario");
         }
-        for (const auto& [field, why] : read_specimen_fields(ds[i], jd.replicates, jd.scatter_probes)) fault(at + "." + field, why);
+        for (const auto& [field, why] : read_specimen_fields(ds[i], {jd.replicates, jd.min_replicates, jd.scatter_probes}))
+          fault(at + "." + field, why);
       } else {
-        fault(at, "expected a path or {file, id, simulator, scenario, replicates, scatter_probes}");
+        fault(at, "expected a path or {file, id, simulator, scenario, replicates, min_replicates, scatter_probes}");
         continue;
       }
       if (jd.simulator.empty()) fault(at + ".simulator", "no simulator: give one here or at the job's top level");
@@ -361,21 +363,33 @@ std::vector<std::pair<std::string, std::string>> read_uncertainty_fields(const n
   return bad;
 }
 
-std::vector<std::pair<std::string, std::string>> read_specimen_fields(const nlohmann::json& entry, int& replicates,
-                                                                      int& scatter_probes) {
+std::vector<std::pair<std::string, std::string>> read_specimen_fields(const nlohmann::json& entry, SpecimenFields out) {
   std::vector<std::pair<std::string, std::string>> bad;
-  auto count = [&](const char* key, long long lo, long long hi, const char* meaning, int& out) {
+  auto count = [&](const char* key, long long lo, long long hi, const char* meaning, int& value) {
     if (!entry.contains(key)) return;
     const auto& v = entry.at(key);
     if (v.is_number_integer() && v.get<long long>() >= lo && v.get<long long>() <= hi)
-      out = v.get<int>();
+      value = v.get<int>();
     else
       bad.emplace_back(key, "expected an integer from " + std::to_string(lo) + " to " + std::to_string(hi) + " (" + meaning +
                                 "), got " + v.dump());
   };
-  count("replicates", 1, 1000, "independent specimens per prediction", replicates);
-  count("scatter_probes", 0, 100, "further specimens run at the fitted values", scatter_probes);
+  count("replicates", 1, 1000, "independent specimens per prediction", out.replicates);
+  if (entry.contains("min_replicates")) {
+    if (out.replicates < 2)
+      bad.emplace_back("min_replicates", "needs replicates >= 2 (it says how many of them must succeed)");
+    else
+      count("min_replicates", 2, out.replicates, "replicates that must succeed for a point; the spread of two or more is its error",
+            out.min_replicates);
+  }
+  count("scatter_probes", 0, 100, "further specimens run at the fitted values", out.scatter_probes);
   return bad;
+}
+
+void write_specimen_fields(nlohmann::json& entry, int replicates, int min_replicates, int scatter_probes) {
+  if (replicates != 1) entry["replicates"] = replicates;
+  if (min_replicates != 0) entry["min_replicates"] = min_replicates;
+  if (scatter_probes != 0) entry["scatter_probes"] = scatter_probes;
 }
 
 Job load_job(const std::string& path) { return job_from_json(read_json_file(path), path); }
@@ -394,8 +408,7 @@ nlohmann::json Job::to_json() const {
   nlohmann::json ds = nlohmann::json::array();
   for (const auto& d : datasets) {
     nlohmann::json e = {{"file", d.file}, {"id", d.id}, {"simulator", d.simulator}};
-    if (d.replicates != 1) e["replicates"] = d.replicates;
-    if (d.scatter_probes != 0) e["scatter_probes"] = d.scatter_probes;
+    write_specimen_fields(e, d.replicates, d.min_replicates, d.scatter_probes);
     // Only the entry's own scenario needs writing: the job and data-set parts are re-merged on load.
     if (raw.contains("datasets"))
       for (const auto& r : raw.at("datasets"))

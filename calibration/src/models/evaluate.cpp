@@ -106,6 +106,7 @@ RequestPlan plan_requests(const Job& job, const ParameterMap& full_params, const
     for (const auto& p : jd.data.points) {
       plan.points.push_back(&p);
       plan.point_request.push_back(group_request.at(request_covariates(p)));
+      plan.point_min_ok.push_back(static_cast<std::size_t>(std::max(0, jd.min_replicates)));
     }
   }
   return plan;
@@ -155,9 +156,17 @@ Prediction read_point(const DataPoint& p, const SimulationResult& res, const std
 
 }  // namespace
 
-Prediction combine_replicates(const std::vector<Prediction>& reps) {
-  for (const auto& r : reps)
-    if (!r.ok) return r;
+Prediction combine_replicates(const std::vector<Prediction>& all, std::size_t min_ok) {
+  std::vector<Prediction> reps;
+  const Prediction* first_failed = nullptr;
+  for (const auto& r : all) {
+    if (r.ok) reps.push_back(r);
+    else if (!first_failed) first_failed = &r;
+  }
+  // Every replicate must succeed unless the data set allows fewer (and never fewer than two: the
+  // standard error is measured from the replicates' spread).
+  const std::size_t need = min_ok == 0 ? all.size() : std::max<std::size_t>(2, std::min(min_ok, all.size()));
+  if (first_failed && reps.size() < need) return *first_failed;
   if (reps.size() == 1) return reps.front();
   const double k = static_cast<double>(reps.size());
   double sum = 0, within2 = 0;
@@ -187,7 +196,7 @@ Predictions read_predictions(const RequestPlan& plan, const std::vector<Simulati
   for (std::size_t i = 0; i < plan.points.size(); ++i) {
     std::vector<Prediction> reps;
     for (std::size_t q : plan.point_request[i]) reps.push_back(read_point(*plan.points[i], results[q], plan.requests[q].simulator));
-    out.points.push_back(combine_replicates(reps));
+    out.points.push_back(combine_replicates(reps, i < plan.point_min_ok.size() ? plan.point_min_ok[i] : 0));
   }
   return out;
 }

@@ -95,8 +95,7 @@ nlohmann::json stage_datasets(const ReproducePlan& plan, const std::vector<std::
     const auto& d = plan.dataset(id);
     nlohmann::json e = {{"id", d.id}, {"file", d.file}, {"simulator", d.simulator}};
     if (!d.scenario.is_null()) e["scenario"] = d.scenario;
-    if (d.replicates != 1) e["replicates"] = d.replicates;
-    if (d.scatter_probes != 0) e["scatter_probes"] = d.scatter_probes;
+    write_specimen_fields(e, d.replicates, d.min_replicates, d.scatter_probes);
     ds.push_back(e);
   }
   return ds;

@@ -139,8 +139,9 @@ ReproducePlan load_plan(const std::string& path) {
         continue;
       }
       for (const auto& [k, v] : d.items())
-        if (k != "id" && k != "file" && k != "simulator" && k != "sha256" && k != "scenario" && k != "replicates" && k != "scatter_probes")
-          fault(at + "." + k, "unknown field; expected id, file, simulator, sha256, scenario, replicates, scatter_probes");
+        if (k != "id" && k != "file" && k != "simulator" && k != "sha256" && k != "scenario" && k != "replicates" &&
+            k != "min_replicates" && k != "scatter_probes")
+          fault(at + "." + k, "unknown field; expected id, file, simulator, sha256, scenario, replicates, min_replicates, scatter_probes");
       for (const char* k : {"id", "file", "simulator", "sha256"})
         if (!d.contains(k) || !d.at(k).is_string() || d.at(k).get<std::string>().empty())
           fault(at + "." + k, "missing; expected a non-empty string");
@@ -152,7 +153,8 @@ ReproducePlan load_plan(const std::string& path) {
       e.sha256 = d.at("sha256").get<std::string>();
       if (e.sha256.size() != 64) fault(at + ".sha256", "expected 64 hex digits (SHA-256 of the file)");
       if (d.contains("scenario")) e.scenario = d.at("scenario");
-      for (const auto& [field, why] : read_specimen_fields(d, e.replicates, e.scatter_probes)) fault(at + "." + field, why);
+      for (const auto& [field, why] : read_specimen_fields(d, {e.replicates, e.min_replicates, e.scatter_probes}))
+        fault(at + "." + field, why);
       if (!ids.insert(e.id).second) fault(at + ".id", "duplicate id '" + e.id + "'");
       p.datasets.push_back(e);
     }

@@ -139,8 +139,7 @@ nlohmann::json reproduction_json(const Reproduction& r) {
   nlohmann::json data = nlohmann::json::array();
   for (const auto& d : plan.datasets) {
     nlohmann::json e = {{"id", d.id}, {"file", d.file_as_written}, {"simulator", d.simulator}, {"sha256", d.sha256}};
-    if (d.replicates != 1) e["replicates"] = d.replicates;
-    if (d.scatter_probes != 0) e["scatter_probes"] = d.scatter_probes;
+    write_specimen_fields(e, d.replicates, d.min_replicates, d.scatter_probes);
     for (const Job* job : {&r.static_job, &r.dynamic_job})
       for (const auto& jd : job->datasets)
         if (jd.id == d.id) {

@@ -69,6 +69,10 @@ struct JobDataSet {
   // run is one draw of its scatter; the mean of k draws has 1/sqrt(k) of it, and its standard
   // error is measured from the k draws (see models/evaluate.hpp).
   int replicates = 1;
+  // How many of the replicates must succeed for a point to be predicted (their mean); 0 = all.
+  // A failed cut (no steady state) otherwise fails its point, and with it the whole evaluation:
+  // the more replicates, the more often (16 replicates x 6 speeds: 3 of 10 LM evaluations).
+  int min_replicates = 0;
   // After the fit, the prediction at θ̂ is re-run on this many further sets of specimens (seeds
   // job.seed + (2 + j)·replicates: past the fit's block and the diagnosis's), and each point's
   // scatter between them, over √replicates, joins its error in the intervals whenever it exceeds
@@ -85,10 +89,17 @@ struct JobDataSet {
 std::vector<std::pair<std::string, std::string>> read_uncertainty_fields(const nlohmann::json& u, UncertaintyOptions& out);
 
 // The specimen fields of a data-set entry, shared by jobs and reproduction plans: "replicates"
-// (1 to 1000) and "scatter_probes" (0 to 100). Valid values are stored; each bad one is returned as
-// {field, what was expected}, for the caller to report at its own path.
-std::vector<std::pair<std::string, std::string>> read_specimen_fields(const nlohmann::json& entry, int& replicates,
-                                                                      int& scatter_probes);
+// (1 to 1000), "min_replicates" (2 to replicates) and "scatter_probes" (0 to 100). Valid values are
+// stored; each bad one is returned as {field, what was expected}, for the caller to report at its
+// own path.
+struct SpecimenFields {
+  int& replicates;
+  int& min_replicates;
+  int& scatter_probes;
+};
+std::vector<std::pair<std::string, std::string>> read_specimen_fields(const nlohmann::json& entry, SpecimenFields out);
+// The inverse: writes the fields that differ from their defaults into a data-set entry.
+void write_specimen_fields(nlohmann::json& entry, int replicates, int min_replicates, int scatter_probes);
 
 enum class StageType { fit, per_point_then_line };
 

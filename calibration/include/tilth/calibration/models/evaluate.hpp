@@ -47,12 +47,16 @@ struct RequestPlan {
   std::vector<SimulationRequest> requests;
   std::vector<std::vector<std::size_t>> point_request;  // per selected point → its replicate requests
   std::vector<const DataPoint*> points;      // selected points in data order
+  std::vector<std::size_t> point_min_ok;     // per selected point: replicates that must succeed
 };
 RequestPlan plan_requests(const Job& job, const ParameterMap& full_params, const DataSelection& sel = {});
 Predictions read_predictions(const RequestPlan& plan, const std::vector<SimulationResult>& results);
-// The mean of k replicate answers for one point, with the standard error of the rule above; any
-// failed replicate fails the point.
-Prediction combine_replicates(const std::vector<Prediction>& reps);
+// The mean of k replicate answers for one point, with the standard error of the rule above. With
+// min_ok = 0 (the default) any failed replicate fails the point. With 2 <= min_ok < k the point
+// is the mean of the replicates that succeeded, as long as at least min_ok did
+// (JobDataSet::min_replicates): a DEM cut now and then finds no steady state, and at 16
+// replicates x 6 speeds one such cut failed 3 of a baseline's 10 LM evaluations.
+Prediction combine_replicates(const std::vector<Prediction>& reps, std::size_t min_ok = 0);
 
 Predictions evaluate(const Job& job, const ParameterMap& full_params, Executor& executor,
                      const DataSelection& sel = {});

@@ -34,6 +34,7 @@ namespace tilth::calibration {
 struct PlanDataSet {
   std::string id, file_as_written, file, simulator, sha256;
   int replicates = 1;      // independent specimens per prediction (JobDataSet::replicates)
+  int min_replicates = 0;  // replicates that must succeed for a point (JobDataSet::min_replicates; 0 = all)
   int scatter_probes = 0;  // further specimens at the fitted values (JobDataSet::scatter_probes)
   nlohmann::json scenario;  // null when absent
 };
