@@ -39,6 +39,8 @@ void print_summary(const FitResult& r, std::ostream& os) {
      << r.failed_simulations << " failed), " << std::setprecision(3) << r.wall_s << " s\n";
   for (const auto& [why, n] : failure_reasons(r.failures))
     os << "  ! " << n << " evaluation" << (n == 1 ? "" : "s") << " with failed runs: " << why << "\n";
+  for (const auto& p : r.points)
+    if (!p.dropped.empty()) os << "  ~ " << describe_dropped_replicates(p) << "\n";
 }
 
 int run(const FitArgs& a) {

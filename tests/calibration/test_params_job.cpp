@@ -248,7 +248,7 @@ TEST(Evaluate, GroupsSeriesPointsIntoOneRequestAndPassesEffectParameters) {
   DataPoint pt;
   pt.value = 10;
   pt.sigma = 3;
-  Prediction pr{6, 4, true, ""};
+  Prediction pr{6, 4, true, "", {}};
   EXPECT_DOUBLE_EQ(whitened_residual(pt, pr), 4.0 / 5.0);
   pr.ok = false;
   EXPECT_DOUBLE_EQ(whitened_residual(pt, pr), kFailedResidual);

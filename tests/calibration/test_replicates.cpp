@@ -5,8 +5,11 @@
 #include <cmath>
 
 #include "test_fit_support.hpp"
+#include "tilth/calibration/fit/fit.hpp"
+#include "tilth/calibration/fit/fit_result.hpp"
 #include "tilth/calibration/fit/job.hpp"
 #include "tilth/calibration/models/evaluate.hpp"
+#include "tilth/calibration/report_writer.hpp"
 
 using namespace tilth::calibration;
 using namespace tilth::calibration::testing;
@@ -83,7 +86,7 @@ TEST(Replicates, MeanAndBetweenSeedStandardError) {
 TEST(Replicates, WithinRunErrorIsTheFloorWhenSeedsHappenToAgree) {
   // Seeds 0 and 7 draw the same value (−3): the between-seed sd is 0 by chance; the mean's SE is
   // then the within-run one over sqrt(k), not zero.
-  Prediction p1{5.0, 2.0, true, ""}, p2{5.0, 2.0, true, ""};
+  Prediction p1{5.0, 2.0, true, "", {}}, p2{5.0, 2.0, true, "", {}};
   const Prediction m = combine_replicates({p1, p2});
   EXPECT_DOUBLE_EQ(m.value, 5.0);
   EXPECT_NEAR(m.std_error, std::sqrt(4.0 / 2.0), 1e-12);
@@ -143,6 +146,9 @@ TEST(Replicates, MinReplicatesAveragesTheSurvivorsAndFailsBelowIt) {
     ASSERT_TRUE(p.points[i].ok) << p.points[i].error;
     EXPECT_NEAR(p.points[i].value, 50 + 10.0 * static_cast<double>(i + 1), 1e-12);
     EXPECT_NEAR(p.points[i].std_error, std::sqrt(7.0) / std::sqrt(3.0), 1e-12);
+    // The point names the specimen it stands without, and why.
+    ASSERT_EQ(p.points[i].dropped.size(), 1u);
+    EXPECT_EQ(p.points[i].dropped[0], "seed 21: simulation failed: no steady state: the force keeps changing");
   }
   EXPECT_EQ(p.failed_requests, 2u) << "the failed specimens are still counted";
   // The job written back keeps the field.
@@ -152,8 +158,38 @@ TEST(Replicates, MinReplicatesAveragesTheSurvivorsAndFailsBelowIt) {
   EXPECT_FALSE(evaluate(all, {{"cohesion_Pa", 50}}, *ex).points[0].ok) << "3 survivors < min_replicates 4";
 }
 
+// The left-out specimen reaches the user: fit.json's point (read back the same), the fit summary's
+// sentence and the report's point table. A point on all its replicates writes no such field.
+TEST(Replicates, ALeftOutSpecimenIsReportedInFitJsonAndTheReport) {
+  auto ex = executor(2);
+  const Job lenient = noisy_job("min_report", 4, 0.0, 20, {{"fail_seed", 21}, {"min_replicates", 3}});
+  const FitResult r = evaluate_fit(lenient, *ex);
+  ASSERT_EQ(r.points.size(), 2u);
+  EXPECT_EQ(r.points[1].dropped, std::vector<std::string>{"seed 21: simulation failed: no steady state: the force keeps changing"});
+  const auto j = fit_result_to_json(r);
+  EXPECT_EQ(j.at("points").at(0).at("replicates_dropped").size(), 1u);
+  EXPECT_EQ(fit_result_from_json(j).points[0].dropped, r.points[0].dropped);
+  EXPECT_NE(describe_dropped_replicates(r.points[0]).find("the mean of the replicates that succeeded, without seed 21"),
+            std::string::npos)
+      << describe_dropped_replicates(r.points[0]);
+
+  const auto dir = temp_dir("min_report_dir");
+  write_fit_directory(dir.string(), lenient, r);
+  ReportOptions no_plots;
+  no_plots.gnuplot = "";
+  const auto files = write_reports_from_directory(dir.string(), no_plots);
+  std::ifstream md(files.markdown);
+  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("mean without seed 21: simulation failed"), std::string::npos) << text;
+
+  const FitResult complete = evaluate_fit(noisy_job("min_complete", 4, 0.0, 20, {{"min_replicates", 3}}), *ex);
+  EXPECT_TRUE(complete.points[0].dropped.empty());
+  EXPECT_FALSE(fit_result_to_json(complete).at("points").at(0).contains("replicates_dropped"));
+  EXPECT_EQ(describe_dropped_replicates(complete.points[0]), "");
+}
+
 TEST(Replicates, CombineNeverStandsOnOneSurvivor) {
-  Prediction good{5.0, 2.0, true, ""}, bad;
+  Prediction good{5.0, 2.0, true, "", {}}, bad;
   bad.error = "simulation failed: unstable";
   // min_ok 1 is read as 2: a single survivor has no spread to measure its error by.
   EXPECT_FALSE(combine_replicates({good, bad, bad}, 1).ok);

@@ -411,6 +411,7 @@ void final_evaluation(const Job& job, const ParameterMap& current, const std::ve
       pr.scatter_se = scatter[i];
       pr.ok = pred.ok;
       pr.error = pred.error;
+      pr.dropped = pred.dropped;
       pr.residual = centre.residuals[i];
       res.points.push_back(pr);
       ++i;

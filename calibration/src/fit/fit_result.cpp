@@ -71,6 +71,13 @@ std::vector<std::pair<std::string, std::size_t>> failure_reasons(const std::vect
   return out;
 }
 
+std::string describe_dropped_replicates(const PointResult& p) {
+  if (p.dropped.empty()) return "";
+  std::string out = p.dataset + " " + p.label + " (" + p.observable + "): the mean of the replicates that succeeded, without ";
+  for (std::size_t i = 0; i < p.dropped.size(); ++i) out += (i ? "; " : "") + p.dropped[i];
+  return out;
+}
+
 std::string describe_widened_step(const WidenedStep& w) {
   char buf[256];
   std::snprintf(buf, sizeof buf,
@@ -116,11 +123,14 @@ nlohmann::json fit_result_to_json(const FitResult& r) {
     j["identifiability"]["widened_steps"] = ws;
   }
   nlohmann::json pts = nlohmann::json::array();
-  for (const auto& p : r.points)
+  for (const auto& p : r.points) {
     pts.push_back({{"dataset", p.dataset}, {"label", p.label}, {"observable", p.observable}, {"covariates", p.covariates},
                    {"series_axis", p.series_axis}, {"measured", num(p.measured)}, {"sigma", num(p.sigma)},
                    {"prediction", num(p.prediction)}, {"prediction_se", num(p.prediction_se)}, {"prediction_scatter_se", num(p.scatter_se)}, {"ok", p.ok},
                    {"error", p.error}, {"residual", num(p.residual)}});
+    // Only when a replicate was left out, so a fit on complete replicates writes what it always did.
+    if (!p.dropped.empty()) pts.back()["replicates_dropped"] = p.dropped;
+  }
   j["points"] = pts;
   j["jacobian"] = {{"rows", r.jacobian.size()}, {"columns", r.free_parameters}, {"values", matrix(r.jacobian)}};
   j["chi2"] = num(r.chi2);
@@ -227,6 +237,7 @@ FitResult fit_result_from_json(const nlohmann::json& j) {
     q.ok = p.value("ok", true);
     q.error = p.value("error", "");
     q.residual = num(p.at("residual"));
+    if (p.contains("replicates_dropped")) q.dropped = p.at("replicates_dropped").get<std::vector<std::string>>();
     r.points.push_back(q);
   }
   r.jacobian = matrix(j.at("jacobian").at("values"));

@@ -156,18 +156,26 @@ Prediction read_point(const DataPoint& p, const SimulationResult& res, const std
 
 }  // namespace
 
-Prediction combine_replicates(const std::vector<Prediction>& all, std::size_t min_ok) {
+Prediction combine_replicates(const std::vector<Prediction>& all, std::size_t min_ok,
+                              const std::vector<std::uint64_t>& seeds) {
   std::vector<Prediction> reps;
+  std::vector<std::string> dropped;
   const Prediction* first_failed = nullptr;
-  for (const auto& r : all) {
-    if (r.ok) reps.push_back(r);
-    else if (!first_failed) first_failed = &r;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const auto& r = all[i];
+    if (r.ok) {
+      reps.push_back(r);
+      continue;
+    }
+    if (!first_failed) first_failed = &r;
+    dropped.push_back((i < seeds.size() ? "seed " + std::to_string(seeds[i]) : "replicate " + std::to_string(i + 1)) +
+                      ": " + r.error);
   }
   // Every replicate must succeed unless the data set allows fewer (and never fewer than two: the
   // standard error is measured from the replicates' spread).
   const std::size_t need = min_ok == 0 ? all.size() : std::max<std::size_t>(2, std::min(min_ok, all.size()));
   if (first_failed && reps.size() < need) return *first_failed;
-  if (reps.size() == 1) return reps.front();
+  if (reps.size() == 1) return reps.front();  // only when one replicate was asked for
   const double k = static_cast<double>(reps.size());
   double sum = 0, within2 = 0;
   for (const auto& r : reps) {
@@ -183,6 +191,7 @@ Prediction combine_replicates(const std::vector<Prediction>& all, std::size_t mi
   out.std_error = std::sqrt(std::max(between2, within2 / k) / k);
   out.ok = std::isfinite(out.value) && std::isfinite(out.std_error);
   if (!out.ok) out.error = "non-finite mean of replicates";
+  out.dropped = std::move(dropped);
   return out;
 }
 
@@ -195,8 +204,12 @@ Predictions read_predictions(const RequestPlan& plan, const std::vector<Simulati
   for (const auto& r : results) out.failed_requests += r.ok ? 0 : 1;
   for (std::size_t i = 0; i < plan.points.size(); ++i) {
     std::vector<Prediction> reps;
-    for (std::size_t q : plan.point_request[i]) reps.push_back(read_point(*plan.points[i], results[q], plan.requests[q].simulator));
-    out.points.push_back(combine_replicates(reps, i < plan.point_min_ok.size() ? plan.point_min_ok[i] : 0));
+    std::vector<std::uint64_t> seeds;
+    for (std::size_t q : plan.point_request[i]) {
+      reps.push_back(read_point(*plan.points[i], results[q], plan.requests[q].simulator));
+      seeds.push_back(plan.requests[q].seed);
+    }
+    out.points.push_back(combine_replicates(reps, i < plan.point_min_ok.size() ? plan.point_min_ok[i] : 0, seeds));
   }
   return out;
 }

@@ -202,6 +202,17 @@ void correlation_section(Context& c, const nlohmann::json& fit) {
   c.doc.plots({c.gnuplot.draw(c.prefix + "correlation", "Correlation matrix of the fitted parameters", body, 560, 480)});
 }
 
+namespace {
+// A failed point's error, or the replicates a point's mean left out (min_replicates).
+std::string point_note(const nlohmann::json& p) {
+  if (!flag(p, "ok", true)) return "failed: " + text(p, "error");
+  std::string note;
+  for (const auto& d : field(p, "replicates_dropped"))
+    note += (note.empty() ? "mean without " : "; ") + (d.is_string() ? d.get<std::string>() : std::string("?"));
+  return note;
+}
+}  // namespace
+
 void data_section(Context& c, const nlohmann::json& fit) {
   const auto groups = group_points(field(fit, "points"));
   if (groups.empty()) return;
@@ -234,7 +245,7 @@ void data_section(Context& c, const nlohmann::json& fit) {
     for (const auto& [k, v] : field(p, "covariates").items()) cov += (cov.empty() ? "" : ", ") + k + "=" + show_scalar(v);
     rows.push_back({text(p, "dataset"), text(p, "label"), text(p, "observable"), cov, show(number(p, "measured")),
                     show(number(p, "sigma")), show(number(p, "prediction")), show(number(p, "prediction_se")),
-                    show(number(p, "residual"), "%.2f"), flag(p, "ok", true) ? "" : "failed: " + text(p, "error")});
+                    show(number(p, "residual"), "%.2f"), point_note(p)});
   }
   c.doc.table({"data set", "point", "observable", "covariates", "measured", "σ", "model", "model se", "residual [σ]", "note"},
               rows);

@@ -18,6 +18,7 @@
 // result.series[observable] against result.series[x], linearly interpolated at its x; its standard
 // error is read from series[observable + "_se"] if present, else 0.
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,9 @@ struct Prediction {
   double std_error = 0.0;
   bool ok = false;
   std::string error;  // why the simulation (or reading the observable) failed
+  // Replicates a mean left out under min_replicates, each "seed S: why it failed", so a point
+  // that stands on fewer specimens than asked says so (empty when every replicate counted).
+  std::vector<std::string> dropped;
 };
 
 struct Predictions {
@@ -56,7 +60,9 @@ Predictions read_predictions(const RequestPlan& plan, const std::vector<Simulati
 // is the mean of the replicates that succeeded, as long as at least min_ok did
 // (JobDataSet::min_replicates): a DEM cut now and then finds no steady state, and at 16
 // replicates x 6 speeds one such cut failed 3 of a baseline's 10 LM evaluations.
-Prediction combine_replicates(const std::vector<Prediction>& reps, std::size_t min_ok = 0);
+// seeds, when given (one per replicate), name the replicates a mean leaves out in `dropped`.
+Prediction combine_replicates(const std::vector<Prediction>& reps, std::size_t min_ok = 0,
+                              const std::vector<std::uint64_t>& seeds = {});
 
 Predictions evaluate(const Job& job, const ParameterMap& full_params, Executor& executor,
                      const DataSelection& sel = {});
