@@ -70,6 +70,17 @@ TEST(ReproduceReducedDem, RefitRecoversTheDampingLineAndEcInsideTheirIntervals) 
   EXPECT_LT(std::fabs(off(row("E_c", "refit"))), 0.05);
 }
 
+// Issue 7's c0 and c1 within 5% is beyond what these data resolve (experiments_data/README.md):
+// the report must say so, with the half-width and the information a 5% recovery needs, for every
+// final value that misses 5% inside its interval.
+TEST(ReproduceReducedDem, TheReportStatesWhatTheDataResolveAgainstThePapers5Percent) {
+  const auto coarse = reprotest::check_resolution_statement(shared().r.report);
+  for (const auto& name : coarse) {
+    const auto& p = row(name, "refit");
+    EXPECT_GT(p["information_for_5pct"].get<double>(), 1.0) << p.dump();
+  }
+}
+
 TEST(ReproduceReducedDem, DraftErrorFallsToTheNoiseAndTheDropIsThePredictedOne) {
   const auto& a = shared().r.added;
   EXPECT_LE(a.after.rms, 1.5);

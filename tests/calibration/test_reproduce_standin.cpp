@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <iostream>
 
 #include "test_reproduce_support.hpp"
 #include "tilth/calibration/fit/fit.hpp"
@@ -38,6 +39,15 @@ TEST(ReproduceStandin, StaticStageRecoversPlantedValuesInsideIntervals) {
   // σ̄ follows τ̄ by its tie.
   const auto& s = row("pb_sigma", "tied");
   EXPECT_DOUBLE_EQ(s["value"].get<double>(), 2.0 * row("pb_tau", "static")["value"].get<double>());
+}
+
+// Each fitted row states its 95% half-width against the paper's value and, beyond 5%, the factor
+// of information a 5% recovery needs; the findings name the final values coarser than 5%.
+TEST(ReproduceStandin, TheReportStatesWhatTheDataResolveAgainstThePapers5Percent) {
+  const auto coarse = reprotest::check_resolution_statement(shared().r.report);
+  std::cout << "final values coarser than 5% of the paper's: " << coarse.size() << "\n";
+  EXPECT_TRUE(row("E_c", "static")["half_width_vs_paper"].is_number());
+  EXPECT_TRUE(row("pb_sigma", "tied")["half_width_vs_paper"].is_null()) << "a tied value is not fitted";
 }
 
 TEST(ReproduceStandin, BaselineUnderPredictsLowSpeedDraft) {

@@ -3,10 +3,15 @@
 // directory whose stand-in data are synthesized in-process from the committed specs), with the
 // committed stand-in plan pointing at them (checksums refreshed).
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
@@ -87,6 +92,47 @@ inline const nlohmann::json& report_row(const nlohmann::json& report, const std:
   for (const auto& p : report["parameters"])
     if (p["name"] == name && p["stage"].get<std::string>().rfind(stage_prefix, 0) == 0) return p;
   throw std::runtime_error("no report row " + name + " / " + stage_prefix);
+}
+
+// The report's statement of resolution against the paper's 5%: each row's half-width over the
+// paper's value and the information factor (rel / 0.05)², recomputed from its interval; and the
+// finding names exactly the parameters whose LAST row is coarser than 5%. Returns their names.
+inline std::vector<std::string> check_resolution_statement(const nlohmann::json& report) {
+  std::map<std::string, const nlohmann::json*> last;
+  for (const auto& p : report["parameters"]) {
+    const auto& rel = p["half_width_vs_paper"];
+    const std::string stage = p["stage"].get<std::string>();
+    const bool fitted = stage != "tied" && stage != "held" && p["identified"].get<bool>() && p["paper"].is_number();
+    EXPECT_EQ(rel.is_number(), fitted) << p.dump();
+    if (rel.is_number()) {
+      const double half = 0.5 * (p["interval"][1].get<double>() - p["interval"][0].get<double>());
+      EXPECT_NEAR(rel.get<double>(), half / std::fabs(p["paper"].get<double>()), 1e-12) << p.dump();
+      if (rel.get<double>() > 0.05) {
+        EXPECT_NEAR(p["information_for_5pct"].get<double>(), std::pow(rel.get<double>() / 0.05, 2), 1e-9) << p.dump();
+      } else {
+        EXPECT_TRUE(p["information_for_5pct"].is_null()) << p.dump();
+      }
+    }
+    last[p["name"].get<std::string>()] = &p;
+  }
+  std::string finding;
+  for (const auto& f : report["findings"])
+    if (f.get<std::string>().rfind("These data resolve ", 0) == 0) finding = f.get<std::string>();
+  std::vector<std::string> coarse;
+  for (const auto& [name, p] : last) {
+    const bool is_coarse = (*p)["information_for_5pct"].is_number();
+    if (is_coarse) coarse.push_back(name);
+    // A final value more than 5% off the paper's yet inside its interval is a miss the data cannot
+    // resolve, and the finding must say so; one outside its interval is a miss the report's table flags.
+    const auto& off = (*p)["relative_to_paper"];
+    if (off.is_number() && std::fabs(off.get<double>()) > 0.05 && (*p)["planted_in_interval"] == true) {
+      EXPECT_TRUE(is_coarse) << name << " is " << off.get<double>() * 100 << "% off inside its interval, unexplained";
+    }
+    EXPECT_EQ(finding.find(" " + name + (is_coarse ? "" : " ")) != std::string::npos, is_coarse)
+        << name << " in: " << finding;
+  }
+  EXPECT_EQ(finding.empty(), coarse.empty()) << finding;
+  return coarse;
 }
 
 }  // namespace reprotest

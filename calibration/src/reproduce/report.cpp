@@ -2,6 +2,7 @@
 // before and after the added effect, the diagnosis and the time spent.
 #include "tilth/calibration/reproduce/report.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -59,6 +60,9 @@ nlohmann::json paper_value(const nlohmann::json& paper, const ReproducePlan& pla
   return nullptr;
 }
 
+// The paper's accuracy target for fitted values (issue 7: "within 5%").
+constexpr double kPaperTolerance = 0.05;
+
 nlohmann::json parameter_row(const FittedParameter& p, const std::string& stage, const Job& job, const nlohmann::json& paper,
                              const ReproducePlan& plan) {
   std::string source;
@@ -81,7 +85,46 @@ nlohmann::json parameter_row(const FittedParameter& p, const std::string& stage,
     row["planted_in_interval"] = tv.get<double>() >= p.interval_lo && tv.get<double>() <= p.interval_hi;
   else
     row["planted_in_interval"] = nullptr;
+  // How finely these data pin the value against the paper's 5% (issue 7): the 95% half-width over
+  // the paper's value, and the factor of information that would bring it to 5%. The half-width
+  // falls as 1/sqrt(information), so that factor is how many times the specimens of data and model
+  // at the same noise (or the noise variance divided by it) a 5% recovery needs.
+  const bool fitted_here = stage != "tied" && stage != "held" && p.free && p.identified;
+  if (fitted_here && pv.is_number() && pv.get<double>() != 0 && std::isfinite(p.interval_lo) && std::isfinite(p.interval_hi)) {
+    const double rel = 0.5 * (p.interval_hi - p.interval_lo) / std::fabs(pv.get<double>());
+    row["half_width_vs_paper"] = num(rel);
+    row["information_for_5pct"] = rel > kPaperTolerance ? num((rel / kPaperTolerance) * (rel / kPaperTolerance)) : nlohmann::json(nullptr);
+  } else {
+    row["half_width_vs_paper"] = nullptr;
+    row["information_for_5pct"] = nullptr;
+  }
   return row;
+}
+
+// The final estimates these data resolve more coarsely than 5% of the paper's value (the last row
+// of each parameter: a parameter fitted in several stages is judged by its last).
+std::string resolution_finding(const nlohmann::json& parameters) {
+  std::vector<const nlohmann::json*> last;
+  for (const auto& p : parameters) {
+    auto same = std::find_if(last.begin(), last.end(), [&](const nlohmann::json* q) { return (*q)["name"] == p["name"]; });
+    if (same == last.end()) last.push_back(&p);
+    else *same = &p;
+  }
+  std::string names, widths, factors;
+  int n = 0;
+  for (const nlohmann::json* p : last) {
+    if (!(*p)["information_for_5pct"].is_number()) continue;
+    const std::string sep = n == 0 ? "" : ", ";
+    names += sep + (*p)["name"].get<std::string>();
+    widths += sep + "±" + fmt(100 * (*p)["half_width_vs_paper"].get<double>(), "%.0f") + "%";
+    factors += sep + fmt((*p)["information_for_5pct"].get<double>(), "%.0f") + "×";
+    ++n;
+  }
+  if (n == 0) return "";
+  return "These data resolve " + names + " to " + widths + " of the paper's value" + (n == 1 ? "" : "s") +
+         " (95% half-width); recovering " + (n == 1 ? "it" : "each") + " within 5% needs about " + factors +
+         " their information: that many times the specimens of data and model at the same noise, since the "
+         "half-width falls as 1/√information.";
 }
 
 struct Fits {
@@ -322,6 +365,7 @@ nlohmann::json reproduction_json(const Reproduction& r) {
                        "% to " + fmt(100 * worst_a, "%.1f") + "% (RMS whitened residual " + fmt(r.added.before.rms, "%.2f") +
                        " → " + fmt(r.added.after.rms, "%.2f") + ").");
     findings.push_back(draft_accuracy_finding(draft));
+    if (const std::string f = resolution_finding(j["parameters"]); !f.empty()) findings.push_back(f);
     if (r.added.refit_worse_than_baseline())
       findings.push_back("The refit ended WORSE than the baseline: with '" + r.effect +
                          "' at its neutral value the model is the baseline, so the optimiser failed here; its values are "
@@ -354,11 +398,14 @@ void write_reproduction_report(const std::string& dir, const Reproduction& r) {
     const std::string interval = iv[0].is_number() ? "[" + fmt_j(iv[0]) + ", " + fmt_j(iv[1]) + "]" : "—";
     std::string inside = "—";
     if (p["planted_in_interval"].is_boolean()) inside = p["planted_in_interval"].get<bool>() ? "yes" : "NO";
-    rows.push_back({p["name"].get<std::string>(), p["stage"].get<std::string>(), fmt_j(p["value"]), interval, fmt_j(p["paper"]),
-                    pct(p["relative_to_paper"]), fmt_j(p["planted"]), inside});
+    const std::string half = p.contains("half_width_vs_paper") && p["half_width_vs_paper"].is_number()
+                                 ? "±" + fmt(100 * p["half_width_vs_paper"].get<double>(), "%.1f") + "%"
+                                 : "—";
+    rows.push_back({p["name"].get<std::string>(), p["stage"].get<std::string>(), fmt_j(p["value"]), interval, half,
+                    fmt_j(p["paper"]), pct(p["relative_to_paper"]), fmt_j(p["planted"]), inside});
   }
-  doc.table({"parameter", "stage", "fitted", "95% interval", "paper", "fitted vs paper", "planted (synthetic truth)",
-             "planted inside interval"},
+  doc.table({"parameter", "stage", "fitted", "95% interval", "half-width vs paper", "paper", "fitted vs paper",
+             "planted (synthetic truth)", "planted inside interval"},
             rows);
   if (j.contains("derived")) {
     rows.clear();
