@@ -133,8 +133,8 @@ inline void keep_failure(std::vector<FailureRecord>& records, std::size_t& omitt
 // The reasons of `failures`, each with the number of records that gave it: the text before the
 // first '(' (the detail after it is per run), in order of first appearance.
 std::vector<std::pair<std::string, std::size_t>> failure_reasons(const std::vector<FailureRecord>& failures);
-// "DATASET LABEL (OBSERVABLE): the mean without seed S (why); ..." for a point whose prediction
-// left replicates out under min_replicates; empty when none was left out.
+// "DATASET LABEL (OBSERVABLE): the mean of the replicates that succeeded, without seed S: why; ..."
+// for a point whose prediction left replicates out under min_replicates; empty when none was.
 std::string describe_dropped_replicates(const PointResult& p);
 
 struct PerPointValue {
