@@ -5,8 +5,10 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <set>
 
+#include "tilth/calibration/emulator/emulator_stage.hpp"
 #include "tilth/calibration/fit/objective.hpp"
 #include "tilth/calibration/fit/optimisers.hpp"
 #include "tilth/calibration/uncertainty/chi2.hpp"
@@ -274,6 +276,118 @@ std::vector<WidenedStep> widen_noise_dominated_steps(StageObjective& fobj, const
   return widened;
 }
 
+// The fit's parameter table: every parameter of the job at `current`, with the intervals of `cov`
+// for those in `cols` (the covariance's columns; u_star their unit-box point).
+void fill_parameters(const Job& job, const ParameterSpace& fs, const ParameterMap& current, const std::vector<double>& u_star,
+                     const std::vector<std::string>& cols, const CovarianceResult& cov, FitResult& res) {
+  const std::size_t p = cols.size();
+  std::map<std::string, std::size_t> col_of;
+  for (std::size_t j = 0; j < p; ++j) col_of[cols[j]] = j;
+  for (const auto& spec : job.parameters.specs()) {
+    FittedParameter fp;
+    fp.name = spec.name;
+    fp.unit = spec.unit;
+    fp.value = current.at(spec.name);
+    fp.start = spec.tie ? job.parameters.start_values().at(spec.name) : spec.start;
+    fp.lower = spec.lower;
+    fp.upper = spec.upper;
+    fp.scale = spec.scale;
+    if (spec.tie)
+      fp.tie = tie_text(*spec.tie);
+    // A tied parameter inherits its target's uncertainty, scaled by the factor.
+    const std::string& src = spec.tie ? spec.tie->target : spec.name;
+    const double factor = spec.tie ? std::abs(spec.tie->factor) : 1.0;
+    auto it = col_of.find(src);
+    fp.free = !spec.tie && it != col_of.end();
+    fp.fixed = !spec.tie && it == col_of.end();
+    fp.se = kNaN;
+    fp.interval_lo = fp.interval_hi = fp.value;
+    if (it != col_of.end()) {
+      const std::size_t j = it->second;
+      const auto& sspec = fs.spec(src);
+      fp.identified = cov.identified[j];
+      if (!fp.identified) {
+        fp.interval_lo = factor * sspec.lower;
+        fp.interval_hi = factor * sspec.upper;
+      } else if (sspec.scale == Scale::log) {
+        fp.se = factor * cov.se[j];
+        fp.interval_lo = fp.value * std::exp(-kZ95 * cov.se_log[j]);
+        fp.interval_hi = fp.value * std::exp(kZ95 * cov.se_log[j]);
+      } else {
+        fp.se = factor * cov.se[j];
+        fp.interval_lo = fp.value - kZ95 * fp.se;
+        fp.interval_hi = fp.value + kZ95 * fp.se;
+      }
+      const double u = u_star[j];
+      fp.at_bound = u < 1e-6 || u > 1 - 1e-6;
+    }
+    res.parameters.push_back(fp);
+  }
+}
+
+// The fit's per-point table: predictions, their errors and residuals, in data order.
+void fill_points(const Job& job, const Predictions& predictions, const std::vector<double>& residuals,
+                 const std::vector<double>& scatter, FitResult& res) {
+  std::size_t i = 0;
+  for (const auto& jd : job.datasets)
+    for (const auto& pt : jd.data.points) {
+      PointResult pr;
+      pr.dataset = jd.id;
+      pr.label = pt.label;
+      pr.observable = pt.observable;
+      pr.series_axis = pt.series_axis;
+      pr.covariates = pt.covariates;
+      pr.measured = pt.value;
+      pr.sigma = pt.sigma;
+      const auto& pred = predictions.points[i];
+      pr.prediction = pred.ok ? pred.value : kNaN;
+      pr.prediction_se = pred.ok ? pred.std_error : kNaN;
+      pr.scatter_se = scatter[i];
+      pr.ok = pred.ok;
+      pr.error = pred.error;
+      pr.dropped = pred.dropped;
+      pr.residual = residuals[i];
+      res.points.push_back(pr);
+      ++i;
+    }
+}
+
+// Per free parameter in `cols`, 1.96 × the standard error the information J_dataᵀJ_data gives
+// (rows ∂f_i/∂u_j / σ_i): the data-only half-width. NaN where that information is null.
+void set_data_only_half_widths(const ParameterSpace& fs, const ParameterMap& current, const std::vector<std::string>& cols,
+                               const std::vector<std::vector<double>>& J_data, FitResult& res) {
+  const auto specs = free_specs(fs);
+  std::vector<double> theta;
+  for (const auto* s : specs) theta.push_back(current.at(s->name));
+  const auto bound = covariance_from_jacobian(J_data, specs, theta, 1e-9, 1.0);
+  for (auto& fp : res.parameters) {
+    const auto it = std::find(cols.begin(), cols.end(), fp.name);
+    if (it == cols.end() || !fp.free) continue;
+    const auto j = static_cast<std::size_t>(it - cols.begin());
+    if (bound.identified[j]) fp.data_only_half_width = kZ95 * bound.se[j];
+  }
+}
+
+// Per free parameter, the 95% half-width the data alone allow (the Cramér–Rao bound): the
+// information of the model's mean sensitivities weighed by the data's σ only. J_whitened has rows
+// ∂r_i/∂u_j with r_i whitened by √(σ_i² + se_i²) (se from `predictions`), then any prior rows.
+void set_data_only_half_widths(const Job& job, const ParameterSpace& fs, const ParameterMap& current,
+                               const std::vector<std::string>& cols, const std::vector<std::vector<double>>& J_whitened,
+                               const Predictions& predictions, FitResult& res) {
+  if (cols.empty()) return;
+  const auto points = selected_points(job);
+  std::vector<std::vector<double>> Jd;
+  for (std::size_t i = 0; i < points.size() && i < J_whitened.size(); ++i) {
+    const auto& pred = predictions.points[i];
+    const double s2 = points[i]->sigma * points[i]->sigma;
+    const double se2 = pred.ok ? pred.std_error * pred.std_error : 0.0;
+    auto row = J_whitened[i];
+    for (double& x : row) x *= std::sqrt((s2 + se2) / s2);
+    Jd.push_back(std::move(row));
+  }
+  set_data_only_half_widths(fs, current, cols, Jd, res);
+}
+
 // The final evaluation at `current` and the Jacobian over all data and the parameters in
 // `ever_free` (kept in the job's order): χ², covariance, intervals, per-point results, and the
 // tally's history, requests and failures.
@@ -352,71 +466,65 @@ void final_evaluation(const Job& job, const ParameterMap& current, const std::ve
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = 0; j < p; ++j) res.jacobian[i][j] = -J_residuals[i][j] / specs[j]->dtheta_du(theta[j]);
 
-  std::map<std::string, std::size_t> col_of;
-  for (std::size_t j = 0; j < p; ++j) col_of[cols[j]] = j;
-  for (const auto& spec : job.parameters.specs()) {
-    FittedParameter fp;
-    fp.name = spec.name;
-    fp.unit = spec.unit;
-    fp.value = current.at(spec.name);
-    fp.start = spec.tie ? job.parameters.start_values().at(spec.name) : spec.start;
-    fp.lower = spec.lower;
-    fp.upper = spec.upper;
-    fp.scale = spec.scale;
-    if (spec.tie)
-      fp.tie = tie_text(*spec.tie);
-    // A tied parameter inherits its target's uncertainty, scaled by the factor.
-    const std::string& src = spec.tie ? spec.tie->target : spec.name;
-    const double factor = spec.tie ? std::abs(spec.tie->factor) : 1.0;
-    auto it = col_of.find(src);
-    fp.free = !spec.tie && it != col_of.end();
-    fp.fixed = !spec.tie && it == col_of.end();
-    fp.se = kNaN;
-    fp.interval_lo = fp.interval_hi = fp.value;
-    if (it != col_of.end()) {
-      const std::size_t j = it->second;
-      const auto& sspec = fs.spec(src);
-      fp.identified = cov.identified[j];
-      if (!fp.identified) {
-        fp.interval_lo = factor * sspec.lower;
-        fp.interval_hi = factor * sspec.upper;
-      } else if (sspec.scale == Scale::log) {
-        fp.se = factor * cov.se[j];
-        fp.interval_lo = fp.value * std::exp(-kZ95 * cov.se_log[j]);
-        fp.interval_hi = fp.value * std::exp(kZ95 * cov.se_log[j]);
-      } else {
-        fp.se = factor * cov.se[j];
-        fp.interval_lo = fp.value - kZ95 * fp.se;
-        fp.interval_hi = fp.value + kZ95 * fp.se;
-      }
-      const double u = u_star[j];
-      fp.at_bound = u < 1e-6 || u > 1 - 1e-6;
-    }
-    res.parameters.push_back(fp);
-  }
-  std::size_t i = 0;
-  for (const auto& jd : job.datasets)
-    for (const auto& pt : jd.data.points) {
-      PointResult pr;
-      pr.dataset = jd.id;
-      pr.label = pt.label;
-      pr.observable = pt.observable;
-      pr.series_axis = pt.series_axis;
-      pr.covariates = pt.covariates;
-      pr.measured = pt.value;
-      pr.sigma = pt.sigma;
-      const auto& pred = centre.predictions.points[i];
-      pr.prediction = pred.ok ? pred.value : kNaN;
-      pr.prediction_se = pred.ok ? pred.std_error : kNaN;
-      pr.scatter_se = scatter[i];
-      pr.ok = pred.ok;
-      pr.error = pred.error;
-      pr.dropped = pred.dropped;
-      pr.residual = centre.residuals[i];
-      res.points.push_back(pr);
-      ++i;
-    }
+  fill_parameters(job, fs, current, u_star, cols, cov, res);
+  fill_points(job, centre.predictions, centre.residuals, scatter, res);
+  set_data_only_half_widths(job, fs, current, cols, J_residuals, centre.predictions, res);
   tally.absorb(fobj);
+  res.history = tally.history;
+  res.requests = tally.requests;
+  res.failed_simulations = tally.failed;
+  res.failures = tally.failures;
+  res.failures_omitted = tally.failures_omitted;
+}
+
+// The final evaluation of a job whose last stage was fitted on its emulator over every free
+// parameter and all data: the points are the confirmation's DEM means at θ̂, the covariance the
+// emulator's Laplace (Gauss–Newton information of its mean, weighed by σ² + its variance), the
+// fit.json Jacobian the emulator's mean sensitivities: no finite difference of the simulator.
+void emulator_final_evaluation(const Job& job, const ParameterMap& current, const std::vector<std::string>& cols,
+                               const std::string& stage, const EmulatorStage& es, StageObjective& obj, Tally& tally,
+                               FitResult& res) {
+  const ParameterSpace& fs = obj.space();
+  const auto points = selected_points(job);
+  const std::size_t n = points.size(), p = cols.size();
+  const auto like = stage_likelihood(es);
+  const auto& u = es.outcome.u;
+  const auto Jw = like.whitened_jacobian(u);
+  Predictions confirmed;
+  confirmed.points = es.confirmation.dem;
+  const auto residuals = whitened_residuals(points, confirmed);
+  double chi2 = 0;
+  for (double r : residuals) chi2 += r * r;
+  res.chi2 = chi2;
+  res.n_points = static_cast<int>(n);
+  res.dof = static_cast<int>(n) - static_cast<int>(p);
+  res.p_value = res.dof > 0 ? chi2_sf(chi2, res.dof) : kNaN;
+  res.objective = 0.5 * chi2;
+  // The covariance rule (scale_by_chi2, birge_ratio) reads the misfit on the emulator, whose
+  // variance is the one the intervals weigh the points by.
+  const double var_scale = job.uncertainty.covariance_factor(like.chi2(u), res.dof);
+  res.covariance_scale = var_scale;
+  const auto specs = free_specs(fs);
+  std::vector<double> theta;
+  for (const auto* s : specs) theta.push_back(current.at(s->name));
+  const auto cov = covariance_from_jacobian(Jw, specs, theta, job.uncertainty.rank_tolerance, var_scale);
+  res.free_parameters = cols;
+  res.covariance = cov.covariance;
+  res.correlation = cov.correlation;
+  res.identifiability = cov.identifiability;
+  // fit.json's J = L⁻¹ ∂f/∂θ at the confirmation's weights, in physical units.
+  res.jacobian.assign(n, std::vector<double>(p, 0.0));
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto g = es.emulators.gradient(i, u);
+    const auto& pred = es.confirmation.dem[i];
+    const double w = std::sqrt(points[i]->sigma * points[i]->sigma + (pred.ok ? pred.std_error * pred.std_error : 0.0));
+    for (std::size_t j = 0; j < p; ++j) res.jacobian[i][j] = g[j] / w / specs[j]->dtheta_du(theta[j]);
+  }
+  fill_parameters(job, fs, current, u, cols, cov, res);
+  fill_points(job, confirmed, residuals, std::vector<double>(n, kNaN), res);
+  set_data_only_half_widths(fs, current, cols, like.data_only_jacobian(u), res);
+  res.emulator[stage] = es.report;
+  tally.absorb(obj);
   res.history = tally.history;
   res.requests = tally.requests;
   res.failed_simulations = tally.failed;
@@ -457,6 +565,9 @@ FitResult run_fit(const Job& job, Executor& executor, const FitOptions& options)
   Tally tally;
   bool converged = true;
   std::vector<std::string> methods;
+  // The last stage, when the emulator fitted it over all data: the final evaluation is its own.
+  std::unique_ptr<EmulatorStage> last_emulator;
+  std::unique_ptr<StageObjective> last_emulator_objective;
   for (const auto& stage : stages) {
     if (std::find(methods.begin(), methods.end(), stage.optimiser.method) == methods.end()) methods.push_back(stage.optimiser.method);
     if (stage.type == StageType::per_point_then_line) {
@@ -469,6 +580,37 @@ FitResult run_fit(const Job& job, Executor& executor, const FitOptions& options)
     }
     const ParameterSpace ss = stage_space(job.parameters, stage.free, current);
     const DataSelection sel = stage.datasets.empty() ? DataSelection{} : select_datasets(job, stage.datasets);
+    if (stage.optimiser.method == "emulator") {
+      auto obj = std::make_unique<StageObjective>(job, ss, sel, executor, stage.name);
+      hook_progress(*obj, options, stage.name, default_max_evaluations(stage.optimiser, ss.n_free()));
+      const std::string field = job.stages.empty() ? "optimiser" : "stages[" + std::to_string(&stage - stages.data()) + "].optimiser";
+      EmulatorStage es = run_emulator_stage(*obj, job, field, stage.optimiser);
+      current = ss.expand(es.outcome.u);
+      StageResult sr;
+      sr.name = stage.name;
+      sr.type = "fit";
+      sr.datasets = stage.datasets;
+      sr.free = ss.free_names();
+      for (const auto& n : sr.free) {
+        sr.values[n] = current.at(n);
+        note_free(n);
+      }
+      sr.objective = es.outcome.objective;
+      sr.evaluations = obj->evaluations();
+      converged = converged && es.outcome.converged;
+      if (!res.message.empty()) res.message += "; ";
+      res.message += stage.name + ": " + es.outcome.message;
+      res.stages.push_back(sr);
+      for (const auto& f : es.findings) res.findings.push_back(stage.name + ": " + f);
+      if (&stage == &stages.back() && sel.empty()) {
+        last_emulator = std::make_unique<EmulatorStage>(std::move(es));
+        last_emulator_objective = std::move(obj);
+      } else {
+        res.emulator[stage.name] = es.report;
+        tally.absorb(*obj);
+      }
+      continue;
+    }
     StageObjective obj(job, ss, sel, executor, stage.name);
     hook_progress(obj, options, stage.name, default_max_evaluations(stage.optimiser, ss.n_free()));
     const auto out = optimise(obj, ss.to_unit(current), stage.optimiser, job.seed, job.loss);
@@ -494,7 +636,22 @@ FitResult run_fit(const Job& job, Executor& executor, const FitOptions& options)
   res.optimiser = methods.size() == 1 ? methods.front() : nlohmann::json(methods).dump();
   res.converged = converged;
 
-  final_evaluation(job, current, ever_free, executor, tally, res);
+  std::vector<std::string> cols;  // every parameter free in some stage, in the job's order
+  for (const auto& spec : job.parameters.specs())
+    if (std::find(ever_free.begin(), ever_free.end(), spec.name) != ever_free.end()) cols.push_back(spec.name);
+  if (last_emulator && last_emulator_objective->free_names() == cols) {
+    emulator_final_evaluation(job, current, cols, stages.back().name, *last_emulator, *last_emulator_objective, tally, res);
+  } else {
+    if (last_emulator) {
+      // Parameters fitted in earlier stages have no emulator here: the joint intervals come from
+      // the simulator's differences, as in the other paths.
+      res.emulator[stages.back().name] = last_emulator->report;
+      tally.absorb(*last_emulator_objective);
+    }
+    auto findings = std::move(res.findings);
+    final_evaluation(job, current, ever_free, executor, tally, res);
+    res.findings = std::move(findings);
+  }
   res.simulations = executor.simulations_run() - sims0;
   // Single-stage jobs: the stage's errors are the final ones.
   if (stages.size() == 1 && res.stages.front().type == "fit")

@@ -103,7 +103,8 @@ nlohmann::json fit_result_to_json(const FitResult& r) {
                   {"lower", num(p.lower)}, {"upper", num(p.upper)}, {"scale", p.scale == Scale::log ? "log" : "linear"},
                   {"free", p.free}, {"fixed", p.fixed}, {"tie", p.tie.empty() ? nlohmann::json(nullptr) : nlohmann::json(p.tie)},
                   {"se", num(p.se)}, {"interval", {num(p.interval_lo), num(p.interval_hi)}},
-                  {"identified", p.identified}, {"at_bound", p.at_bound}});
+                  {"identified", p.identified}, {"at_bound", p.at_bound},
+                  {"data_only_half_width", num(p.data_only_half_width)}});
   j["parameters"] = ps;
   j["free_parameters"] = r.free_parameters;
   j["covariance"] = matrix(r.covariance);
@@ -174,6 +175,8 @@ nlohmann::json fit_result_to_json(const FitResult& r) {
     st.push_back(e);
   }
   j["stages"] = st;
+  if (!r.emulator.is_null()) j["emulator"] = r.emulator;
+  if (!r.findings.empty()) j["findings"] = r.findings;
   return j;
 }
 
@@ -206,6 +209,7 @@ FitResult fit_result_from_json(const nlohmann::json& j) {
     f.interval_hi = num(p.at("interval")[1]);
     f.identified = p.value("identified", true);
     f.at_bound = p.value("at_bound", false);
+    if (p.contains("data_only_half_width")) f.data_only_half_width = num(p.at("data_only_half_width"));
     r.parameters.push_back(f);
   }
   r.free_parameters = j.at("free_parameters").get<std::vector<std::string>>();
@@ -280,6 +284,8 @@ FitResult fit_result_from_json(const nlohmann::json& j) {
         sr.per_point.push_back({q.value("covariate", ""), num(q.at("x")), num(q.at("value")), num(q.at("se")), q.value("used_in_line", false)});
     r.stages.push_back(sr);
   }
+  if (j.contains("emulator")) r.emulator = j.at("emulator");
+  r.findings = j.value("findings", std::vector<std::string>{});
   return r;
 }
 

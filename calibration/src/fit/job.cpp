@@ -17,13 +17,15 @@ namespace {
 
 const std::set<std::string> kJobKeys = {"name",   "description", "simulator", "scenario",    "datasets", "parameters",
                                         "laws",   "optimiser",   "loss",      "uncertainty", "seed",     "stages"};
-const std::set<std::string> kMethods = {"bobyqa", "sbplx", "lm", "global"};
+const std::set<std::string> kMethods = {"bobyqa", "sbplx", "lm", "global", "emulator"};
 
 std::set<std::string> allowed_optimiser_keys(const std::string& method) {
   std::set<std::string> k = {"method", "max_evaluations", "diff_step"};
   if (method == "bobyqa" || method == "sbplx") k.insert({"xtol", "ftol", "initial_step"});
   if (method == "lm") k.insert({"xtol", "ftol"});
   if (method == "global") k.insert({"points", "design", "local", "xtol", "ftol", "initial_step"});
+  if (method == "emulator")
+    k.insert({"design", "design_points", "wave_points", "budget_runs", "specimens", "confirm_sets", "interval_tolerance"});
   return k;
 }
 
@@ -77,6 +79,18 @@ OptimiserOptions parse_optimiser(const nlohmann::json& j, const std::string& fil
     if (j.at("design") != "lhs" && j.at("design") != "sobol") fault(".design", "expected \"lhs\" or \"sobol\", got " + j.at("design").dump());
     else o.design = j.at("design").get<std::string>();
   }
+  if (allowed.count("design_points")) {
+    count("design_points", o.design_points);
+    count("wave_points", o.wave_points);
+    count("budget_runs", o.budget_runs);
+    count("confirm_sets", o.confirm_sets);
+    positive("interval_tolerance", o.interval_tolerance, 1.0);
+    if (j.contains("specimens")) {
+      if (j.at("specimens") != "fresh" && j.at("specimens") != "common")
+        fault(".specimens", "expected \"fresh\" or \"common\", got " + j.at("specimens").dump());
+      else o.specimens = j.at("specimens").get<std::string>();
+    }
+  }
   if (allowed.count("local") && j.contains("local")) {
     const auto& l = j.at("local");
     if (l != "bobyqa" && l != "sbplx" && l != "lm") fault(".local", "expected bobyqa, sbplx or lm, got " + l.dump());
@@ -95,6 +109,18 @@ nlohmann::json optimiser_to_json(const OptimiserOptions& o) {
     if (o.points) j["points"] = o.points;
     j["design"] = o.design;
     j["local"] = o.local;
+  }
+  if (o.method == "emulator") {
+    j.erase("initial_step");
+    j.erase("xtol");
+    j.erase("ftol");
+    j["design"] = o.design;
+    if (o.design_points) j["design_points"] = o.design_points;
+    if (o.wave_points) j["wave_points"] = o.wave_points;
+    if (o.budget_runs) j["budget_runs"] = o.budget_runs;
+    j["specimens"] = o.specimens;
+    j["confirm_sets"] = o.confirm_sets;
+    j["interval_tolerance"] = o.interval_tolerance;
   }
   return j;
 }

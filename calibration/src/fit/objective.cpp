@@ -54,19 +54,33 @@ std::size_t StageObjective::n_residuals() const {
 }
 
 std::vector<StageObjective::Evaluation> StageObjective::evaluate(const std::vector<std::vector<double>>& us) {
-  // Clamp into the box first so that equal physical points share one memo entry.
+  return evaluate_on(us, {});
+}
+
+std::vector<StageObjective::Evaluation> StageObjective::evaluate_on(const std::vector<std::vector<double>>& us,
+                                                                    const std::vector<std::uint64_t>& seeds) {
+  // Clamp into the box first so that equal physical points share one memo entry. A point on its
+  // own specimens is another evaluation than the same point on the job's: its memo key ends in
+  // its seed (the unit box never holds a value above 1, so the two kinds of key cannot meet).
   std::vector<std::vector<double>> keys;
-  for (auto u : us) {
+  for (std::size_t k = 0; k < us.size(); ++k) {
+    auto u = us[k];
     for (auto& x : u) x = std::clamp(x, 0.0, 1.0);
+    if (!seeds.empty()) u.push_back(2.0 + static_cast<double>(seeds.at(k)));
     keys.push_back(std::move(u));
   }
+  const std::size_t p = free_.size();
   std::vector<std::vector<double>> todo;
   for (const auto& u : keys)
     if (!memo_.count(u) && std::find(todo.begin(), todo.end(), u) == todo.end()) todo.push_back(u);
   if (!todo.empty()) {
     std::vector<ParameterMap> maps;
-    for (const auto& u : todo) maps.push_back(space_.expand(u));
-    auto preds = evaluate_batch(job_, maps, executor_, selection_);
+    std::vector<std::uint64_t> todo_seeds;
+    for (const auto& key : todo) {
+      maps.push_back(space_.expand(std::vector<double>(key.begin(), key.begin() + static_cast<std::ptrdiff_t>(p))));
+      if (!seeds.empty()) todo_seeds.push_back(static_cast<std::uint64_t>(key.back() - 2.0));
+    }
+    auto preds = evaluate_batch(job_, maps, executor_, selection_, todo_seeds);
     for (std::size_t k = 0; k < todo.size(); ++k) {
       Evaluation e;
       e.residuals = whitened_residuals(points_, preds[k]);
@@ -86,7 +100,7 @@ std::vector<StageObjective::Evaluation> StageObjective::evaluate(const std::vect
       e.predictions = std::move(preds[k]);
       if (e.objective < best_) {
         best_ = e.objective;
-        best_u_ = todo[k];
+        best_u_.assign(todo[k].begin(), todo[k].begin() + static_cast<std::ptrdiff_t>(p));
       }
       HistoryEntry h{static_cast<int>(history_.size()) + 1, stage_, e.objective, best_};
       history_.push_back(h);

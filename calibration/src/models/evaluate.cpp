@@ -73,7 +73,9 @@ DataSelection select_datasets(const Job& job, const std::vector<std::string>& id
   return sel;
 }
 
-RequestPlan plan_requests(const Job& job, const ParameterMap& full_params, const DataSelection& sel) {
+RequestPlan plan_requests(const Job& job, const ParameterMap& full_params, const DataSelection& sel,
+                          std::optional<std::uint64_t> seed) {
+  const std::uint64_t first_seed = seed.value_or(job.seed);
   RequestPlan plan;
   std::map<std::string, std::size_t> by_key;  // request JSON dump → index (dedupe identical runs)
   for (std::size_t d : covered_datasets(job, sel)) {
@@ -93,7 +95,7 @@ RequestPlan plan_requests(const Job& job, const ParameterMap& full_params, const
       r.parameters = apply_laws(job.laws, full_params, cov);
       // The replicates differ only in their seed.
       for (int rep = 0; rep < std::max(1, jd.replicates); ++rep) {
-        r.seed = job.seed + static_cast<std::uint64_t>(rep);
+        r.seed = first_seed + static_cast<std::uint64_t>(rep);
         const std::string key = r.to_json().dump();
         auto it = by_key.find(key);
         if (it == by_key.end()) {
@@ -215,12 +217,16 @@ Predictions read_predictions(const RequestPlan& plan, const std::vector<Simulati
 }
 
 std::vector<Predictions> evaluate_batch(const Job& job, const std::vector<ParameterMap>& params, Executor& executor,
-                                        const DataSelection& sel) {
+                                        const DataSelection& sel, const std::vector<std::uint64_t>& seeds) {
+  if (!seeds.empty() && seeds.size() != params.size())
+    throw std::invalid_argument("evaluate_batch: " + std::to_string(seeds.size()) + " seeds for " +
+                                std::to_string(params.size()) + " parameter sets");
   std::vector<RequestPlan> plans;
   std::vector<SimulationRequest> batch;
   std::vector<std::size_t> offset;
-  for (const auto& p : params) {
-    plans.push_back(plan_requests(job, p, sel));
+  for (std::size_t k = 0; k < params.size(); ++k) {
+    const auto& p = params[k];
+    plans.push_back(plan_requests(job, p, sel, seeds.empty() ? std::optional<std::uint64_t>{} : seeds[k]));
     offset.push_back(batch.size());
     batch.insert(batch.end(), plans.back().requests.begin(), plans.back().requests.end());
   }

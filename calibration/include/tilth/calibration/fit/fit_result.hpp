@@ -14,7 +14,7 @@
 //   "parameters": [ {"name", "unit", "value", "start", "lower", "upper", "scale": "linear|log",
 //        "free": bool (free in some stage), "fixed": bool, "tie": "2*pb_tau" | null,
 //        "se": standard error | null, "interval": [lo, hi] (95%; log-scaled: θ·exp(∓1.96 se_lnθ)),
-//        "identified": bool, "at_bound": bool } ...],
+//        "identified": bool, "at_bound": bool, "data_only_half_width": Cramér–Rao 95% | null } ...],
 //   "free_parameters": ["E_c", ...],          // order of covariance/correlation/jacobian columns
 //   "covariance":  [[...]] (p×p, physical units), "correlation": [[...]] (p×p),
 //   "identifiability": { "rank": k, "n_free": p, "space": "unit box",
@@ -35,6 +35,7 @@
 //   "failures": [ {"evaluation": k, "stage": "name", "parameters": {free θ}, "error": "why",
 //        "points": ["soil_bin points[2]", ...]} ...],   // one per failed evaluation and reason,
 //   "failures_omitted": m,                              // the first kMaxFailureRecords kept
+//   "emulator": {STAGE: {design, waves, emulators, confirmation}} | absent,  "findings": ["..."] | absent,
 //   "stages": [ {"name", "type": "fit|per_point_then_line", "datasets": [...], "free": [...],
 //        "values": {...}, "se": {...}, "objective": Φ, "evaluations": k,
 //        "per_point": [ {"covariate": "speed_m_s", "x": 0.8, "value": c, "se": s,
@@ -63,6 +64,10 @@ struct FittedParameter {
   double se = 0;                   // NaN when not identified / not free
   double interval_lo = 0, interval_hi = 0;
   bool identified = true, at_bound = false;
+  // The 95% half-width the data alone allow: the Cramér–Rao bound from the data's σ and the
+  // model's mean sensitivities, with no model scatter (delta method, physical units). NaN when
+  // the parameter is not free or the data give it no information.
+  double data_only_half_width = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct NullDirection {
@@ -173,6 +178,13 @@ struct FitResult {
   std::vector<FailureRecord> failures;  // why runs failed (at most kMaxFailureRecords)
   std::size_t failures_omitted = 0;
   std::vector<StageResult> stages;
+  // The emulator path's account per stage that used it, by stage name
+  // (emulator/emulator_stage.hpp): design, waves, emulators and their leave-one-out checks,
+  // confirmation; null when no stage used it.
+  nlohmann::json emulator;
+  // What the user must know about this fit beyond its numbers (a failed emulator check, a
+  // confirmation that disagrees); empty when there is nothing.
+  std::vector<std::string> findings;
 
   // Fitted values of every parameter (free, fixed and tied), ready for evaluate().
   ParameterMap values() const;

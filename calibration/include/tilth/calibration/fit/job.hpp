@@ -33,6 +33,17 @@ struct LossOptions {
 //   points          space-filling start points (global)                            (8·p)
 //   design          lhs | sobol (global)                                            (lhs)
 //   local           bobyqa | sbplx | lm, local polish after the design (global)     (bobyqa)
+// method "emulator" (a design of runs, a Gaussian-process emulator per data point, the fit on
+// it; emulator/emulator_stage.hpp) takes design (lhs: maximin Latin hypercube | sobol),
+// max_evaluations (parameter sets in all, design and waves; default design + 4 waves) and:
+//   design_points   runs of the first design                                      (max(10 p, 12))
+//   wave_points     runs added per refinement wave where the posterior is           (max(4 p, 6))
+//   budget_runs     DEM runs in all, confirmation included (caps max_evaluations)   (none)
+//   specimens       fresh: each parameter set on its own specimens, so the emulator
+//                   learns the mean over packings | common: every set on the job's  (fresh)
+//   confirm_sets    prediction sets at the fitted point that confirm the emulator  (2)
+//   interval_tolerance  refinement stops when no mode or 95% half-width moves by more
+//                   than this fraction of its half-width                            (0.1)
 struct OptimiserOptions {
   std::string method = "bobyqa";
   int max_evaluations = 0;  // 0 → method default
@@ -43,6 +54,12 @@ struct OptimiserOptions {
   int points = 0;           // 0 → 8·p
   std::string design = "lhs";
   std::string local = "bobyqa";
+  int design_points = 0;      // 0 → max(10 p, 12)
+  int wave_points = 0;        // 0 → max(4 p, 6)
+  int budget_runs = 0;        // 0 → no cap beyond max_evaluations
+  std::string specimens = "fresh";
+  int confirm_sets = 2;
+  double interval_tolerance = 0.1;
 };
 
 // "uncertainty" block:

@@ -29,10 +29,17 @@ class StageObjective {
   // Evaluates many unit-box points in ONE executor batch.
   std::vector<Evaluation> evaluate(const std::vector<std::vector<double>>& us);
   Evaluation evaluate_one(const std::vector<double>& u) { return evaluate({u}).front(); }
+  // The same with each point on its own specimens: seeds[k] is point k's first replicate seed in
+  // place of the job's (a design of runs that learns the mean over packings). Seeds below 2^52
+  // (they are kept exactly in the memo key).
+  std::vector<Evaluation> evaluate_on(const std::vector<std::vector<double>>& us, const std::vector<std::uint64_t>& seeds);
 
   const ParameterSpace& space() const { return space_; }
   std::size_t n_free() const { return free_.size(); }
   const std::vector<std::string>& free_names() const { return free_; }
+  const std::vector<const DataPoint*>& points() const { return points_; }   // the stage's data
+  const std::vector<std::string>& point_names() const { return point_names_; }  // "dataset label"
+  const DataSelection& selection() const { return selection_; }
   std::size_t n_residuals() const;  // data points + priors on free parameters
   ParameterMap physical(const std::vector<double>& u) const { return space_.expand(u); }
 

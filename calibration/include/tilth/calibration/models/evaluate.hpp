@@ -19,6 +19,7 @@
 // error is read from series[observable + "_se"] if present, else 0.
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -53,7 +54,10 @@ struct RequestPlan {
   std::vector<const DataPoint*> points;      // selected points in data order
   std::vector<std::size_t> point_min_ok;     // per selected point: replicates that must succeed
 };
-RequestPlan plan_requests(const Job& job, const ParameterMap& full_params, const DataSelection& sel = {});
+// seed, when given, replaces job.seed as the first replicate's seed (a design of runs that puts
+// each parameter set on its own specimens).
+RequestPlan plan_requests(const Job& job, const ParameterMap& full_params, const DataSelection& sel = {},
+                          std::optional<std::uint64_t> seed = {});
 Predictions read_predictions(const RequestPlan& plan, const std::vector<SimulationResult>& results);
 // The mean of k replicate answers for one point, with the standard error of the rule above. With
 // min_ok = 0 (the default) any failed replicate fails the point. With 2 <= min_ok < k the point
@@ -67,8 +71,10 @@ Prediction combine_replicates(const std::vector<Prediction>& reps, std::size_t m
 Predictions evaluate(const Job& job, const ParameterMap& full_params, Executor& executor,
                      const DataSelection& sel = {});
 // Many parameter maps in ONE executor batch (global designs, finite differences, diagnosis).
+// seeds (empty, or one per map): each map's first replicate seed in place of job.seed.
 std::vector<Predictions> evaluate_batch(const Job& job, const std::vector<ParameterMap>& params,
-                                        Executor& executor, const DataSelection& sel = {});
+                                        Executor& executor, const DataSelection& sel = {},
+                                        const std::vector<std::uint64_t>& seeds = {});
 
 // The data sets a selection covers, in its order (every data set, in job order, when it is empty).
 DataSelection covered_datasets(const Job& job, const DataSelection& sel = {});
