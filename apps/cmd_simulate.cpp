@@ -1,4 +1,4 @@
-// tilth simulate SCENARIO.json: runs a solver scenario file (schema: solver/README.md): a generic
+// tilth simulate SCENARIO.json: runs a solver scenario file (schema: docs/solver.md): a generic
 // scenario (balls, walls, stages), a static test ("kind": "shear_box" / "triaxial") or a soil bin
 // ("kind": "soil_bin").
 #include <filesystem>

@@ -44,7 +44,7 @@ tilth_test_folder(solver tilth_solver)
 tilth_test_folder(calibration tilth_calibration)
 # App tests run the built `tilth` binary.
 tilth_test_folder(apps tilth_calibration)
-# Costs in core-seconds as measured (tests/README.md): ctest -j2 starts the reproduction, the
+# Costs in core-seconds as measured (docs/measurements.md): ctest -j2 starts the reproduction, the
 # longest, first, so it does not end the suite alone.
 set_tests_properties(calibration_test_reproduce_reduced_dem PROPERTIES COST 900)
 set_tests_properties(apps_test_dem_twin_shear_box PROPERTIES COST 250)

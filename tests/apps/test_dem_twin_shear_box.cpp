@@ -6,7 +6,7 @@
 // (tests/bench/dem_twin_shear_box/), so the script and this test cannot drift apart; the script
 // takes another noise seed for robustness checks (measured: seeds 11, 12 and 13 all pass).
 // Costs 147 DEM simulations (LM capped at 42 objective evaluations), about 2 min on two free
-// cores, 3.5–4 min on one busy core. Figures per seed: calibration/README.md, "DEM twin test".
+// cores, 3.5–4 min on one busy core. Figures per seed: docs/measurements.md, "DEM twin fit of the shear box".
 #include <gtest/gtest.h>
 
 #include <chrono>

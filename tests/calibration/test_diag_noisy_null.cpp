@@ -16,7 +16,7 @@ using namespace tilth::calibration;
 
 namespace {
 
-constexpr double kScatter = 0.04;  // relative sd of one run, like a reduced soil-bin cut (solver/README.md)
+constexpr double kScatter = 0.04;  // relative sd of one run, like a reduced soil-bin cut (docs/measurements.md)
 
 // analytic.draft_effects plus a fresh N(0, kScatter) draw per (seed, parameters, covariates): the
 // same request gives the same answer (a deterministic simulator), any change gives a new draw.

@@ -13,7 +13,7 @@
 // (capillary_baseline_plain.json, four specimens a speed; until session 19 this test) also passes,
 // with capillary first by its trial step, but costs about 600 core-seconds; with the planted
 // tool-friction, rolling and null tests beside it the CI took 26 min of its 30. It is measured in
-// experiments_data/README.md and the trial steps are checked on the analytic battery
+// docs/measurements.md and the trial steps are checked on the analytic battery
 // (test_diag_trial_step.cpp).
 //
 // Measured by the CLI (20 Dec 2026, `tilth fit JOB --out csb --threads 2 && tilth diagnose csb &&
@@ -21,7 +21,7 @@
 // encompassing rolling (p 2.8e-6 against 1); RMS 3.65 → 1.02, drop 147.8 against the straight
 // line's 99.8 (ratio 1.48) and the refit start's secant 150.0 (0.99); capillary_water 0.0126
 // [0.0076, 0.0176] (the planted 0.06 outside: the bridge force saturates once a bridge forms, so w
-// is not identified beyond that; experiments_data/README.md, planted/).
+// is not identified beyond that; docs/measurements.md).
 #include <gtest/gtest.h>
 
 #include "planted_dem_support.hpp"

@@ -6,7 +6,7 @@
 // `tilth diagnose` in process: no registered effect may reach p < 0.01.
 //
 // The shear box alone, as PlantedRollingDem's: the full null job with the soil bin beside it
-// (null_baseline_plain.json) also finds nothing (smallest Bonferroni p 1; experiments_data/README.md)
+// (null_baseline_plain.json) also finds nothing (smallest Bonferroni p 1; docs/measurements.md)
 // but costs about 5 minutes; the analytic null (DiagnosisNull.*) checks the false-positive rate
 // over many draws. Here the damping line and tool friction have nothing to act on and are
 // reported untestable; rolling resistance and capillary are tested.

@@ -10,7 +10,7 @@
 // signature (+11-20% on the peak and residual stress) at about 0.7 core-seconds a test; the same job
 // with the planted soil bin beside it (rolling_strong_baseline_plain.json, four specimens a speed)
 // also passes, but costs about 590 core-seconds, which the CI's 30 minutes cannot hold beside the
-// reproduction (it is in a34a53e and measured in experiments_data/README.md). The shear-box data are
+// reproduction (it is in a34a53e and measured in docs/measurements.md). The shear-box data are
 // on the fits' specimen (seed 7, common random numbers), so what separates model and data is the
 // torque and the 2% noise.
 //

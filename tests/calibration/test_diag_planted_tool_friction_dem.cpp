@@ -16,7 +16,7 @@
 // refit's final column for the ratio is the scatter's (signal/noise energy 0.91) and the final
 // Jacobian measures it again at 0.2 (4.46; fit.cpp, widen_noise_dominated_steps), which is where
 // its interval comes from. The shear box stays: it holds E_c, which a soil bin alone lets mimic
-// half the tool's signature (experiments_data/README.md).
+// half the tool's signature (docs/measurements.md).
 //
 // Measured by the CLI (20 Dec 2026, `tilth fit JOB --out tf2 --threads 2 && tilth diagnose tf2 &&
 // tilth diagnose tf2 --add tool_friction`, 3 min 46 s on 2 cores): tool friction first and alone

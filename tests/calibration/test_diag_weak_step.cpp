@@ -1,5 +1,5 @@
 // A registered step too short for a chaotic model. The model scatters by kScatter per run and says
-// so (its standard error, like a mean over replicate DEM specimens). Planted: the README
+// so (its standard error, like a mean over replicate DEM specimens). Planted: the docs/effects.md
 // tutorial's rate-dependent cohesion c·(1 + β ln(1 + v/1 m/s)), registered here with a step 1/24
 // of the planted β, as an author who wants the difference to stay local might pick. At that step the forward difference is mostly the
 // difference of two draws, so its signal/noise energy is below signature.hpp's kMinSignalToNoise:

@@ -1,4 +1,4 @@
-// The README tutorial "Adding a fifth effect", built and checked: a loading-rate-dependent bond
+// The tutorial "Adding a fifth effect" (docs/effects.md), built and checked: a loading-rate-dependent bond
 // strength, declared in one function with its analytic surrogate, registered with one call, and
 // found by the unchanged diagnosis on data generated with it.
 #include <cmath>
@@ -10,7 +10,7 @@
 #include "tilth/calibration/diagnosis/diagnosis.hpp"
 #include "tilth/calibration/effects/effect.hpp"
 
-// ---- tutorial code (calibration/README.md, "Adding a fifth effect") -------------------------------
+// ---- tutorial code (docs/effects.md, "Adding a fifth effect") -------------------------------
 namespace tilth::calibration {
 
 // Bonds (and the cohesion they give the soil) are stronger when loaded faster: logarithmic rate

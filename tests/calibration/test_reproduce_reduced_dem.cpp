@@ -70,7 +70,7 @@ TEST(ReproduceReducedDem, RefitRecoversTheDampingLineAndEcInsideTheirIntervals) 
   EXPECT_LT(std::fabs(off(row("E_c", "refit"))), 0.05);
 }
 
-// Issue 7's c0 and c1 within 5% is beyond what these data resolve (experiments_data/README.md):
+// Issue 7's c0 and c1 within 5% is beyond what these data resolve (docs/measurements.md):
 // the report must say so, with the half-width and the information a 5% recovery needs, for every
 // final value that misses 5% inside its interval.
 TEST(ReproduceReducedDem, TheReportStatesWhatTheDataResolveAgainstThePapers5Percent) {

@@ -80,7 +80,7 @@ TEST(ReproduceStandin, AddBestRefitsTheUnsettledRunnerUpsAndKeepsThePlantedEffec
   // Every unsettled runner-up was refitted beside it, and nothing else.
   EXPECT_EQ(r.also_refitted, std::vector<std::string>(settle.begin() + 1, settle.end()));
   EXPECT_EQ(r.report["also_refitted"].size(), r.also_refitted.size());
-  // The stand-ins' straight lines miss their trials by far (README, "The closed-form stand-ins"), so
+  // The stand-ins' straight lines miss their trials by far (docs/measurements.md, "The closed-form stand-in reproduction"), so
   // at least one runner-up is unsettled and this path runs.
   ASSERT_FALSE(r.also_refitted.empty());
   EXPECT_FALSE(r.settle_finding.empty());

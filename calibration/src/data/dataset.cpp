@@ -1,4 +1,4 @@
-// Data-set loading and validation (schema: experiments_data/README.md). The validator walks the
+// Data-set loading and validation (schema: docs/datasets.md). The validator walks the
 // whole document and collects every fault, so one run of `tilth validate` lists all of them.
 #include "tilth/calibration/data/dataset.hpp"
 

@@ -35,7 +35,7 @@ void register_tool_friction_effect() {
   p.upper = 2.5;
   p.neutral = 1.0;
   // Backward first, and far: measured with `tilth synthesize` on the planted soil-bin spec
-  // (experiments_data/README.md, planted tool friction), a tool 4 times smoother (ratio 0.25)
+  // (docs/measurements.md, planted DEM diagnoses), a tool 4 times smoother (ratio 0.25)
   // lowers the DEM draft by 13–19% and halves the vertical force, while a rougher one (2.5)
   // changes the draft by −5% to +3%, within the scatter: on a rough tool the balls stick and roll
   // instead of sliding, so the response has a kink at neutral. A central ±0.05 straddles it and

@@ -74,7 +74,7 @@ SimulationResult run_dem_soil_bin(const SimulationRequest& req, int threads) {
     out.observables["sliding_fraction"] = {r.sliding, r.sliding_se};
     if (!std::isnan(r.bonds_broken_fraction)) out.observables["bonds_broken_fraction"] = {r.bonds_broken_fraction, 0.0};
     // Where they broke: in the tool's path or outside it (a bin too small for the failure zone
-    // breaks most of the outside bonds too; see solver/README.md "Soil bin: issue 4 status").
+    // breaks most of the outside bonds too; see docs/solver.md, "Soil bin").
     if (!std::isnan(r.bonds_broken_in_path)) out.observables["bonds_broken_in_path_fraction"] = {r.bonds_broken_in_path, 0.0};
     if (!std::isnan(r.bonds_broken_outside_path))
       out.observables["bonds_broken_outside_path_fraction"] = {r.bonds_broken_outside_path, 0.0};

@@ -1,6 +1,6 @@
 #pragma once
 // Extension point for ball–ball interactions beyond the linear contact (parallel bonds, rolling
-// resistance, capillary bridges...). See solver/README.md, "How to extend".
+// resistance, capillary bridges...). See docs/solver.md, "How to extend".
 //
 // A part is called once per force evaluation (one virtual call per step, never per contact) after
 // the linear contact law has updated every pair, and loops over the pairs itself with

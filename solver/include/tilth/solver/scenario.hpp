@@ -1,7 +1,7 @@
 #pragma once
 // Scenario files (JSON): balls, walls, contact law and a list of stages, validated strictly
 // (unknown fields, wrong types, non-positive radius/density/stiffness, a time step above the stable
-// limit: errors naming the file and the field). Schema: solver/README.md, "Scenario files".
+// limit: errors naming the file and the field). Schema: docs/solver.md, "Scenario files".
 #include <cstdint>
 #include <map>
 #include <string>

@@ -44,7 +44,7 @@ struct SystemOptions {
   int resort_every = 20;
   // Wall normal/shear stiffness is limited to this multiple of the largest ball–ball normal
   // stiffness (0 = no limit). A rigid tool (paper: 1e9 N/m) then behaves as rigid (its overlap is
-  // 1/cap of a ball's) without forcing a step ~300x smaller; see solver/README.md.
+  // 1/cap of a ball's) without forcing a step ~300x smaller; see docs/solver.md.
   double wall_stiffness_cap = 10.0;
   // Instability: a ball moving more than this fraction of its radius in one step, or any NaN.
   double max_step_travel = 0.25;
@@ -110,7 +110,7 @@ class System {
   double time() const { return time_; }
   std::int64_t step_count() const { return step_; }
   double dt() const { return dt_; }
-  // Stable step estimate without safety factor (see solver/README.md for the formula).
+  // Stable step estimate without safety factor (see docs/solver.md for the formula).
   double critical_time_step() const;
   double skin() const { return skin_; }
   std::int64_t rebuilds() const { return rebuilds_; }

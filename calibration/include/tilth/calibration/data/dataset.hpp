@@ -1,6 +1,6 @@
 #pragma once
 // Experimental data sets (experiments_data/*.json); the schema is documented in
-// experiments_data/README.md. A series entry (τ vs displacement, deviator vs strain) is expanded on
+// docs/datasets.md. A series entry (τ vs displacement, deviator vs strain) is expanded on
 // load into one DataPoint per sample, each carrying the series axis as a covariate, so the rest of
 // the engine sees only scalar points.
 #include <map>

@@ -14,7 +14,7 @@
 
 namespace tilth::calibration {
 
-// Decision rules fixed a priori, never tuned to test data (see calibration/README.md).
+// Decision rules fixed a priori, never tuned to test data (see docs/diagnosis.md).
 struct ScoreTestOptions {
   // σ² scale of the whitened residuals. Known Σ (the data state their σ): 1. When the stated σ are
   // only relative, the caller passes rᵀr/n (CALIBRATION.md §4).

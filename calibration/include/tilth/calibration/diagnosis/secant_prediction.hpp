@@ -4,7 +4,7 @@
 // Why: the score test's signature Z is a difference at a small step from the neutral value, and its
 // predicted drop is what a straight line through that step explains. A law that is far from
 // straight over the range the data ask for is misjudged. Measured on the weak capillary DEM set
-// (experiments_data/README.md, planted/): the bridge force saturates once a bridge forms, the
+// (docs/measurements.md, planted DEM diagnoses): the bridge force saturates once a bridge forms, the
 // straight line from w = 0.005 predicted a drop of 56 and the refit reached 132 (ratio 2.4).
 //
 // `--add` runs the model at the one-step start anyway (refit_start.hpp): the effect at its one-step

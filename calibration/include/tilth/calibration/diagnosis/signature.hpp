@@ -6,7 +6,7 @@
 // Why the step is enlarged: on a chaotic simulator (the DEM) a run scatters by a few per cent
 // whatever the step, so the noise of a one-sided difference (f(θ+h) − f(θ))/h falls as 1/h while
 // its signal does not. A registered step small enough to be "local" can leave the difference all
-// noise: measured on planted rolling-resistance data (experiments_data/README.md), the step 0.01
+// noise: measured on planted rolling-resistance data (docs/measurements.md), the step 0.01
 // put the planted effect behind the damping line, and the step 0.05 ranked it first. The score
 // test is invariant to the scale of a column of Z, so a longer secant costs only linearity, and
 // only where the first difference was uninformative anyway. Deterministic models report no noise

@@ -5,7 +5,7 @@
 // Why: the score test measures each signature at a small step from the neutral value and ranks by
 // the drop that a straight line through it predicts. A law that is far from straight over the range
 // the data ask for is misjudged. Measured on the capillary-planted DEM data
-// (experiments_data/README.md, planted/): the bridge force saturates once a bridge forms, so the
+// (docs/measurements.md, planted DEM diagnoses): the bridge force saturates once a bridge forms, so the
 // signature at w = 0.005 is a poor guide to w = 0.01–0.06. The score test predicted a drop of 130 for
 // capillary against 206 for rolling resistance and ranked rolling first, but refitted, capillary
 // reached weighted SS 21.2 and rolling 47.8 (baseline 277). Run at their one-step starts, the two

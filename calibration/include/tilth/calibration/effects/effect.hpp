@@ -10,7 +10,7 @@
 // Adding an effect = one source file that defines `void register_<name>_effect()` calling
 // register_effect(...), plus one line in register_builtin_effects() (effects/builtin.cpp).
 // Registration is explicit because static initialisers in a static library are dropped by the
-// linker. See calibration/README.md, "Adding a fifth effect".
+// linker. See docs/effects.md, "Adding a fifth effect".
 #include <functional>
 #include <map>
 #include <string>

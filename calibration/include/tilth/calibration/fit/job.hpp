@@ -1,5 +1,5 @@
 #pragma once
-// A fitting job (JSON, schema in calibration/README.md): data sets, simulator and scenario
+// A fitting job (JSON, schema in docs/job-file.md): data sets, simulator and scenario
 // defaults, parameter space, laws, optimiser, robust loss, seed, uncertainty options and stages.
 // load_job validates everything (collecting every fault, naming file and field) BEFORE any
 // simulation can run.

@@ -13,7 +13,7 @@
 // Replicates: a point's prediction is the mean of its k runs' values; its standard error is
 // sqrt(max(s², mean within-run se²) / k), s the sample sd of the k values. The between-run s is
 // what a chaotic DEM run scatters by (its within-run, batch-means error can be far smaller: the
-// shear box at paper size, solver/README.md); the max keeps a small k from claiming a tiny s by chance.
+// shear box at paper size, docs/measurements.md); the max keeps a small k from claiming a tiny s by chance.
 // A scalar point reads result.observables[observable]. A series point (series_axis = x) reads
 // result.series[observable] against result.series[x], linearly interpolated at its x; its standard
 // error is read from series[observable + "_se"] if present, else 0.

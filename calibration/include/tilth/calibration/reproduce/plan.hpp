@@ -9,7 +9,7 @@
 //   "seed": 7,                                               // the fits' seed (common random numbers)
 //   "datasets": [ {"id": "shear_box", "file": "shear_box_reduced.json", "simulator": "dem.shear_box",
 //                  "sha256": "<hex>", "scenario": {...optional}} ...],
-//   "parameters": { job parameter syntax (calibration/README.md): bounds, scale, start, ties, fixed values },
+//   "parameters": { job parameter syntax (docs/job-file.md): bounds, scale, start, ties, fixed values },
 //   "optimiser": {...}, "uncertainty": {...},               // job defaults for every stage
 //   "static":  {"datasets": ["shear_box", "triaxial"], "free": ["E_c", "pb_tau", "mu"], "optimiser": {...}},
 //   "dynamic": {"datasets": ["soil_bin"], "free": ["E_c"], "optimiser": {...}},

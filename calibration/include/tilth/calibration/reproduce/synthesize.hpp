@@ -23,7 +23,7 @@
 // The requests are built exactly as the fitting engine builds them (plan_requests of
 // models/evaluate.hpp with the spec's scenario as the data set's scenario), so a fit at the true
 // parameters sees the same model. All runs go to the executor as one batch (parallel, cached).
-// Output: a data set in calibcore's schema (experiments_data/README.md) whose provenance block
+// Output: a data set in the data-set schema (docs/datasets.md) whose provenance block
 // says type "synthetic" and records the command, the spec, parameters, seeds, noise and solver
 // version. No time stamps: the same spec gives a byte-identical file.
 #include <string>

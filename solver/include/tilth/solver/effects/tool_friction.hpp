@@ -16,7 +16,7 @@ inline double tool_friction_mu(double mu, double tool_mu_ratio) {
 }
 
 // The tool's contact material: its own stiffness (the paper's mesh: Kn 1e9, Ks 0.5e9 N/m, limited by
-// SystemOptions::wall_stiffness_cap, see solver/README.md) and μ_tool.
+// SystemOptions::wall_stiffness_cap, see docs/solver.md) and μ_tool.
 inline ContactModel tool_contact_material(double kn, double ks, double mu, double tool_mu_ratio) {
   ContactModel m;
   m.stiffness = StiffnessMode::Fixed;

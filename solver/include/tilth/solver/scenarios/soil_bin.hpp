@@ -1,7 +1,7 @@
 #pragma once
 // The soil bin (issue 4): a sweep (or any tool mesh) drawn at a set depth and speed through a bin of
 // settled soil; draft and vertical force over a detected steady state with batch-means errors,
-// measurement spheres, surface profile. JSON schema and fidelity levels: solver/README.md,
+// measurement spheres, surface profile. JSON schema and fidelity levels: docs/solver.md,
 // "Soil bin".
 //
 // Fidelity (sizes, counts and durations only; the physics is the same):
@@ -12,7 +12,7 @@
 //    (which is the value for R = 20 mm), whereas 10-13 mm balls would give 0.86e4-1.12e4.
 //  - "reduced": bin 1.0 x 0.4 x 0.35 m, radii x 1.5 of paper (24.5-31.8 mm), ~920 balls; a cut at
 //    0.8 m/s takes ~4,000 steps (~1-3 s on one core); seed-to-seed draft sd at 0.25 m depth 3-10 %
-//    (up to ~10 % at 0.8 m/s, solver/README.md "Soil bin: issue 4 status").
+//    (up to ~10 % at 0.8 m/s, docs/measurements.md, "Chaos and scatter").
 // Every field of a fidelity's defaults can be overridden in the scenario.
 #include <cstdint>
 #include <limits>
@@ -53,7 +53,7 @@ struct SoilBinSpec {
   double mesh_scale = 1.0;         // multiply file coordinates (e.g. 0.001 for mm)
   Vec3 tool_rotation_deg = Vec3::Zero();  // pose: Euler x, y, z [deg] applied to the body frame
   double tool_y = std::numeric_limits<double>::quiet_NaN();  // lateral position (NaN: bin centre)
-  double tool_kn = 1e9, tool_ks = 0.5e9;  // the paper's mesh stiffness (capped, solver/README.md)
+  double tool_kn = 1e9, tool_ks = 0.5e9;  // the paper's mesh stiffness (capped, docs/solver.md)
   double tool_mu_ratio = 1.0;             // tool_friction effect
   double depth = 0.25;                    // depth_m below the settled surface
   double speed = 2.1;                     // speed_m_s

@@ -1,7 +1,7 @@
 #pragma once
 // Scenario files of kind "shear_box" and "triaxial" (run by `tilth simulate`): one test, or a
 // series over normal / confining stresses and seeds. Strict JSON: unknown fields, wrong types and
-// bad values are errors naming the file and the field. Schema: solver/README.md, "Static test
+// bad values are errors naming the file and the field. Schema: docs/solver.md, "Static test
 // scenario files".
 //
 // Results (run_static_scenario): every run's curve as CSV (shear box: displacement_m,
