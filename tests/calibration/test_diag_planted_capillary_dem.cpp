@@ -10,7 +10,7 @@
 // significant part of the misfit beyond rolling resistance, rolling nothing beyond capillary.
 //
 // Why the shear box alone: the same test on the planted soil bin beside it
-// (capillary_baseline_plain.json, four specimens a speed; until session 19 this test) also passes,
+// (capillary_baseline_plain.json, four specimens a speed) also passes,
 // with capillary first by its trial step, but costs about 600 core-seconds; with the planted
 // tool-friction, rolling and null tests beside it the CI took 26 min of its 30. It is measured in
 // docs/measurements.md and the trial steps are checked on the analytic battery

@@ -154,11 +154,11 @@ TEST(ReproduceStandin, EachSpeedsMissIsSetAgainstItsNoiseAndTheFindingCountsThem
   }
 }
 
-// Before the one-sided test (session 13), the stand-in's one-step start sat on the clamp's flat
-// side (c0 = 2.87 with c(v) < 0 at every tested speed), its first refit reached nothing and a
-// space-filling restart had to be kept. The damping line's domain (c(v) >= 0 at the slowest tested
-// speed, damping_line.cpp) now keeps the start on the live side: the first refit reaches the
-// predicted drop, and what the result says is that refit's.
+// Without the damping line's domain (c(v) >= 0 at the slowest tested speed, damping_line.cpp) the
+// stand-in's one-step start would sit on the clamp's flat side (c0 = 2.87 with c(v) < 0 at every
+// tested speed), where a refit reaches nothing and only a space-filling restart helps. The domain
+// keeps the start on the live side: the first refit reaches the predicted drop, and what the
+// result says is that refit's.
 TEST(ReproduceStandin, TheAdmissibleOneStepStartNeedsNoRestart) {
   const auto& r = shared().r;
   const Candidate& damping = candidate(r.diagnosis, "damping_line");

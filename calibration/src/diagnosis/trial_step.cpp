@@ -70,8 +70,8 @@ void mark_unsettled_orders(Diagnosis& d) {
     if (!c.significant) {
       // Short of Bonferroni, yet at raw p < α beside a significant first: the first's significance
       // already says an effect is missing, and which one is a choice among the plausible, not a new
-      // discovery. Measured (session 17, capillary planted at w 0.06 against a shear box of four
-      // other packings, not committed): rolling resistance significant (Bonferroni p 0.0016),
+      // discovery. Measured (capillary planted at w 0.06 against a shear box of four other
+      // packings, a rehearsal not committed; docs/measurements.md): rolling resistance significant (Bonferroni p 0.0016),
       // capillary not (0.017, raw 0.004); refitted, capillary reached weighted SS 13.9 against
       // rolling's 21.4.
       if (c.status == "ranked" && c.test.p_value < d.options.alpha) d.refit_to_settle.push_back(c.effect);
@@ -241,7 +241,7 @@ std::size_t rank_by_trial_steps(Diagnosis& d, const Job& job, const FitResult& f
   // predicted and its realised ΔBIC. The prediction is the secant's through the trial (the small
   // step's straight line where the secant is not available): the trial is a point on the law's
   // curve, and a refit goes on along it. Measured on rolling resistance planted weak (μ_r 0.03,
-  // DEM, session 17): the trials reached 68.9 (capillary) and 73.3 (rolling), their secants
+  // DEM; docs/measurements.md): the trials reached 68.9 (capillary) and 73.3 (rolling), their secants
   // predicted drops of 166.8 and 184.5 from 229.3; refitted, rolling reached 23.6 and capillary
   // 42.3. On the other DEM sets (capillary 0.06 and weak, rolling over depth) the order is the one
   // the trials alone gave. A realised SS is a point the model with the effect reaches:
@@ -249,8 +249,8 @@ std::size_t rank_by_trial_steps(Diagnosis& d, const Job& job, const FitResult& f
   // line under-states) counts. A trial that falls short of it proves less: one Gauss-Newton step
   // can overshoot a curved law that a refit still fits (measured: rolling resistance planted
   // strong on the analytic soil bin, predicted SS 40.8, reached 162 at the step, 135 and less when
-  // refitted), so the prediction stands (the straight line's then; the secant's since session 17, with
-  // which the analytic battery EffectsRanked.* still puts the true effect first on every set). One
+  // refitted), so the prediction stands (the secant's; with it the analytic battery EffectsRanked.*
+  // puts the true effect first on every set). One
   // without a trial keeps its prediction.
   const std::string first_before = d.candidates[significant.front()].effect;
   std::vector<Candidate> block;

@@ -67,7 +67,7 @@ double straight_line_miss(const Candidate& c);
 // runner-up whose law is straight (its trial reached what its line predicted) cannot go much past
 // its trial, so a first whose trial beat it is settled. One whose line missed its trial by more
 // than the gap to the first's may still pass it when refitted: measured on rolling resistance
-// planted at μ_r 0.06 over depth and speed (DEM, session 16), capillary's trial reached weighted SS
+// planted at μ_r 0.06 over depth and speed (DEM rehearsal, docs/measurements.md), capillary's trial reached weighted SS
 // 101.9 and rolling's 157.8 (gap 55.9, rolling's line missed by 106.6); refitted, rolling reached
 // 28.6 and capillary 82.7. Sets Candidate::order_unsettled and Diagnosis::refit_to_settle. Trials
 // weighed on the same rows supersede the linearisation; a runner-up without one is refitted beside
