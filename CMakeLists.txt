@@ -30,7 +30,7 @@ option(TILTH_WERROR "Treat warnings as errors (on in CI)" OFF)
 option(TILTH_BUILD_TESTS "Build the GoogleTest suites" ON)
 # The code generation is pinned, not the build machine's. GCC's choice of where to fuse a*b + c into
 # one FMA depends on the tuning (for AMD Zen it avoids FMA chains: --param avoid-fma-max-bits), and
-# the DEM is chaotic, so one rounding apart grows into another draw. Measured 19 Dec 2026: built with
+# the DEM is chaotic, so one rounding apart grows into another draw (docs/measurements.md): built with
 # -march=native, the same source gave a reduced capillary soil bin 1% apart at 0.8 m/s on an Intel
 # (Rocket Lake) and an AMD Zen machine, and the reproduction's refit 9.8% low at 1.1 m/s instead of 6.3%.
 # The committed reference data were made on AMD Zen with -march=native; x86-64-v3 (AVX2 and FMA,

@@ -52,7 +52,7 @@ TEST(SynthesizeCli, SameSpecGivesByteIdenticalFileWithSyntheticProvenance) {
   EXPECT_TRUE(prov["solver_version"].is_string());
   EXPECT_EQ(slurp(dir / "first.json").find("timestamp"), std::string::npos);
 
-  // A valid data set in calibcore's schema; values scattered around the model by ~2%.
+  // A valid data set (docs/datasets.md); values scattered around the model by ~2%.
   const auto d = tilth::calibration::load_dataset((dir / "first.json").string());
   ASSERT_EQ(d.points.size(), 6u);
   for (const auto& p : d.points) {

@@ -16,7 +16,7 @@
 // docs/measurements.md and the trial steps are checked on the analytic battery
 // (test_diag_trial_step.cpp).
 //
-// Measured by the CLI (20 Dec 2026, `tilth fit JOB --out csb --threads 2 && tilth diagnose csb &&
+// Measured by the CLI (dated in docs/measurements.md; `tilth fit JOB --out csb --threads 2 && tilth diagnose csb &&
 // tilth diagnose csb --add capillary`, 57 s on 2 cores): capillary first, Bonferroni p 8.4e-9,
 // encompassing rolling (p 2.8e-6 against 1); RMS 3.65 → 1.02, drop 147.8 against the straight
 // line's 99.8 (ratio 1.48) and the refit start's secant 150.0 (0.99); capillary_water 0.0126

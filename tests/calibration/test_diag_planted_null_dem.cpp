@@ -11,7 +11,7 @@
 // over many draws. Here the damping line and tool friction have nothing to act on and are
 // reported untestable; rolling resistance and capillary are tested.
 //
-// Measured by the CLI (20 Dec 2026, 30 s on 2 cores): weighted SS 32.1 over 12 rows (RMS 1.64);
+// Measured by the CLI (30 s on 2 cores; dated in docs/measurements.md): weighted SS 32.1 over 12 rows (RMS 1.64);
 // rolling Bonferroni p 0.41, capillary 1; no registered effect significant.
 #include <gtest/gtest.h>
 

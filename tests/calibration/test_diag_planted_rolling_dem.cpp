@@ -14,7 +14,7 @@
 // on the fits' specimen (seed 7, common random numbers), so what separates model and data is the
 // torque and the 2% noise.
 //
-// Measured by the CLI (20 Dec 2026, `tilth fit JOB --out rsb --threads 2 && tilth diagnose rsb &&
+// Measured by the CLI (dated in docs/measurements.md; `tilth fit JOB --out rsb --threads 2 && tilth diagnose rsb &&
 // tilth diagnose rsb --add rolling_resistance`, 57 s on 2 cores): rolling first, Bonferroni p 1.4e-25
 // (capillary second, 2.5e-9, its order against rolling left to `--add best`); RMS 5.75 → 0.67, drop
 // 391 against the straight line's 318 (ratio 1.23) and the refit start's secant 382 (1.02);

@@ -18,7 +18,7 @@
 // its interval comes from. The shear box stays: it holds E_c, which a soil bin alone lets mimic
 // half the tool's signature (docs/measurements.md).
 //
-// Measured by the CLI (20 Dec 2026, `tilth fit JOB --out tf2 --threads 2 && tilth diagnose tf2 &&
+// Measured by the CLI (dated in docs/measurements.md; `tilth fit JOB --out tf2 --threads 2 && tilth diagnose tf2 &&
 // tilth diagnose tf2 --add tool_friction`, 3 min 46 s on 2 cores): tool friction first and alone
 // significant, Bonferroni p 1.0e-5, one-step estimate 0.209; RMS 1.97 → 1.07, drop 65.9 against
 // the straight line's 92.6 (ratio 0.71) and the refit start's secant 67.6 (0.98); the ratio 0.241
