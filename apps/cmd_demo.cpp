@@ -1,4 +1,4 @@
-// tilth demo: the main job for now, a settle-and-cut run of a small cohesionless soil bin
+// tilth demo: a settle-and-cut run of a small cohesionless soil bin
 // (solver/scenarios/demo_soilbin.json). Prints the tool force, writes result.json and VTK snapshots.
 #include <cstdio>
 #include <filesystem>

@@ -102,8 +102,8 @@ TEST(TwinAnalytic, LevenbergMarquardtRespectsTheEvaluationBudget) {
 }
 
 // On a rough objective (a DEM cut is one chaotic draw: every parameter change is a new draw) Ceres
-// keeps rejecting steps, and its iteration limit and callbacks did not bound the evaluations: a
-// reduced soil-bin refit ran 49 for a budget of 16. The cost function itself now refuses to run
+// keeps rejecting steps, and its iteration limit and callbacks alone do not bound the evaluations
+// (a reduced soil-bin refit ran 49 for a budget of 16). So the cost function itself refuses to run
 // past the budget, so at most one Jacobian (2p points) can start just under it.
 namespace {
 SimulationResult rough_draft(const SimulationRequest& r, int threads) {

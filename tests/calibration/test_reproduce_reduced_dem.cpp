@@ -44,7 +44,7 @@ TEST(ReproduceReducedDem, UndampedBaselineUnderPredictsTheLowSpeedDraftAndDampin
   for (std::size_t i : {0u, 1u})
     EXPECT_LT(draft[i]["baseline"].get<double>(), draft[i]["measured"].get<double>() - 2 * draft[i]["sigma"].get<double>())
         << draft[i].dump();
-  // The baseline's own fit (what the retired DemSoilBinStory checked): beyond 3σ and more than
+  // The baseline's own fit: beyond 3σ and more than
   // 10% low at 0.8 and 1.1 m/s (c = 20.6 and 16.5 Ns/m there); above 2.32 m/s the line is clamped
   // at zero, so the undamped model has nothing to miss at 2.8 and 4.1 m/s.
   ASSERT_EQ(r.baseline.points.size(), 6u);
