@@ -6,12 +6,12 @@
 // `tilth diagnose` in process: no registered effect may reach p < 0.01.
 //
 // The shear box alone, as PlantedRollingDem's: the full null job with the soil bin beside it
-// (null_baseline_plain.json) also finds nothing (smallest Bonferroni p 1; experiments_data/README.md)
+// (null_baseline_plain.json) also finds nothing (smallest Bonferroni p 1; docs/measurements.md)
 // but costs about 5 minutes; the analytic null (DiagnosisNull.*) checks the false-positive rate
 // over many draws. Here the damping line and tool friction have nothing to act on and are
 // reported untestable; rolling resistance and capillary are tested.
 //
-// Measured by the CLI (20 Dec 2026, 30 s on 2 cores): weighted SS 32.1 over 12 rows (RMS 1.64);
+// Measured by the CLI (30 s on 2 cores; dated in docs/measurements.md): weighted SS 32.1 over 12 rows (RMS 1.64);
 // rolling Bonferroni p 0.41, capillary 1; no registered effect significant.
 #include <gtest/gtest.h>
 

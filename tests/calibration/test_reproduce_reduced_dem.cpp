@@ -44,7 +44,7 @@ TEST(ReproduceReducedDem, UndampedBaselineUnderPredictsTheLowSpeedDraftAndDampin
   for (std::size_t i : {0u, 1u})
     EXPECT_LT(draft[i]["baseline"].get<double>(), draft[i]["measured"].get<double>() - 2 * draft[i]["sigma"].get<double>())
         << draft[i].dump();
-  // The baseline's own fit (what the retired DemSoilBinStory checked): beyond 3σ and more than
+  // The baseline's own fit: beyond 3σ and more than
   // 10% low at 0.8 and 1.1 m/s (c = 20.6 and 16.5 Ns/m there); above 2.32 m/s the line is clamped
   // at zero, so the undamped model has nothing to miss at 2.8 and 4.1 m/s.
   ASSERT_EQ(r.baseline.points.size(), 6u);
@@ -70,7 +70,7 @@ TEST(ReproduceReducedDem, RefitRecoversTheDampingLineAndEcInsideTheirIntervals) 
   EXPECT_LT(std::fabs(off(row("E_c", "refit"))), 0.05);
 }
 
-// Issue 7's c0 and c1 within 5% is beyond what these data resolve (experiments_data/README.md):
+// Issue 7's c0 and c1 within 5% is beyond what these data resolve (docs/measurements.md):
 // the report must say so, with the half-width and the information a 5% recovery needs, for every
 // final value that misses 5% inside its interval.
 TEST(ReproduceReducedDem, TheReportStatesWhatTheDataResolveAgainstThePapers5Percent) {

@@ -80,7 +80,7 @@ TEST(ReproduceStandin, AddBestRefitsTheUnsettledRunnerUpsAndKeepsThePlantedEffec
   // Every unsettled runner-up was refitted beside it, and nothing else.
   EXPECT_EQ(r.also_refitted, std::vector<std::string>(settle.begin() + 1, settle.end()));
   EXPECT_EQ(r.report["also_refitted"].size(), r.also_refitted.size());
-  // The stand-ins' straight lines miss their trials by far (README, "The closed-form stand-ins"), so
+  // The stand-ins' straight lines miss their trials by far (docs/measurements.md, "The closed-form stand-in reproduction"), so
   // at least one runner-up is unsettled and this path runs.
   ASSERT_FALSE(r.also_refitted.empty());
   EXPECT_FALSE(r.settle_finding.empty());
@@ -154,11 +154,11 @@ TEST(ReproduceStandin, EachSpeedsMissIsSetAgainstItsNoiseAndTheFindingCountsThem
   }
 }
 
-// Before the one-sided test (session 13), the stand-in's one-step start sat on the clamp's flat
-// side (c0 = 2.87 with c(v) < 0 at every tested speed), its first refit reached nothing and a
-// space-filling restart had to be kept. The damping line's domain (c(v) >= 0 at the slowest tested
-// speed, damping_line.cpp) now keeps the start on the live side: the first refit reaches the
-// predicted drop, and what the result says is that refit's.
+// Without the damping line's domain (c(v) >= 0 at the slowest tested speed, damping_line.cpp) the
+// stand-in's one-step start would sit on the clamp's flat side (c0 = 2.87 with c(v) < 0 at every
+// tested speed), where a refit reaches nothing and only a space-filling restart helps. The domain
+// keeps the start on the live side: the first refit reaches the predicted drop, and what the
+// result says is that refit's.
 TEST(ReproduceStandin, TheAdmissibleOneStepStartNeedsNoRestart) {
   const auto& r = shared().r;
   const Candidate& damping = candidate(r.diagnosis, "damping_line");

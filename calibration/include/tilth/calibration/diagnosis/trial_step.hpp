@@ -5,7 +5,7 @@
 // Why: the score test measures each signature at a small step from the neutral value and ranks by
 // the drop that a straight line through it predicts. A law that is far from straight over the range
 // the data ask for is misjudged. Measured on the capillary-planted DEM data
-// (experiments_data/README.md, planted/): the bridge force saturates once a bridge forms, so the
+// (docs/measurements.md, planted DEM diagnoses): the bridge force saturates once a bridge forms, so the
 // signature at w = 0.005 is a poor guide to w = 0.01–0.06. The score test predicted a drop of 130 for
 // capillary against 206 for rolling resistance and ranked rolling first, but refitted, capillary
 // reached weighted SS 21.2 and rolling 47.8 (baseline 277). Run at their one-step starts, the two
@@ -67,7 +67,7 @@ double straight_line_miss(const Candidate& c);
 // runner-up whose law is straight (its trial reached what its line predicted) cannot go much past
 // its trial, so a first whose trial beat it is settled. One whose line missed its trial by more
 // than the gap to the first's may still pass it when refitted: measured on rolling resistance
-// planted at μ_r 0.06 over depth and speed (DEM, session 16), capillary's trial reached weighted SS
+// planted at μ_r 0.06 over depth and speed (DEM rehearsal, docs/measurements.md), capillary's trial reached weighted SS
 // 101.9 and rolling's 157.8 (gap 55.9, rolling's line missed by 106.6); refitted, rolling reached
 // 28.6 and capillary 82.7. Sets Candidate::order_unsettled and Diagnosis::refit_to_settle. Trials
 // weighed on the same rows supersede the linearisation; a runner-up without one is refitted beside
