@@ -46,6 +46,8 @@ int run(const Args& a) {
   const auto parent = std::filesystem::path(a.out).parent_path();
   if (!parent.empty()) std::filesystem::create_directories(parent);
   write_file_atomically(a.out, dataset_file_text(r.dataset));
+  // Said even with --quiet: the file holds fewer specimens than its spec asked for at these points.
+  for (const auto& line : r.dropped) std::cerr << "tilth synthesize: " << a.out << ": " << line << "\n";
   if (!a.quiet)
     std::cerr << "tilth synthesize: " << a.out << ": " << r.dataset["points"].size() << " entries from " << r.simulations
               << " simulation requests (" << exec->simulations_run() << " run, " << exec->cache_hits()
@@ -62,7 +64,7 @@ const tilth::app::Registration reg{{"synthesize", "generate a synthetic data set
                                       sub.add_option("--out", a->out, "data-set file to write")->required();
                                       sub.add_option("--threads", a->threads, "threads of the local pool (0 = all cores)");
                                       sub.add_option("--store", a->store, "run store directory used as a cache (optional)");
-                                      sub.add_flag("--quiet", a->quiet, "no messages on stderr");
+                                      sub.add_flag("--quiet", a->quiet, "no summary on stderr (points that left a model seed out are still named)");
                                       return [a] { return run(*a); };
                                     }}};
 

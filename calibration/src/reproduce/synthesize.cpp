@@ -3,6 +3,7 @@
 // noise is drawn in data order from one seeded generator, so the file depends on nothing else.
 #include "tilth/calibration/reproduce/synthesize.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <random>
@@ -19,7 +20,7 @@ namespace tilth::calibration {
 namespace {
 
 const std::set<std::string> kSpecKeys = {"format", "name", "description", "kind", "simulator", "scenario",
-                                         "parameters", "points", "noise", "seed", "model_seeds"};
+                                         "parameters", "points", "noise", "seed", "model_seeds", "min_replicates"};
 
 struct Spec {
   std::string name, description, kind, simulator;
@@ -35,6 +36,8 @@ struct Spec {
   bool sigma_includes_model_se = true;
   std::uint64_t seed = 0;
   std::vector<std::uint64_t> model_seeds;
+  // Model seeds that must succeed for a point; 0 = all (a fit's data-set entry has the same field).
+  int min_replicates = 0;
 };
 
 bool finite_number(const nlohmann::json& v) { return v.is_number() && std::isfinite(v.get<double>()); }
@@ -48,7 +51,7 @@ Spec parse_spec(const nlohmann::json& j, const std::string& file) {
     throw_if_faults(faults);
   }
   for (const auto& [k, v] : j.items())
-    if (!kSpecKeys.count(k)) fault(k, "unknown field; expected one of format, name, description, kind, simulator, scenario, parameters, points, noise, seed, model_seeds");
+    if (!kSpecKeys.count(k)) fault(k, "unknown field; expected one of format, name, description, kind, simulator, scenario, parameters, points, noise, seed, model_seeds, min_replicates");
   if (j.contains("format") && j.at("format") != "tilth.synthesis_spec/1")
     fault("format", "expected \"tilth.synthesis_spec/1\", got " + j.at("format").dump());
   s.name = std::filesystem::path(file).stem().string();
@@ -171,9 +174,39 @@ Spec parse_spec(const nlohmann::json& j, const std::string& file) {
   } else {
     s.model_seeds = {s.seed};
   }
+  if (j.contains("min_replicates") && !s.model_seeds.empty()) {  // (bad model_seeds are reported above)
+    // The rule of a fit's data-set entry (read_specimen_fields), with the model seeds as its replicates.
+    int replicates = static_cast<int>(s.model_seeds.size()), unused = 0;
+    const nlohmann::json entry = {{"replicates", replicates}, {"min_replicates", j.at("min_replicates")}};
+    for (const auto& [field, why] : read_specimen_fields(entry, {replicates, s.min_replicates, unused}))
+      fault(field, why + "; here the replicates are the " + std::to_string(s.model_seeds.size()) + " model_seeds");
+  }
   throw_if_faults(faults);
   return s;
 }
+
+// The specimens a point's mean left out (min_replicates), one entry per data-set point as written:
+// a series' samples share their run, so its entry is named once, not once per sample.
+struct DroppedSpecimens {
+  nlohmann::json entries = nlohmann::json::array();  // for provenance.replicates_dropped
+  std::vector<std::string> lines;                    // for the user (stderr)
+  std::map<std::string, std::size_t> by_point;       // "points[i]" → index in entries
+
+  void add(const DataPoint& p, const std::vector<std::string>& why) {
+    if (why.empty()) return;
+    const std::string point = p.label.substr(0, p.label.find(".series"));
+    if (by_point.count(point)) return;
+    by_point[point] = entries.size();
+    auto covariates = p.covariates;
+    if (!p.series_axis.empty()) covariates.erase(p.series_axis);
+    entries.push_back({{"point", point}, {"observable", p.observable}, {"covariates", covariates}, {"dropped", why}});
+    std::string line = point + " (" + p.observable;
+    for (const auto& [k, v] : covariates) line += ", " + k + " " + nlohmann::json(v).dump();
+    line += "): the mean of the model seeds that succeeded, without ";
+    for (std::size_t i = 0; i < why.size(); ++i) line += (i ? "; " : "") + why[i];
+    lines.push_back(line);
+  }
+};
 
 std::string unit_of(NameKind kind, const std::string& name) { return canonical_unit(kind, name).value_or("-"); }
 
@@ -232,6 +265,7 @@ SynthesisResult synthesize(const nlohmann::json& spec_json, const std::string& s
       {"noise_absolute", s.absolute},
       {"solver_version", TILTH_VERSION}};
   if (!s.sigma_includes_model_se) provenance["sigma_includes_model_se"] = false;  // (absent = true, as before)
+  if (s.min_replicates) provenance["min_replicates"] = s.min_replicates;
   nlohmann::json doc = skeleton(s, provenance);
   const DataSet data = dataset_from_json(doc, spec_file);
 
@@ -263,10 +297,11 @@ SynthesisResult synthesize(const nlohmann::json& spec_json, const std::string& s
                                        results.begin() + static_cast<std::ptrdiff_t>(offset + plan.requests.size()));
     offset += plan.requests.size();
     for (std::size_t i = 0; i < part.size(); ++i) {
-      if (!part[i].ok)
+      // With min_replicates a failed specimen is judged per point below (the mean of the rest).
+      if (!part[i].ok && s.min_replicates == 0)
         throw std::runtime_error(spec_file + ": simulation " + std::to_string(i) + " (" + plan.requests[i].scenario.dump() +
                                  ", seed " + std::to_string(plan.requests[i].seed) + ") failed: " + part[i].error);
-      versions.insert(part[i].solver_version);
+      if (part[i].ok) versions.insert(part[i].solver_version);
     }
     per_seed.push_back(read_predictions(plan, part));
   }
@@ -276,16 +311,23 @@ SynthesisResult synthesize(const nlohmann::json& spec_json, const std::string& s
   std::normal_distribution<double> normal(0.0, 1.0);
   const std::size_t n = per_seed.front().points.size();
   std::vector<double> values(n), sigmas(n);
+  DroppedSpecimens dropped;
   for (std::size_t i = 0; i < n; ++i) {
     const DataPoint& p = data.points[i];
     // The mean over the model seeds, with the fit's rule for replicates (models/evaluate.hpp), so
     // data and model state their scatter the same way.
     std::vector<Prediction> reps;
-    for (const auto& pr : per_seed) {
-      if (!pr.points[i].ok) throw std::runtime_error(spec_file + ": point " + p.label + " (" + p.observable + "): " + pr.points[i].error);
-      reps.push_back(pr.points[i]);
+    for (const auto& pr : per_seed) reps.push_back(pr.points[i]);
+    const Prediction mean = combine_replicates(reps, static_cast<std::size_t>(s.min_replicates), s.model_seeds);
+    if (!mean.ok) {
+      const auto ok = std::count_if(reps.begin(), reps.end(), [](const Prediction& r) { return r.ok; });
+      throw std::runtime_error(spec_file + ": point " + p.label + " (" + p.observable + "): " +
+                               (s.min_replicates ? std::to_string(ok) + " of " + std::to_string(reps.size()) +
+                                                       " model seeds succeeded, min_replicates " + std::to_string(s.min_replicates) + "; "
+                                                 : std::string()) +
+                               mean.error);
     }
-    const Prediction mean = combine_replicates(reps);
+    dropped.add(p, mean.dropped);
     const double f = mean.value;
     const double se_model = mean.std_error;
     const auto abs_it = s.absolute.find(p.observable);
@@ -315,8 +357,9 @@ SynthesisResult synthesize(const nlohmann::json& spec_json, const std::string& s
     }
   }
   doc["provenance"]["simulator_versions"] = std::vector<std::string>(versions.begin(), versions.end());
+  if (!dropped.entries.empty()) doc["provenance"]["replicates_dropped"] = dropped.entries;
   dataset_from_json(doc, spec_file);  // the result must itself be a valid data set
-  return {doc, batch.size()};
+  return {doc, batch.size(), dropped.lines};
 }
 
 }  // namespace tilth::calibration

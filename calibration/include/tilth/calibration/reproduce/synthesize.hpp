@@ -19,6 +19,12 @@
 //   model_seeds  optional [s1, s2, ...]: the model's own seeds (packings); f = mean over them.
 //                Default [seed]. With k > 1 seeds the model scatter se = sd/sqrt(k) (else the
 //                simulator's own std_error) is added to the stated σ: σ = sqrt(σ_noise² + se²).
+//   min_replicates optional, 2 to the number of model_seeds: how many of them must succeed for
+//                a point, as in a fit's data-set entry (JobDataSet::min_replicates). A point then
+//                is the mean of the seeds that succeeded (a DEM cut now and then finds no steady
+//                state); the data set's provenance.replicates_dropped names each point that left
+//                seeds out and why, and SynthesisResult::dropped says the same for the user.
+//                Default: every seed must succeed, else the synthesis fails.
 //
 // The requests are built exactly as the fitting engine builds them (plan_requests of
 // models/evaluate.hpp with the spec's scenario as the data set's scenario), so a fit at the true
@@ -37,6 +43,9 @@ namespace tilth::calibration {
 struct SynthesisResult {
   nlohmann::json dataset;       // the data-set document
   std::size_t simulations = 0;  // requests issued (incl. cache hits)
+  // One line per data-set point whose mean left model seeds out (min_replicates): the point, its
+  // covariates and "seed S: why".
+  std::vector<std::string> dropped;
 };
 
 // Validates the spec (every fault named "FILE: FIELD: problem", thrown as InputError) before any
