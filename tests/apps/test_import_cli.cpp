@@ -16,15 +16,19 @@ namespace fs = std::filesystem;
 namespace {
 using cliapp::run;
 fs::path examples() { return fs::path(TILTH_SOURCE_DIR) / "experiments_data" / "examples"; }
+// `tilth import CSV FLAGS --out OUT`.
+cliapp::CliRun import(const fs::path& csv, const std::string& flags, const fs::path& out) {
+  return run("import " + csv.string() + " " + flags + " --out " + out.string());
+}
 }  // namespace
 
 TEST(ImportCli, ExampleCsvImportsValidatesAndFits) {
   const fs::path dir = cliapp::fresh_dir("import", "example");
   for (const char* f : {"soil_bin_draft.csv", "job_draft_csv.json"}) fs::copy_file(examples() / f, dir / f);
   // The command the job's description gives.
-  const auto imp = run("import " + (dir / "soil_bin_draft.csv").string() +
-                       " --kind soil_bin --source 'illustrative example: the rows of soil_bin_analytic.json, not a measurement'"
-                       " --out " + (dir / "soil_bin_draft.json").string());
+  const auto imp = import(dir / "soil_bin_draft.csv",
+                          "--kind soil_bin --source 'illustrative example: the rows of soil_bin_analytic.json, not a measurement'",
+                          dir / "soil_bin_draft.json");
   ASSERT_EQ(imp.code, 0) << imp.out;
   EXPECT_NE(imp.out.find("12 entries"), std::string::npos) << imp.out;
   const auto val = run("validate " + (dir / "soil_bin_draft.json").string() + " " + (dir / "job_draft_csv.json").string());
@@ -66,27 +70,24 @@ TEST(ImportCli, ExampleCsvImportsValidatesAndFits) {
 TEST(ImportCli, BadCsvIsOneErrorLineWithFileLineAndColumn) {
   const fs::path dir = cliapp::fresh_dir("import", "bad");
   std::ofstream(dir / "bad.csv") << "# rig 2\nspeed_m_s [km/h],draft_N [kN],draft_N_sigma\n3.6,1.5,0.03\n7.2,1.6 kN,0.03\n";
-  const auto r = run("import " + (dir / "bad.csv").string() + " --kind soil_bin --source 'lab A' --out " + (dir / "out.json").string());
+  const auto r = import(dir / "bad.csv", "--kind soil_bin --source 'lab A'", dir / "out.json");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_EQ(r.out, "tilth: error: " + (dir / "bad.csv").string() +
                        ": line 4, column 2 (draft_N [kN]): '1.6 kN' is not a number; expected a finite number in kN\n");
   EXPECT_FALSE(fs::exists(dir / "out.json"));
   // A unit of another dimension given by flag, for a column mapped by flag.
   std::ofstream(dir / "mapped.csv") << "v,Fx,dFx\n1,2,0.1\n";
-  const auto m = run("import " + (dir / "mapped.csv").string() +
-                     " --kind soil_bin --source 'lab A' --column speed_m_s=v --column draft_N=Fx --column draft_N_sigma=dFx"
-                     " --unit draft_N=kPa --out " + (dir / "out.json").string());
+  const std::string mapping = "--kind soil_bin --source 'lab A' --column speed_m_s=v --column draft_N=Fx --column draft_N_sigma=dFx";
+  const auto m = import(dir / "mapped.csv", mapping + " --unit draft_N=kPa", dir / "out.json");
   EXPECT_EQ(m.code, 2) << m.out;
   EXPECT_NE(m.out.find("mapped.csv: line 1, column 2 (Fx): 'kPa' is a unit of Pa, but draft_N is in N"), std::string::npos) << m.out;
   // Without --source the command refuses before reading anything.
-  const auto s = run("import " + (dir / "mapped.csv").string() + " --kind soil_bin --out " + (dir / "out.json").string());
+  const auto s = import(dir / "mapped.csv", "--kind soil_bin", dir / "out.json");
   EXPECT_NE(s.code, 0);
   EXPECT_NE(s.out.find("--source"), std::string::npos) << s.out;
   EXPECT_FALSE(fs::exists(dir / "out.json"));
   // The mapping works once the unit is a force.
-  const auto ok = run("import " + (dir / "mapped.csv").string() +
-                      " --kind soil_bin --source 'lab A' --column speed_m_s=v --column draft_N=Fx --column draft_N_sigma=dFx"
-                      " --unit draft_N=kN --out " + (dir / "out.json").string() + " --quiet");
+  const auto ok = import(dir / "mapped.csv", mapping + " --unit draft_N=kN --quiet", dir / "out.json");
   ASSERT_EQ(ok.code, 0) << ok.out;
   EXPECT_EQ(ok.out, "");
   const auto d = tilth::calibration::load_dataset((dir / "out.json").string());

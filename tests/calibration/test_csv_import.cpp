@@ -215,6 +215,8 @@ TEST(CsvImport, EachBadInputIsOneFaultAtItsLineAndColumn) {
       {"σ without its value", "speed_m_s,draft_N_sigma\n1,2\n", "line 1, column 2 (draft_N_sigma)", "without its value column"},
       {"no observable", "speed_m_s,depth_m\n1,2\n", "line 1", "no observable column"},
       {"unknown header", "speed_m_s,sped,draft_N,draft_N_sigma\n1,1,2,3\n", "line 1, column 2 (sped)", "--ignore 'sped'"},
+      {"semicolons", "speed_m_s;draft_N;draft_N_sigma\n1;2,5;3\n", "line 1, column 1 (speed_m_s;draft_N;draft_N_sigma)",
+       "separated by commas"},
       {"duplicate column", "speed_m_s,draft_N,draft_N_sigma,speed_m_s\n1,2,3,4\n", "line 1, column 4 (speed_m_s)", "a second column"},
       {"non-numeric cell", kBin + "1,0.25,2,3\n1.5,abc,2,3\n", "line 3, column 2 (depth_m)", "'abc' is not a number"},
       {"not finite", kBin + "1,0.25,nan,3\n", "line 2, column 3 (draft_N)", "'nan' is not a number"},

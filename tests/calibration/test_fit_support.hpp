@@ -31,6 +31,10 @@ inline void write_json(const fs::path& p, const nlohmann::json& j) {
   std::ofstream(p) << j.dump(2);
 }
 
+// A specimen's scatter in closed form, −3..3 by seed: the "chaotic" part of the replicate tests'
+// simulators, so a mean over seeds is known exactly.
+inline double seed_draw(std::uint64_t seed) { return static_cast<double>(static_cast<int>(seed % 7) - 3); }
+
 inline std::unique_ptr<Executor> executor(int threads = 2) {
   ExecutorOptions o;
   o.threads = threads;

@@ -18,8 +18,6 @@ namespace {
 
 // A "chaotic" model: the draft is c + 10·v (c: the cohesion_Pa parameter, a name the job accepts) plus a seed-dependent draw (known in closed form), and
 // reports a within-run standard error `within` (scenario field), as a DEM run does.
-double draw(std::uint64_t seed) { return static_cast<double>(static_cast<int>(seed % 7) - 3); }  // −3..3
-
 SimulationResult noisy_line(const SimulationRequest& r, int) {
   SimulationResult s;
   const double v = r.scenario.at("speed_m_s").get<double>();
@@ -30,7 +28,7 @@ SimulationResult noisy_line(const SimulationRequest& r, int) {
     s.error = "no steady state: the force keeps changing";
     return s;
   }
-  s.observables["draft_N"] = {r.parameters.at("cohesion_Pa") + 10.0 * v + draw(r.seed), within};
+  s.observables["draft_N"] = {r.parameters.at("cohesion_Pa") + 10.0 * v + seed_draw(r.seed), within};
   s.ok = true;
   return s;
 }
@@ -103,7 +101,7 @@ TEST(Replicates, DefaultIsOneSeedAsBefore) {
   auto ex = executor(1);
   const auto p = evaluate(job, {{"cohesion_Pa", 50}}, *ex);
   EXPECT_EQ(p.requests, 2u);
-  EXPECT_NEAR(p.points[0].value, 50 + 10 + draw(9), 1e-12);
+  EXPECT_NEAR(p.points[0].value, 50 + 10 + seed_draw(9), 1e-12);
   EXPECT_DOUBLE_EQ(p.points[0].std_error, 1.5);
 }
 

@@ -15,9 +15,7 @@ using namespace tilth::calibration::testing;
 
 namespace {
 
-double draw(std::uint64_t seed) { return static_cast<double>(static_cast<int>(seed % 7) - 3); }  // −3..3
-
-// draft = c + 10·v + draw(seed), and a flat shear-stress curve of the same level; the specimen of
+// draft = c + 10·v + seed_draw(seed), and a flat shear-stress curve of the same level; the specimen of
 // seed `fail_seed` finds no steady state at the speeds listed in `fail_speeds`.
 SimulationResult flaky_line(const SimulationRequest& r, int) {
   SimulationResult s;
@@ -28,7 +26,7 @@ SimulationResult flaky_line(const SimulationRequest& r, int) {
       s.error = "no steady state: the force keeps changing";
       return s;
     }
-  const double f = r.parameters.at("cohesion_Pa") + 10.0 * v + draw(r.seed);
+  const double f = r.parameters.at("cohesion_Pa") + 10.0 * v + seed_draw(r.seed);
   s.observables["draft_N"] = {f, 0.0};
   s.series["displacement_m"] = {0.0, 1.0};
   s.series["shear_stress_Pa"] = {f, f};
@@ -62,10 +60,10 @@ nlohmann::json spec(const nlohmann::json& extra = nlohmann::json::object()) {
 // Mean and standard error (sd/√k) of the draws of `seeds`, as combine_replicates states them.
 std::pair<double, double> mean_se(const std::vector<std::uint64_t>& seeds) {
   double sum = 0;
-  for (auto s : seeds) sum += draw(s);
+  for (auto s : seeds) sum += seed_draw(s);
   const double k = static_cast<double>(seeds.size()), mean = sum / k;
   double ss = 0;
-  for (auto s : seeds) ss += (draw(s) - mean) * (draw(s) - mean);
+  for (auto s : seeds) ss += (seed_draw(s) - mean) * (seed_draw(s) - mean);
   return {mean, std::sqrt(ss / (k - 1) / k)};
 }
 

@@ -154,6 +154,8 @@ class Importer {
       }
       const auto m = mapped.find(c.label);
       const auto t = classify(m != mapped.end() ? m->second : c.label);
+      if (!t && c.label.find_first_of(";\t") != std::string::npos)
+        fail_at(h.line, c, "not a column name: cells are separated by commas (',') and decimals written with '.'");
       if (!t)
         fail_at(h.line, c, "not a column tilth knows; expected " + known_columns() +
                                ". Map it with --column NAME='" + c.label + "' or leave it out with --ignore '" + c.label + "'");
