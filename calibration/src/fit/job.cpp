@@ -342,6 +342,12 @@ Job parse_job(const nlohmann::json& doc, const std::string& file, std::vector<Fa
   } else if (job.parameters.n_free() == 0 && !job.parameters.specs().empty()) {
     fault("parameters", "no free parameter: nothing to fit (give bounds and leave at least one parameter unfixed)");
   }
+  // The emulator's likelihood is Gaussian in the data noise plus its own variance: a robust loss
+  // has no place in it, and silently dropping one would fit another problem than the job states.
+  bool emulator = job.optimiser.method == "emulator";
+  for (const auto& st : job.stages) emulator = emulator || st.optimiser.method == "emulator";
+  if (emulator && job.loss.type != LossType::none)
+    fault("loss", "the emulator method fits a Gaussian likelihood; expected no loss (or \"none\") with it");
   return job;
 }
 
