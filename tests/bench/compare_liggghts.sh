@@ -4,6 +4,9 @@
 #   tests/bench/compare_liggghts.sh            # 3 seeds each, 25000 settle + 12500 cut steps, v 1 m/s, c 5 Ns/m
 #   SEEDS="1" SETTLE=5000 CUT=2500 tests/bench/compare_liggghts.sh   # a quick look
 #
+# The LIGGGHTS side is tests/bench/liggghts/ (in.soilbin and make_tool_stl.py, the tool it cuts
+# with); runs are written to out/bench_liggghts/ (WORK=... to change).
+#
 # tilth runs the SHIPPED example solver/scenarios/soilbin_liggghts.json (the in.soilbin work: same
 # balls, box, contact law, dt, skin, insertion region, settle/cut steps, blade pose and speed; passed
 # explicitly with --scenario, override with SCENARIO=...), so the mean draft compared here is that
@@ -24,7 +27,9 @@ C="${C:-5}"
 SEEDS="${SEEDS:-1 2 3}"
 WINDOW="${WINDOW:-0.3}"
 SCENARIO="${SCENARIO:-$repo/solver/scenarios/soilbin_liggghts.json}"
-work="$repo/tests/bench/work"
+# The LIGGGHTS input and the tool generator, shipped beside this script.
+inputs="$here/liggghts"
+work="${WORK:-$repo/out/bench_liggghts}"
 mkdir -p "$work"
 
 [ -x "$TILTH" ] || { echo "compare_liggghts: $TILTH not built (run ./scripts/build.sh or set TILTH=...)" >&2; exit 2; }
@@ -36,13 +41,8 @@ if ! command -v liggghts >/dev/null 2>&1 || ! command -v mpirun >/dev/null 2>&1;
   $SUDO apt-get install -y -qq --no-install-recommends liggghts openmpi-bin
 fi
 
-# The LIGGGHTS input and the tool of the shared anchor (../shared/bench/liggghts relative to the repo).
-shared=""
-for d in "$repo/../shared/bench/liggghts" /work/shared/bench/liggghts; do
-  [ -f "$d/in.soilbin" ] && { shared="$(cd "$d" && pwd)"; break; }
-done
-[ -n "$shared" ] || { echo "compare_liggghts: cannot find ../shared/bench/liggghts/in.soilbin" >&2; exit 2; }
-if ! (cd "$work" && python3 "$shared/make_tool_stl.py") 2>/dev/null; then
+[ -f "$inputs/in.soilbin" ] || { echo "compare_liggghts: $inputs/in.soilbin is missing" >&2; exit 2; }
+if ! (cd "$work" && python3 "$inputs/make_tool_stl.py") 2>/dev/null; then
   "$TILTH" bench soilbin --scenario "$SCENARIO" --write-tool-stl "$work/tool.stl"
 fi
 
@@ -51,14 +51,14 @@ pdd_seed() { case "$1" in 1) echo 32452843;; 2) echo 49979687;; 3) echo 86028121
 ins_seed() { case "$1" in 1) echo 32452867;; 2) echo 67867967;; 3) echo 104395301;; esac; }
 
 echo "machine: $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)" >&2
-echo "tilth scenario: $SCENARIO (shipped example of in.soilbin); LIGGGHTS input: $shared/in.soilbin" >&2
+echo "tilth scenario: $SCENARIO (shipped example of in.soilbin); LIGGGHTS input: $inputs/in.soilbin" >&2
 for s in $SEEDS; do
   echo "seed $s: tilth ..." >&2
   OMP_PROC_BIND=${OMP_PROC_BIND:-false} "$TILTH" bench soilbin --scenario "$SCENARIO" --threads 2 --seed "$s" --settle-steps "$SETTLE" \
     --cut-steps "$CUT" --v "$V" --c "$C" > "$work/tilth_$s.json"
   echo "seed $s: liggghts ..." >&2
   sed -e "s/32452843/$(pdd_seed "$s")/; s/32452867/$(ins_seed "$s")/; s/^thermo[[:space:]]\+1000[[:space:]]*$/thermo 100/" \
-    "$shared/in.soilbin" > "$work/in.soilbin.$s"
+    "$inputs/in.soilbin" > "$work/in.soilbin.$s"
   (cd "$work" && mpirun --allow-run-as-root -np 2 liggghts -var settle "$SETTLE" -var cut "$CUT" -var c "$C" \
      -var v "$V" -in "in.soilbin.$s" -log "log_$s.lammps" > "screen_$s.txt" 2>&1) || {
     echo "compare_liggghts: liggghts failed (see $work/log_$s.lammps)" >&2; exit 1; }

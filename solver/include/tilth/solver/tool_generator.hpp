@@ -4,7 +4,7 @@
 
 namespace tilth::solver {
 
-// The blade of ../shared/bench/liggghts/make_tool_stl.py: a flat blade `width` wide, rising
+// The blade of tests/bench/liggghts/make_tool_stl.py: a flat blade `width` wide, rising
 // backwards (-x) at `rake_deg` for `length` along its slope, and a vertical shank `shank_width`
 // wide from the blade's back up to z = shank_top. Same four triangles, same vertex order.
 struct BladeTool {

@@ -1,5 +1,5 @@
 #pragma once
-// The project-wide names of /work/brief/NAMES.md (parameters, covariates, observables) with their
+// The project-wide names (parameters, covariates, observables) with their
 // canonical SI units. Data sets and jobs are checked against these tables, so a typo or a unit
 // mismatch is caught before any simulation runs.
 #include <optional>

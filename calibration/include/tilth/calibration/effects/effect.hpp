@@ -3,7 +3,7 @@
 //
 // An effect is a nested extension of the model: its parameters at their neutral values reproduce
 // the model without it, so "effect off" = parameters absent from SimulationRequest::parameters
-// (or present at neutral). The solver reads them by the names in /work/brief/NAMES.md through
+// (or present at neutral). The solver reads them by the names of data/names.hpp through
 // effect_parameter(); the diagnosis perturbs them away from neutral to test whether the data ask
 // for the effect.
 //
