@@ -1,5 +1,5 @@
 // tilth bench WORK: solver benchmarks.
-//  - soilbin: the work of ../shared/bench/liggghts/in.soilbin (shipped as
+//  - soilbin: the work of tests/bench/liggghts/in.soilbin (shipped as
 //    solver/scenarios/soilbin_liggghts.json), timed per phase, printed as JSON
 //    (tests/bench/compare_liggghts.sh runs it next to LIGGGHTS).
 //  - soilbin-bonded: the paper's bonded soil bin (issue 4), one cut per speed at a fidelity
@@ -73,7 +73,7 @@ double bonded_series(const BondedOpts& o, const std::string& fidelity, const std
   return total;
 }
 
-tilth::app::Registration reg{{"bench", "Benchmarks of the solver (soilbin: the LIGGGHTS in.soilbin work; soilbin-bonded: the paper's bonded soil bin per speed)", [](CLI::App& sub) {
+tilth::app::Registration reg{{"bench", "Time the solver on a benchmark (soilbin: the LIGGGHTS in.soilbin work; soilbin-bonded: the paper's bonded soil bin per speed)", [](CLI::App& sub) {
   struct Opts {
     std::string work = "soilbin";
     std::string scenario = std::string(TILTH_SOURCE_DIR) + "/solver/scenarios/soilbin_liggghts.json";
@@ -85,30 +85,30 @@ tilth::app::Registration reg{{"bench", "Benchmarks of the solver (soilbin: the L
     BondedOpts bonded;
   };
   auto o = std::make_shared<Opts>();
-  sub.add_option("work", o->work, "benchmark to run: soilbin (LIGGGHTS in.soilbin work) or soilbin-bonded (the paper's bonded bin)")
+  sub.add_option("work", o->work, "Run this benchmark: soilbin (the LIGGGHTS in.soilbin work) or soilbin-bonded (the paper's bonded bin)")
       ->check(CLI::IsMember({"soilbin", "soilbin-bonded"}))->capture_default_str();
-  sub.add_option("--scenario", o->scenario, "scenario file to time")->capture_default_str();
-  sub.add_option("--threads", o->threads, "OpenMP threads")->check(CLI::PositiveNumber)->capture_default_str();
-  sub.add_option("--seed", o->seed, "insertion seed")->check(CLI::NonNegativeNumber)->capture_default_str();
-  sub.add_option("--settle-steps", o->settle, "settling steps")->check(CLI::NonNegativeNumber)->capture_default_str();
-  sub.add_option("--cut-steps", o->cut, "cutting steps")->check(CLI::PositiveNumber)->capture_default_str();
-  sub.add_option("--v", o->v, "tool speed [m/s]")->check(CLI::PositiveNumber)->capture_default_str();
-  sub.add_option("--c", o->c, "viscous damping c [Ns/m], normal and shear")->check(CLI::NonNegativeNumber)->capture_default_str();
-  sub.add_flag("--series", o->series, "include the tool force time series");
-  sub.add_option("--write-tool-stl", o->tool_stl, "only write the scenario's tool mesh as an ASCII STL and exit");
-  sub.add_option("--out", o->out, "directory for VTK snapshots of the final state (optional)");
+  sub.add_option("--scenario", o->scenario, "Time this scenario file")->capture_default_str();
+  sub.add_option("--threads", o->threads, "Use this many OpenMP threads")->check(CLI::PositiveNumber)->capture_default_str();
+  sub.add_option("--seed", o->seed, "Seed the particle insertion with this number")->check(CLI::NonNegativeNumber)->capture_default_str();
+  sub.add_option("--settle-steps", o->settle, "Settle for this many steps")->check(CLI::NonNegativeNumber)->capture_default_str();
+  sub.add_option("--cut-steps", o->cut, "Cut for this many steps")->check(CLI::PositiveNumber)->capture_default_str();
+  sub.add_option("--v", o->v, "Move the tool at this speed [m/s]")->check(CLI::PositiveNumber)->capture_default_str();
+  sub.add_option("--c", o->c, "Set the viscous damping c [Ns/m], normal and shear")->check(CLI::NonNegativeNumber)->capture_default_str();
+  sub.add_flag("--series", o->series, "Include the tool force time series");
+  sub.add_option("--write-tool-stl", o->tool_stl, "Write the scenario's tool mesh as an ASCII STL to this file and exit");
+  sub.add_option("--out", o->out, "Write VTK snapshots of the final state to this directory");
   auto& b = o->bonded;
-  const std::string only = "soilbin-bonded only: ";
-  sub.add_option("--fidelity", b.fidelity, only + "paper or reduced")->check(CLI::IsMember({"paper", "reduced"}))->capture_default_str();
-  sub.add_option("--speeds", b.speeds, only + "tool speeds [m/s] (each > 0; the scenario check names a bad one)")->capture_default_str();
-  sub.add_option("--depth", b.depth, only + "working depth [m]")->capture_default_str();
-  sub.add_option("--damping", b.damping, only + "damping law: paper (c = max(0, 31.5 - 13.6 v)) or off")
+  const std::string only = " (soilbin-bonded only)";
+  sub.add_option("--fidelity", b.fidelity, "Run at the paper's sizes (paper) or reduced ones (reduced)" + only)->check(CLI::IsMember({"paper", "reduced"}))->capture_default_str();
+  sub.add_option("--speeds", b.speeds, "Cut at these tool speeds [m/s], each > 0" + only)->capture_default_str();
+  sub.add_option("--depth", b.depth, "Cut at this working depth [m]" + only)->capture_default_str();
+  sub.add_option("--damping", b.damping, "Use this damping law: paper (c = max(0, 31.5 - 13.6 v)) or off" + only)
       ->check(CLI::IsMember({"paper", "off"}))->capture_default_str();
-  sub.add_option("--bonds", b.bonds, only + "parallel bonds on (the paper's final values)")->capture_default_str();
-  sub.add_option("--cache-dir", b.cache, only + "settled-specimen cache (default: a fresh temporary directory, so settling is timed)");
-  sub.add_option("--reduced-speed", b.reduced_speed, only + "speed of the one-speed reduced-fidelity timing [m/s]")
+  sub.add_option("--bonds", b.bonds, "Switch the parallel bonds on (the paper's final values) or off" + only)->capture_default_str();
+  sub.add_option("--cache-dir", b.cache, "Keep settled specimens in this directory (default: a fresh temporary one, so settling is timed)" + only);
+  sub.add_option("--reduced-speed", b.reduced_speed, "Time the one-speed reduced-fidelity run at this speed [m/s]" + only)
       ->check(CLI::PositiveNumber)->capture_default_str();
-  sub.add_flag("--no-reduced", b.no_reduced, only + "skip the one-speed reduced-fidelity timing");
+  sub.add_flag("--no-reduced", b.no_reduced, "Skip the one-speed reduced-fidelity timing" + only);
   return [o]() {
     using namespace tilth::solver;
     if (o->work == "soilbin-bonded") {

@@ -15,7 +15,7 @@
 
 namespace {
 
-tilth::app::Registration reg{{"bench-static", "Benchmark: shear-box series (4 normal stresses) and one triaxial test at the paper's sizes", [](CLI::App& sub) {
+tilth::app::Registration reg{{"bench-static", "Time the shear-box series (4 normal stresses) and one triaxial test at the paper's sizes", [](CLI::App& sub) {
   struct Opts {
     std::string fidelity = "paper";
     std::vector<double> stresses{20e3, 40e3, 60e3, 80e3};
@@ -25,12 +25,12 @@ tilth::app::Registration reg{{"bench-static", "Benchmark: shear-box series (4 no
     bool no_triaxial = false;
   };
   auto o = std::make_shared<Opts>();
-  sub.add_option("--fidelity", o->fidelity, "paper or reduced")->check(CLI::IsMember({"paper", "reduced"}))->capture_default_str();
-  sub.add_option("--stresses", o->stresses, "shear-box normal stresses [Pa]")->capture_default_str();
-  sub.add_option("--confining", o->confining, "triaxial confining stress [Pa]")->check(CLI::PositiveNumber)->capture_default_str();
-  sub.add_option("--threads", o->threads, "OpenMP threads")->check(CLI::PositiveNumber)->capture_default_str();
-  sub.add_option("--seed", o->seed, "specimen seed")->check(CLI::NonNegativeNumber)->capture_default_str();
-  sub.add_flag("--no-triaxial", o->no_triaxial, "time only the shear-box series");
+  sub.add_option("--fidelity", o->fidelity, "Run at the paper's sizes (paper) or reduced ones (reduced)")->check(CLI::IsMember({"paper", "reduced"}))->capture_default_str();
+  sub.add_option("--stresses", o->stresses, "Shear the box at these normal stresses [Pa]")->capture_default_str();
+  sub.add_option("--confining", o->confining, "Confine the triaxial specimen at this stress [Pa]")->check(CLI::PositiveNumber)->capture_default_str();
+  sub.add_option("--threads", o->threads, "Use this many OpenMP threads")->check(CLI::PositiveNumber)->capture_default_str();
+  sub.add_option("--seed", o->seed, "Seed the specimens with this number")->check(CLI::NonNegativeNumber)->capture_default_str();
+  sub.add_flag("--no-triaxial", o->no_triaxial, "Time only the shear-box series");
   return [o]() {
     using namespace tilth::solver;
     const auto cache = std::filesystem::temp_directory_path() / ("tilth-bench-static-" + std::to_string(o->seed));

@@ -11,16 +11,16 @@
 
 namespace {
 
-tilth::app::Registration reg{{"demo", "Settle-and-cut run of a small soil bin: prints the tool force, writes JSON + VTK", [](CLI::App& sub) {
+tilth::app::Registration reg{{"demo", "Settle and cut a small soil bin: print the tool force, write JSON and VTK", [](CLI::App& sub) {
   struct Opts {
     std::string out = "out/demo";
     std::string scenario = std::string(TILTH_SOURCE_DIR) + "/solver/scenarios/demo_soilbin.json";
     int threads = 0;
   };
   auto o = std::make_shared<Opts>();
-  sub.add_option("--out", o->out, "output directory")->capture_default_str();
-  sub.add_option("--scenario", o->scenario, "scenario file")->capture_default_str();
-  sub.add_option("--threads", o->threads, "OpenMP threads (default: the scenario's)")->check(CLI::NonNegativeNumber);
+  sub.add_option("--out", o->out, "Write result.json and vtk/ into this directory")->capture_default_str();
+  sub.add_option("--scenario", o->scenario, "Run this scenario file")->capture_default_str();
+  sub.add_option("--threads", o->threads, "Use this many OpenMP threads (default: the scenario's)")->check(CLI::NonNegativeNumber);
   return [o]() {
     using namespace tilth::solver;
     const Scenario sc = load_scenario(o->scenario);

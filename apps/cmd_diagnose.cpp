@@ -119,21 +119,21 @@ int run(const DiagnoseArgs& a) {
 }
 
 tilth::app::Registration reg{
-    {"diagnose", "rank the registered effects the fitted model may be missing; --add EFFECT refits with it",
+    {"diagnose", "Rank the registered effects the fitted model may be missing; with --add EFFECT, refit with it",
      [](CLI::App& sub) {
        auto a = std::make_shared<DiagnoseArgs>();
-       sub.add_option("DIR", a->dir, "output directory of `tilth fit` (holds fit.json and job.json)")->required();
+       sub.add_option("DIR", a->dir, "Diagnose the fit in this output directory of `tilth fit` (holds fit.json and job.json)")->required();
        sub.add_option("--add", a->add,
-                      "refit with this effect's parameters freed and compare before/after; repeat it (--add A --add B) "
+                      "Refit with this effect's parameters freed and compare before/after; repeat it (--add A --add B) "
                       "to refit each and compare what the refits reach; 'best' = the diagnosis's first significant "
                       "effect and every one whose order against it is not settled")
            ->allow_extra_args(false);
-       sub.add_option("--effects", a->effects, "test only these registered effects (default: all)");
-       sub.add_option("--threads", a->threads, "threads of the local pool (0 = all cores)");
-       sub.add_option("--store", a->store, "run-store directory (default DIR/store; 'none' = no store)");
-       sub.add_flag("--no-store", a->no_store, "do not use or extend DIR/store (no cache)");
-       sub.add_flag("--no-report", a->no_report, "do not rewrite DIR/report.md and report.html");
-       sub.add_flag("--quiet", a->quiet, "no executor messages");
+       sub.add_option("--effects", a->effects, "Test only these registered effects (default: all)");
+       sub.add_option("--threads", a->threads, "Run this many threads in the local pool (0 = all cores)");
+       sub.add_option("--store", a->store, "Keep the runs in this run-store directory (default DIR/store; 'none' = no store)");
+       sub.add_flag("--no-store", a->no_store, "Neither use nor extend DIR/store (no cache)");
+       sub.add_flag("--no-report", a->no_report, "Leave DIR/report.md and report.html as they are");
+       sub.add_flag("--quiet", a->quiet, "Print no executor messages");
        return [a]() { return run(*a); };
      }}};
 }  // namespace

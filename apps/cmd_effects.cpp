@@ -10,10 +10,10 @@
 namespace {
 using namespace tilth::calibration;
 
-tilth::app::Registration reg{{"effects", "list the registered candidate effects and their parameters",
+tilth::app::Registration reg{{"effects", "List the registered candidate effects and their parameters",
                               [](CLI::App& sub) {
                                 auto json = std::make_shared<bool>(false);
-                                sub.add_flag("--json", *json, "print the registry as JSON");
+                                sub.add_flag("--json", *json, "Print the registry as JSON");
                                 return [json]() {
                                   register_builtin_effects();
                                   if (*json) {

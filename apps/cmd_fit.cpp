@@ -77,16 +77,16 @@ int run(const FitArgs& a) {
   return 0;
 }
 
-tilth::app::Registration reg{{"fit", "fit a job's parameters to its data sets (writes DIR/fit.json and reports)",
+tilth::app::Registration reg{{"fit", "Fit a job's parameters to its data sets (write DIR/fit.json and reports)",
                               [](CLI::App& sub) {
                                 auto a = std::make_shared<FitArgs>();
-                                sub.add_option("job", a->job, "job JSON file")->required()->check(CLI::ExistingFile);
-                                sub.add_option("--out,-o", a->out, "output directory")->required();
-                                sub.add_option("--threads,-j", a->threads, "threads of the local pool (0 = all cores)");
-                                sub.add_option("--store", a->store, "run-store directory (default DIR/store; 'none' = no store)");
-                                sub.add_flag("--resume", a->resume, "continue from an existing run store");
-                                sub.add_flag("--quiet,-q", a->quiet, "no progress or summary");
-                                sub.add_flag("--no-report", a->no_report, "skip report.md / report.html");
+                                sub.add_option("job", a->job, "Fit this job file (JSON)")->required()->check(CLI::ExistingFile);
+                                sub.add_option("--out,-o", a->out, "Write fit.json, job.json and the reports into this directory")->required();
+                                sub.add_option("--threads,-j", a->threads, "Run this many threads in the local pool (0 = all cores)");
+                                sub.add_option("--store", a->store, "Keep the runs in this run-store directory (default DIR/store; 'none' = no store)");
+                                sub.add_flag("--resume", a->resume, "Continue from an existing run store");
+                                sub.add_flag("--quiet,-q", a->quiet, "Print no progress or summary");
+                                sub.add_flag("--no-report", a->no_report, "Skip report.md and report.html");
                                 return std::function<int()>([a] { return run(*a); });
                               }}};
 }  // namespace

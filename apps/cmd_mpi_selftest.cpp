@@ -85,16 +85,16 @@ tilth::app::Registration reg{{"mpi-selftest", "", [](CLI::App& sub) {
   auto resume = std::make_shared<bool>(false);
   auto max_attempts = std::make_shared<int>(3);
   auto worker_timeout = std::make_shared<double>(60.0);
-  sub.add_option("--out", *out, "where rank 0 writes the results (JSON)")->required();
-  sub.add_option("--requests", *requests, "batch size")->check(CLI::Range(1, 10000));
-  sub.add_option("--store", *store, "run-store directory");
-  sub.add_flag("--resume", *resume, "reuse an existing run store");
-  sub.add_option("--max-attempts", *max_attempts, "tries per crashed simulation");
-  sub.add_option("--crash-once-dir", config().crash_once_dir, "marker directory: each request aborts once");
+  sub.add_option("--out", *out, "Write rank 0's results (JSON) to this file")->required();
+  sub.add_option("--requests", *requests, "Run a batch of this many requests")->check(CLI::Range(1, 10000));
+  sub.add_option("--store", *store, "Keep the runs in this run-store directory");
+  sub.add_flag("--resume", *resume, "Reuse an existing run store");
+  sub.add_option("--max-attempts", *max_attempts, "Try a crashed simulation this many times");
+  sub.add_option("--crash-once-dir", config().crash_once_dir, "Abort each request once, with marker files in this directory");
   sub.add_option("--kill-worker-once-dir", config().kill_worker_once_dir,
-                 "marker directory: the first simulation kills its worker rank (needs mpirun --enable-recovery)");
-  sub.add_option("--worker-timeout", *worker_timeout, "seconds of silence before a worker counts as dead");
-  sub.add_option("--crash-always-index", config().crash_always_index, "this request aborts every time");
+                 "Kill the first simulation's worker rank, with a marker file in this directory (needs mpirun --enable-recovery)");
+  sub.add_option("--worker-timeout", *worker_timeout, "Count a worker as dead after this many seconds of silence");
+  sub.add_option("--crash-always-index", config().crash_always_index, "Abort the request with this index every time");
   return [=]() -> int {
     register_simulator("selftest.model", selftest_model);
     if (mpi_active() && mpi_rank() != 0) {

@@ -60,18 +60,18 @@ int run(const Args& a) {
 }
 
 const tilth::app::Registration reg{
-    {"reproduce", "reproduce the paper's calibration (static, baseline, diagnosis, damping line, refit) with a report",
+    {"reproduce", "Reproduce the paper's calibration (static, baseline, diagnosis, damping line, refit) with a report",
      [](CLI::App& sub) {
        auto a = std::make_shared<Args>();
-       sub.add_option("--fidelity", a->fidelity, "reduced (minutes) or paper (the paper's sizes)")
+       sub.add_option("--fidelity", a->fidelity, "Run at reduced fidelity (minutes) or the paper's sizes (paper)")
            ->check(CLI::IsMember({"reduced", "paper"}));
-       sub.add_option("--plan", a->plan, "plan file (default experiments_data/reference/reproduce_<fidelity>.json)");
-       sub.add_option("--out", a->out, "output directory (default out/reproduce_<fidelity>)");
-       sub.add_flag("--resume", a->resume, "reuse the run store of an interrupted run (redoes no finished run)");
-       sub.add_option("--threads", a->threads, "threads of the local pool (0 = all cores)");
-       sub.add_option("--threads-per-simulation", a->threads_per_simulation, "threads per simulation (default 1, so results do not depend on the core count; 0 = split the pool automatically)");
-       sub.add_flag("--quiet", a->quiet, "no progress or messages");
-       sub.add_flag("--refresh-checksums", a->refresh, "rewrite the plan's data-file checksums (after an intended regeneration) and exit");
+       sub.add_option("--plan", a->plan, "Follow this plan file (default experiments_data/reference/reproduce_<fidelity>.json)");
+       sub.add_option("--out", a->out, "Write the report and the run store into this directory (default out/reproduce_<fidelity>)");
+       sub.add_flag("--resume", a->resume, "Reuse the run store of an interrupted run (redo no finished run)");
+       sub.add_option("--threads", a->threads, "Run this many threads in the local pool (0 = all cores)");
+       sub.add_option("--threads-per-simulation", a->threads_per_simulation, "Give each simulation this many threads (default 1, so results do not depend on the core count; 0 = split the pool automatically)");
+       sub.add_flag("--quiet", a->quiet, "Print no progress or messages");
+       sub.add_flag("--refresh-checksums", a->refresh, "Rewrite the plan's data-file checksums (after an intended regeneration) and exit");
        return [a] { return run(*a); };
      }}};
 

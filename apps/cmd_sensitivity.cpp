@@ -48,18 +48,18 @@ int run(const SensArgs& a) {
   return 0;
 }
 
-tilth::app::Registration reg{{"sensitivity", "local elasticities and Morris screening of a job's parameters",
+tilth::app::Registration reg{{"sensitivity", "Compute local elasticities and Morris screening of a job's parameters",
                               [](CLI::App& sub) {
                                 auto a = std::make_shared<SensArgs>();
-                                sub.add_option("job", a->job, "job JSON file")->required()->check(CLI::ExistingFile);
-                                sub.add_option("--out,-o", a->out, "output directory")->required();
-                                sub.add_option("--at", a->at, "a tilth fit output directory: elasticities at its fitted values");
-                                sub.add_option("--trajectories,-r", a->trajectories, "Morris trajectories")->check(CLI::Range(2, 100000));
-                                sub.add_option("--levels", a->levels, "Morris grid levels (even)")->check(CLI::Range(2, 1000));
-                                sub.add_option("--seed", a->seed, "seed of the trajectories (default: the job's)");
-                                sub.add_option("--threads,-j", a->threads, "threads (0 = all cores)");
-                                sub.add_option("--store", a->store, "run-store directory (default DIR/store; 'none' = no store)");
-                                sub.add_flag("--quiet,-q", a->quiet, "no summary");
+                                sub.add_option("job", a->job, "Screen this job file (JSON)")->required()->check(CLI::ExistingFile);
+                                sub.add_option("--out,-o", a->out, "Write sensitivity.json into this directory")->required();
+                                sub.add_option("--at", a->at, "Take the elasticities at the fitted values of this `tilth fit` output directory");
+                                sub.add_option("--trajectories,-r", a->trajectories, "Walk this many Morris trajectories")->check(CLI::Range(2, 100000));
+                                sub.add_option("--levels", a->levels, "Use this many Morris grid levels (even)")->check(CLI::Range(2, 1000));
+                                sub.add_option("--seed", a->seed, "Seed the trajectories with this number (default: the job's)");
+                                sub.add_option("--threads,-j", a->threads, "Run this many threads (0 = all cores)");
+                                sub.add_option("--store", a->store, "Keep the runs in this run-store directory (default DIR/store; 'none' = no store)");
+                                sub.add_flag("--quiet,-q", a->quiet, "Print no summary");
                                 return std::function<int()>([a] { return run(*a); });
                               }}};
 }  // namespace

@@ -30,13 +30,13 @@ tilth::app::Registration reg{{"simulate", "Run a DEM scenario file (JSON) and wr
     bool series = false;
   };
   auto o = std::make_shared<Opts>();
-  sub.add_option("scenario", o->scenario, "scenario file (JSON)")->required();
-  sub.add_option("--out", o->out, "output directory: result.json, vtk/ snapshots");
-  sub.add_option("--threads", o->threads, "OpenMP threads (default: the scenario's)")->check(CLI::NonNegativeNumber);
-  sub.add_option("--vtk-every", o->vtk_every, "VTK snapshot interval in steps (default: the scenario's; 0 = none)")
+  sub.add_option("scenario", o->scenario, "Run this scenario file (JSON)")->required();
+  sub.add_option("--out", o->out, "Write result.json and vtk/ snapshots into this directory");
+  sub.add_option("--threads", o->threads, "Use this many OpenMP threads (default: the scenario's)")->check(CLI::NonNegativeNumber);
+  sub.add_option("--vtk-every", o->vtk_every, "Write a VTK snapshot every this many steps (default: the scenario's; 0 = none)")
       ->check(CLI::NonNegativeNumber);
-  sub.add_option("--checkpoint", o->checkpoint, "write an HDF5 checkpoint of the final state here");
-  sub.add_flag("--series", o->series, "include recorded force series in the printed JSON");
+  sub.add_option("--checkpoint", o->checkpoint, "Write an HDF5 checkpoint of the final state to this file");
+  sub.add_flag("--series", o->series, "Include the recorded force series in the printed JSON");
   return [o]() {
     using namespace tilth::solver;
     const nlohmann::json j = read_json_file(o->scenario);

@@ -53,16 +53,16 @@ int run(const Args& a) {
   return 0;
 }
 
-const tilth::app::Registration reg{{"synthesize", "generate a synthetic data set (provenance: synthetic) from a spec",
+const tilth::app::Registration reg{{"synthesize", "Generate a synthetic data set (provenance: synthetic) from a spec",
                                     [](CLI::App& sub) {
                                       auto a = std::make_shared<Args>();
-                                      sub.add_option("spec", a->spec, "synthesis spec (JSON, tilth.synthesis_spec/1)")
+                                      sub.add_option("spec", a->spec, "Follow this synthesis spec (JSON, tilth.synthesis_spec/1)")
                                           ->required()
                                           ->check(CLI::ExistingFile);
-                                      sub.add_option("--out", a->out, "data-set file to write")->required();
-                                      sub.add_option("--threads", a->threads, "threads of the local pool (0 = all cores)");
-                                      sub.add_option("--store", a->store, "run store directory used as a cache (optional)");
-                                      sub.add_flag("--quiet", a->quiet, "no messages on stderr");
+                                      sub.add_option("--out", a->out, "Write the data set to this file")->required();
+                                      sub.add_option("--threads", a->threads, "Run this many threads in the local pool (0 = all cores)");
+                                      sub.add_option("--store", a->store, "Use this run-store directory as a cache");
+                                      sub.add_flag("--quiet", a->quiet, "Print no messages on stderr");
                                       return [a] { return run(*a); };
                                     }}};
 

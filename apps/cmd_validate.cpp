@@ -44,10 +44,10 @@ int validate_files(const std::vector<std::string>& files) {
   return bad ? 1 : 0;
 }
 
-tilth::app::Registration reg{{"validate", "check data sets and job files; list every fault with file and field",
+tilth::app::Registration reg{{"validate", "Check data sets and job files; list every fault with file and field",
                               [](CLI::App& sub) {
                                 auto files = std::make_shared<std::vector<std::string>>();
-                                sub.add_option("files", *files, "data-set or job JSON files")->required();
+                                sub.add_option("files", *files, "Check these data-set or job files (JSON)")->required();
                                 return std::function<int()>([files] { return validate_files(*files); });
                               }}};
 }  // namespace
