@@ -82,6 +82,9 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(fmt REQUIRED)
 find_package(MPI REQUIRED COMPONENTS CXX)
 find_package(Threads REQUIRED)
+# Boost.Math (header-only) for the distribution functions, OpenSSL's libcrypto for SHA-256.
+find_package(Boost 1.74 REQUIRED)
+find_package(OpenSSL REQUIRED)
 
 # Where tests and the CLI find shipped data and the shared reference.
 set(TILTH_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")

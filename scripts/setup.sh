@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config ccache
   libeigen3-dev libnlopt-dev libnlopt-cxx-dev libceres-dev libhdf5-dev nlohmann-json3-dev
-  libcli11-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libcli11-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev libboost-dev libssl-dev
   libopenmpi-dev openmpi-bin gnuplot-nox
 )
 

@@ -1,8 +1,12 @@
 # The DEM engine. It must never include a calibration header.
 file(GLOB_RECURSE TILTH_SOLVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(tilth_solver STATIC ${TILTH_SOLVER_SOURCES})
-target_include_directories(tilth_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(tilth_solver PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(tilth_solver PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
                       ${HDF5_C_LIBRARIES})
+target_link_libraries(tilth_solver PRIVATE Boost::headers)
 target_include_directories(tilth_solver PUBLIC ${HDF5_C_INCLUDE_DIRS})
-target_compile_definitions(tilth_solver PUBLIC TILTH_VERSION="${PROJECT_VERSION}")
+# The project version, for the sources of this build only (an installed header never reads it;
+# tilth::solver::version() gives it to a program that links the library).
+target_compile_definitions(tilth_solver PUBLIC $<BUILD_INTERFACE:TILTH_VERSION="${PROJECT_VERSION}">)

@@ -1,40 +1,14 @@
-// The score test's algebra and its reference distributions, against closed forms and against the
-// exact linear refit (Frisch–Waugh–Lovell: in a linear model the score statistic's S equals the drop
-// in the residual sum of squares from regressing r on [J Z]).
+// The score test's algebra against the exact linear refit (Frisch–Waugh–Lovell: in a linear model
+// the score statistic's S equals the drop in the residual sum of squares from regressing r on
+// [J Z]). Its reference distributions are checked in test_distribution_tails.cpp.
 #include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
 
-#include "tilth/calibration/diagnosis/distributions.hpp"
 #include "tilth/calibration/diagnosis/score_test.hpp"
 
 using namespace tilth::calibration;
-
-TEST(Distributions, ChiSquareTailMatchesClosedForms) {
-  // k = 2: P(X > x) = exp(−x/2) exactly.
-  for (double x : {0.1, 1.0, 9.21034037197618, 50.0, 400.0})
-    EXPECT_NEAR(std::log(chi2_upper_tail(x, 2.0)), -x / 2.0, 1e-10);
-  // k = 1: P(X > z²) = erfc(z/√2).
-  for (double z : {0.5, 1.959963984540054, 2.5758293035489, 6.0, 12.0})
-    EXPECT_NEAR(chi2_upper_tail(z * z, 1.0) / std::erfc(z / std::sqrt(2.0)), 1.0, 1e-10);
-  // k = 4: P = exp(−x/2)(1 + x/2).
-  for (double x : {0.5, 3.0, 13.2767, 80.0})
-    EXPECT_NEAR(chi2_upper_tail(x, 4.0) / (std::exp(-x / 2) * (1 + x / 2)), 1.0, 1e-10);
-  EXPECT_EQ(chi2_upper_tail(0.0, 3.0), 1.0);
-  EXPECT_THROW(chi2_upper_tail(1.0, 0.0), std::invalid_argument);
-}
-
-TEST(Distributions, FTailMatchesClosedForms) {
-  // F(2, d2): P(F > x) = (1 + 2x/d2)^(−d2/2).
-  for (double d2 : {3.0, 10.0, 57.0})
-    for (double x : {0.2, 1.0, 4.0, 30.0})
-      EXPECT_NEAR(f_upper_tail(x, 2.0, d2) / std::pow(1 + 2 * x / d2, -d2 / 2), 1.0, 1e-9);
-  // F(1, 1) = t₁² (Cauchy): P(F > x) = 1 − (2/π) atan(√x).
-  for (double x : {0.3, 1.0, 10.0})
-    EXPECT_NEAR(f_upper_tail(x, 1.0, 1.0), 1.0 - 2.0 / M_PI * std::atan(std::sqrt(x)), 1e-10);
-  for (double x : {0.1, 0.5, 0.9}) EXPECT_NEAR(incomplete_beta(x, 1.0, 1.0), x, 1e-14);
-}
 
 namespace {
 Eigen::MatrixXd random_matrix(int n, int p, std::mt19937_64& rng) {

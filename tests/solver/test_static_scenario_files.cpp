@@ -92,11 +92,15 @@ TEST(StaticScenarioFiles, BadFilesNameTheFileAndTheField) {
 
 TEST(StaticScenarioFiles, StudentTMatchesClosedForms) {
   // dof 1: t = tan(π (p − 1/2)); dof 2: t = (2p − 1) / sqrt(2 p (1 − p)); p = 0.975.
-  EXPECT_NEAR(student_t95(1), std::tan(kPi * 0.475), 1e-3);
-  EXPECT_NEAR(student_t95(2), 0.95 / std::sqrt(2.0 * 0.975 * 0.025), 1e-3);
-  EXPECT_NEAR(student_t95(0), 1.959964, 1e-6);
-  EXPECT_NEAR(student_t95(60), 2.000, 2e-3);
-  EXPECT_NEAR(student_t95(120), 1.980, 2e-3);
+  EXPECT_NEAR(student_t95(1), std::tan(kPi * 0.475), 1e-12);
+  EXPECT_NEAR(student_t95(2), 0.95 / std::sqrt(2.0 * 0.975 * 0.025), 1e-12);
+  // dof 4: t = 2 sqrt(q − 1), q = cos(acos(sqrt α) / 3) / sqrt α, α = 4 p (1 − p).
+  const double alpha = 4.0 * 0.975 * 0.025, q = std::cos(std::acos(std::sqrt(alpha)) / 3.0) / std::sqrt(alpha);
+  EXPECT_NEAR(student_t95(4), 2.0 * std::sqrt(q - 1.0), 1e-12);
+  EXPECT_NEAR(student_t95(0), 1.959963984540054, 1e-12);  // the normal's 97.5% point
+  // mpmath at 40 digits (the root of the regularised incomplete beta); t tables give 2.000 and 1.980.
+  EXPECT_NEAR(student_t95(60), 2.000298, 1e-6);
+  EXPECT_NEAR(student_t95(120), 1.979930, 1e-6);
 }
 
 TEST(StaticScenarioFiles, MohrCoulombLineRecoversKnownLineAndTextbookErrors) {
@@ -171,7 +175,8 @@ TEST(StaticScenarioFiles, SmallSeriesWritesCurvesAndSeedToSeedErrors) {
   const json& mc = r.at("mohr_coulomb").at("peak");
   EXPECT_EQ(mc.at("dof"), 0);
   EXPECT_FALSE(mc.contains("warning")) << "two seeds: the errors are seed-to-seed";
-  EXPECT_NEAR(mc.at("phi_ci95_deg").get<double>(), 1.959964 * mc.at("phi_se_deg").get<double>(), 1e-9);
+  // dof 0: the normal's 97.5% point.
+  EXPECT_NEAR(mc.at("phi_ci95_deg").get<double>(), 1.959963984540054 * mc.at("phi_se_deg").get<double>(), 1e-12);
   EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(st.out_dir) / "result.json"));
   // A servo given too few steps to bring the plate to σ_n stops at that limit with an error (the
   // specimen comes from the cache, so this costs only the 50 steps).

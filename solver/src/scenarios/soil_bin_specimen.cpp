@@ -6,12 +6,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <sstream>
 
 #include "soil_bin_internal.hpp"
 #include "tilth/solver/checkpoint.hpp"
+#include "tilth/solver/stable_hash.hpp"
 #include "tilth/solver/version.hpp"
 
 namespace tilth::solver::detail {
@@ -27,17 +27,6 @@ SizeDistribution scaled(SizeDistribution d, double k) {
   d.r_max *= k;
   for (double& r : d.radii) r *= k;
   return d;
-}
-
-std::string fnv1a_hex(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
 }
 
 std::int64_t steps_for(double seconds, double dt) { return std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(seconds / dt))); }
@@ -85,7 +74,7 @@ std::string specimen_key(const SoilBinSpec& s) {
   j["sizes"] = {static_cast<int>(s.sizes.kind), s.sizes.r_min, s.sizes.r_max, s.sizes.radii, s.sizes.mass_fractions};
   j["soil"] = {s.density, s.porosity, s.E_c, s.kappa, s.mu, s.kn, s.ks, s.tension_cutoff};
   j["num"] = {s.seed, s.threads, s.dt_safety, s.settle_time_s};
-  return fnv1a_hex(j.dump());
+  return hex16(fnv1a(j.dump()));
 }
 
 double soil_surface_height(const System& sys, double length, double width) {

@@ -12,6 +12,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <boost/math/distributions/normal.hpp>
+#include <boost/math/distributions/students_t.hpp>
+
 #include "../json_reader.hpp"
 
 namespace tilth::solver {
@@ -202,13 +205,8 @@ bool is_static_scenario(const json& j) {
 }
 
 double student_t95(int dof) {
-  static const double table[30] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
-                                   2.201,  2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
-                                   2.080,  2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
-  const double z = 1.959964;
-  if (dof <= 0) return z;
-  if (dof <= 30) return table[dof - 1];
-  return z + (z * z * z + z) / (4.0 * dof);  // Cornish–Fisher first term: within 0.003 beyond 30
+  if (dof <= 0) return boost::math::quantile(boost::math::normal_distribution<double>(), 0.975);
+  return boost::math::quantile(boost::math::students_t_distribution<double>(dof), 0.975);
 }
 
 StaticScenario parse_static_scenario(const json& j, const std::string& source) {

@@ -1,9 +1,8 @@
 #pragma once
 // Tail probabilities of the χ² and F distributions (named *_upper_tail so they never clash with
-// uncertainty/chi2.hpp), the two reference laws of the score test.
-// Written here (continued fractions, Numerical-Recipes style) rather than pulled from Boost so the
-// calibration layer keeps its dependency list short; accurate to ~1e-12 relative and stable far
-// into the tail (p = 1e-100 is still a number, not 0), so ranking by p never hits ties of zero.
+// uncertainty/chi2.hpp), the two reference laws of the score test. Computed by Boost.Math, which
+// evaluates the complement directly, so a tail stays a number far out (p = 1e-100 is not 0) and
+// ranking by p never hits ties of zero.
 namespace tilth::calibration {
 
 // P(X > x) for X ~ χ²(k), k > 0. Returns 1 for x <= 0.

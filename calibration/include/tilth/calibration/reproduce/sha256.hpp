@@ -1,7 +1,7 @@
 #pragma once
-// SHA-256 (FIPS 180-4) of bytes and files. The reproduction plan records the checksum of every
-// data file it needs, so a modified or truncated file is caught before any simulation runs; the
-// values agree with `sha256sum`, so a user can check them by hand.
+// SHA-256 (FIPS 180-4; OpenSSL's libcrypto) of bytes and files. The reproduction plan records the
+// checksum of every data file it needs, so a modified or truncated file is caught before any
+// simulation runs; the values agree with `sha256sum`, so a user can check them by hand.
 #include <string>
 
 namespace tilth::calibration {
