@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
 # Configures and builds tilth in ./build (Release). CI=true turns warnings into errors.
+#   scripts/build.sh            everything: the libraries, the `tilth` binary and every test
+#   scripts/build.sh TARGET...  only these CMake targets (and what they need), e.g. `tilth`
 set -euo pipefail
 cd "$(dirname "$0")/.."
 preset=release
@@ -8,4 +10,6 @@ if [ "${CI:-}" = "true" ]; then preset=ci; fi
 export CCACHE_BASEDIR="$PWD"
 jobs=$(nproc 2>/dev/null || echo 2)
 cmake --preset "$preset" >/dev/null
-cmake --build build -j "$jobs"
+targets=()
+for t in "$@"; do targets+=(--target "$t"); done
+cmake --build build -j "$jobs" "${targets[@]}"

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# The main job on its embedded default data: set-up, build, then the paper's calibration story on
-# the DEM at reduced fidelity (`tilth reproduce`: static stage on the shear-box and triaxial data,
-# undamped soil-bin baseline, diagnosis, its top-ranked effect (the damping line) added and refitted; each soil-bin
-# prediction averages four DEM specimens: 1,212 DEM runs, 8.6 minutes on a quiet 2-core machine,
-# measured 17 Dec 2026).
+# The main job on its embedded default data: set-up, a build of the `tilth` binary alone (the tests
+# are built by scripts/test.sh), then the paper's calibration story on the DEM at reduced fidelity
+# (`tilth reproduce`: static stage on the shear-box and triaxial data, undamped soil-bin baseline,
+# diagnosis, its top-ranked effect (the damping line) added and refitted; each soil-bin prediction
+# averages four DEM specimens: 1,212 DEM runs, 8.6 minutes on a quiet 2-core machine, measured
+# 17 Dec 2026).
 # The report lands in out/reproduce_reduced/report.{md,html,json}.
 # A second run (or one after an interruption) resumes from the run store in that directory: no
 # finished simulation is redone. Remove out/reproduce_reduced to start afresh.
@@ -11,7 +12,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/setup.sh
-./scripts/build.sh
+./scripts/build.sh tilth
 out=out/reproduce_reduced
 resume=()
 if [ -d "$out/store" ] && [[ " $* " != *" --resume "* ]]; then resume=(--resume); fi
