@@ -10,6 +10,7 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+include(GNUInstallDirs)  # CMAKE_INSTALL_INCLUDEDIR etc., used by the targets and the install rules
 
 # ccache, when present, makes a rebuild of unchanged sources nearly free (scripts/build.sh sets
 # CCACHE_BASEDIR so that clones in different folders share the cache).
@@ -92,6 +93,8 @@ set(TILTH_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 add_subdirectory(solver)
 add_subdirectory(calibration)
 add_subdirectory(apps)
+# `cmake --install build --prefix P`: the binary, the headers and the tilth CMake package.
+include(cmake/TilthInstall.cmake)
 if(TILTH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -57,3 +57,9 @@ foreach(src ${app_tests})
   get_filename_component(stem ${src} NAME_WE)
   add_dependencies(apps_${stem} tilth)
 endforeach()
+# The install tree and the CMake package: installs into a temporary prefix and builds a program
+# that uses find_package(tilth) (tests/install/). Needs the libraries and `tilth` built.
+add_test(NAME install_find_package
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_find_package.sh ${CMAKE_BINARY_DIR}
+                 ${CMAKE_CXX_COMPILER} ${PROJECT_VERSION})
+set_tests_properties(install_find_package PROPERTIES TIMEOUT 300 LABELS install)
