@@ -5,7 +5,7 @@ target_include_directories(tilth_solver PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(tilth_solver PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
                       ${HDF5_C_LIBRARIES})
-target_link_libraries(tilth_solver PRIVATE Boost::headers)
+target_link_libraries(tilth_solver PRIVATE Boost::headers)  # Student's t quantile (Boost.Math, header-only)
 target_include_directories(tilth_solver PUBLIC ${HDF5_C_INCLUDE_DIRS})
 # The project version, for the sources of this build only (an installed header never reads it;
 # tilth::solver::version() gives it to a program that links the library).

@@ -12,6 +12,7 @@ namespace {
 // −ln p of a χ²(k) statistic x, finite where p underflows to 0 (x beyond ~1400): from the leading
 // term of the upper incomplete gamma's asymptotic series, Q(k/2, x/2) ≈ (x/2)^(k/2−1) e^(−x/2) / Γ(k/2).
 // Two very strong candidates (p = 0 both ways in doubles) are still ordered by their evidence.
+// Kept by hand: Boost.Math 1.74 (Debian 12) has no logarithm of Q, the one thing that would replace it.
 double minus_log_p(double p, double x, double k) {
   if (p > 1e-280) return -std::log(p);
   return 0.5 * x - (0.5 * k - 1.0) * std::log(0.5 * x) + std::lgamma(0.5 * k);
