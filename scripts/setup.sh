@@ -7,7 +7,8 @@ packages=(
   build-essential cmake pkg-config ccache
   libeigen3-dev libnlopt-dev libnlopt-cxx-dev libceres-dev libhdf5-dev nlohmann-json3-dev
   libcli11-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev
-  libopenmpi-dev openmpi-bin gnuplot-nox
+  libopenmpi-dev openmpi-bin gnuplot-nox libcmark-gfm-dev libcmark-gfm-extensions-dev
+  chromium
 )
 
 missing=()

@@ -1,15 +1,21 @@
 // Reports: a synthetic fit (fit.json layout plus sensitivity, diagnosis and before/after blocks)
-// renders to report.md and a self-contained report.html with the parameter table and one drawn
-// plot per figure; without gnuplot the tables still come out and the report says why; missing
-// or malformed blocks are skipped, never a crash.
+// renders to report.md and a self-contained report.html that opens with a summary (verdict, first
+// effect, error before and after, fitted values), with the parameter table, the narrow diagnosis
+// table and its folded details, and one drawn plot per figure; the HTML shows the Markdown
+// rendered; without gnuplot the tables still come out and the report says why; missing or
+// malformed blocks are skipped, never a crash. (test_report_browser.cpp loads a real fit's page in
+// a browser.)
 #include <gtest/gtest.h>
 
 #include <unistd.h>
 
 #include <filesystem>
+#include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
+#include "../../calibration/src/report/document.hpp"
 #include "scratch_dir.hpp"
 #include "tilth/calibration/report_writer.hpp"
 
@@ -123,7 +129,42 @@ TEST(ReportWriter, RendersTablesAndEmbeddedPlotsFromAFit) {
   EXPECT_NE(html.find("<td>cohesion_Pa</td>"), std::string::npos);
   EXPECT_NE(md.find("Correlation matrix"), std::string::npos);
   EXPECT_NE(md.find("-0.620"), std::string::npos);
-  EXPECT_NE(md.find("damping_line"), std::string::npos);
+  // The summary first: verdict by the χ² p-value, the first-ranked effect, the error before and
+  // after, the fitted values with their intervals; each row with its exact numbers in the HTML.
+  const auto summary = md.find("| verdict | **fit acceptable**: χ² = 3.1 on 6 degrees of freedom, p = 0.79 (at least 0.05): the misfit is within the data's noise |");
+  EXPECT_NE(summary, std::string::npos) << md;
+  EXPECT_LT(summary, md.find("## "));
+  EXPECT_NE(md.find("| missing effect | `damping_line` ranked first: **significant** (p = 3e-06, below 0.05); adding it "
+                    "should lower χ² by about 24 |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| `phi_deg` | 34.2 deg, 95% interval [32.6, 35.8] |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| with damping_line: `cohesion_Pa` | 2100 Pa, 95% interval [1820, 2420] |"), std::string::npos) << md;
+  EXPECT_NE(html.find("<tr id=\"summary-verdict\" data-key=\"verdict\" data-p-value=\"0.79000000000000004\" "
+                      "data-chi2=\"3.1000000000000001\" data-dof=\"6\" data-acceptable=\"yes\">"),
+            std::string::npos);
+  EXPECT_NE(html.find("<tr id=\"summary-param-phi_deg\" data-key=\"param-phi_deg\" data-value=\"34.200000000000003\" "
+                      "data-lo=\"32.600000000000001\" data-hi=\"35.799999999999997\">"),
+            std::string::npos);
+  // Error before and after: the RMS whitened residual of each side's points (before: prediction
+  // shifted by 40 on the five draft points).
+  double ss_before = 0, ss_after = 0;
+  const json before = synthetic_fit(40.0), after = synthetic_fit(0.0);
+  for (const auto& p : before["points"]) ss_before += std::pow(p["residual"].get<double>(), 2);
+  for (const auto& p : after["points"]) ss_after += std::pow(p["residual"].get<double>(), 2);
+  char error_row[160];
+  std::snprintf(error_row, sizeof error_row, "| RMS whitened residual | %.3g before → %.3g with damping_line",
+                std::sqrt(ss_before / 8), std::sqrt(ss_after / 8));
+  EXPECT_NE(md.find(error_row), std::string::npos) << error_row << "\n" << md;
+
+  // The diagnosis: five columns a reader scans, the other statistics folded below.
+  EXPECT_NE(md.find("| effect | verdict | p | predicted drop in χ² | estimate (one step) |\n"), std::string::npos) << md;
+  EXPECT_NE(md.find("| `damping_line` | **significant** (rank 1) | 3e-06 | 24 | — |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| `capillary` | not significant (rank 2) | 0.8 | 0.3 | — |"), std::string::npos) << md;
+  const auto details = html.find("<details>\n<summary>Details: each candidate");
+  ASSERT_NE(details, std::string::npos);
+  EXPECT_LT(html.find("<th>LM</th>", details), html.find("</details>", details));
+  EXPECT_EQ(html.substr(0, details).find("<th>LM</th>"), std::string::npos) << "LM only in the details";
   EXPECT_NE(md.find("Before and after adding damping_line"), std::string::npos);
   EXPECT_NE(md.find("predicted 24 by the score test, actual 21.5"), std::string::npos) << md;
   EXPECT_NE(md.find("This report rests on 123 simulations (150 requests"), std::string::npos);
@@ -142,6 +183,46 @@ TEST(ReportWriter, RendersTablesAndEmbeddedPlotsFromAFit) {
   EXPECT_EQ(html.find("src=\"plots/"), std::string::npos);  // self-contained: no external files
   EXPECT_TRUE(fs::exists(dir / "plots" / "correlation.gp"));
   EXPECT_NE(slurp((dir / "plots" / "correlation.svg").string()).find("cohesion_Pa"), std::string::npos);
+  // Data against model with the residual panel below, for each data set.
+  for (const char* plot : {"data_0_bin_2017.svg", "data_1_shear_A.svg", "before_after_0_bin_2017.svg"}) {
+    const std::string svg = slurp((dir / "plots" / plot).string());
+    EXPECT_NE(svg.find("residual [σ]"), std::string::npos) << plot;
+    EXPECT_NE(svg.find("measured ± σ"), std::string::npos) << plot;
+  }
+  EXPECT_NE(slurp((dir / "plots" / "data_0_bin_2017.gp").string()).find("set multiplot"), std::string::npos);
+  // Markdown is rendered in the HTML: nothing is left as "**" or backticks.
+  EXPECT_EQ(html.find("**"), std::string::npos);
+  EXPECT_EQ(html.find('`'), std::string::npos);
+}
+
+// The Markdown of paragraphs, cells and headings comes out as HTML: bold, code, links, lists and
+// tables; a cell's lone "-" or "1." stays text; raw HTML in the text is never passed through.
+TEST(ReportWriter, TheHtmlRendersTheMarkdown) {
+  tilth::calibration::report::Document doc;
+  doc.heading(2, "Step `one`");
+  doc.paragraph("Fidelity **reduced**; run `tilth synthesize`, see [the manual](https://example.org/m).");
+  doc.paragraph("- first\n- second with *emphasis*");
+  doc.paragraph("| a | b |\n|---|---|\n| 1 | 2 |");
+  doc.paragraph("p < 0.01 and <script>alert(1)</script> & more");
+  doc.table({"x", "y"}, {{"-", "1."}, {"**bold**", "a|b"}});
+  const std::string html = doc.html("t");
+  EXPECT_NE(html.find("<h2>Step <code>one</code></h2>"), std::string::npos) << html;
+  EXPECT_NE(html.find("<p>Fidelity <strong>reduced</strong>; run <code>tilth synthesize</code>, see "
+                      "<a href=\"https://example.org/m\">the manual</a>.</p>"),
+            std::string::npos)
+      << html;
+  EXPECT_NE(html.find("<ul>\n<li>first</li>\n<li>second with <em>emphasis</em></li>\n</ul>"), std::string::npos) << html;
+  EXPECT_NE(html.find("<table>\n<thead>\n<tr>\n<th>a</th>\n<th>b</th>"), std::string::npos) << html;
+  EXPECT_NE(html.find("<td>1</td>\n<td>2</td>"), std::string::npos) << html;
+  EXPECT_NE(html.find("<p>p &lt; 0.01 and"), std::string::npos) << html;
+  EXPECT_EQ(html.find("<script>"), std::string::npos) << html;
+  EXPECT_NE(html.find("&amp; more"), std::string::npos) << html;
+  EXPECT_NE(html.find("<td>-</td><td>1.</td>"), std::string::npos) << html;
+  EXPECT_NE(html.find("<td><strong>bold</strong></td><td>a|b</td>"), std::string::npos) << html;
+  // The Markdown file keeps the text as written (a cell's "|" escaped).
+  const std::string md = doc.markdown();
+  EXPECT_NE(md.find("Fidelity **reduced**; run `tilth synthesize`"), std::string::npos) << md;
+  EXPECT_NE(md.find("| **bold** | a\\|b |"), std::string::npos) << md;
 }
 
 TEST(ReportWriter, WithoutGnuplotTheTablesStayAndTheReportSaysWhy) {

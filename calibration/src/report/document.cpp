@@ -1,5 +1,7 @@
 #include "document.hpp"
 
+#include "markdown_html.hpp"
+
 namespace tilth::calibration::report {
 
 void Document::heading(int level, const std::string& text) {
@@ -30,6 +32,29 @@ void Document::plots(std::vector<Plot> plots) {
   Block b;
   b.kind = Block::Kind::plots;
   b.plots = std::move(plots);
+  blocks_.push_back(std::move(b));
+}
+
+void Document::facts(const std::string& id, std::vector<Fact> facts) {
+  if (facts.empty()) return;
+  Block b;
+  b.kind = Block::Kind::facts;
+  b.text = id;
+  b.facts = std::move(facts);
+  blocks_.push_back(std::move(b));
+}
+
+void Document::begin_details(const std::string& summary, int level) {
+  Block b;
+  b.kind = Block::Kind::details_begin;
+  b.level = level;
+  b.text = summary;
+  blocks_.push_back(std::move(b));
+}
+
+void Document::end_details() {
+  Block b;
+  b.kind = Block::Kind::details_end;
   blocks_.push_back(std::move(b));
 }
 
@@ -77,6 +102,16 @@ std::string Document::markdown() const {
           else
             md += "*Plot \"" + p.title + "\" is missing: " + p.missing + "*\n\n";
         }
+        break;
+      case Block::Kind::facts:
+        md += "| | |\n|---|---|\n";
+        for (const auto& f : b.facts) md += "| " + md_cell(f.label) + " | " + md_cell(f.text) + " |\n";
+        md += "\n";
+        break;
+      case Block::Kind::details_begin:
+        md += std::string(static_cast<std::size_t>(b.level), '#') + " " + b.text + "\n\n";
+        break;
+      case Block::Kind::details_end:
         break;
     }
   }
@@ -130,33 +165,40 @@ std::string Document::html(const std::string& title) const {
   std::string h =
       "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" + html_escape(title) +
       "</title>\n<style>\n"
-      "body{font-family:sans-serif;max-width:1200px;margin:2em auto;padding:0 1em;color:#222}\n"
+      "body{font-family:sans-serif;max-width:1200px;margin:2em auto;padding:0 1em;color:#222;line-height:1.4}\n"
+      ".table{overflow-x:auto}\n"
       "table{border-collapse:collapse;margin:1em 0;font-size:90%}\n"
-      "th,td{border:1px solid #bbb;padding:3px 8px;text-align:right}\n"
+      "th,td{border:1px solid #bbb;padding:3px 8px;text-align:right;vertical-align:top}\n"
       "th{background:#eee}td:first-child,th:first-child{text-align:left}\n"
-      ".plots{display:flex;flex-wrap:wrap;gap:1em}.plots figure{margin:0}\n"
+      "table.summary{font-size:100%;border:2px solid #557}\n"
+      "table.summary th{text-align:left;background:#eef;white-space:nowrap}table.summary td{text-align:left}\n"
+      "code{background:#f3f3f3;padding:0 3px;border-radius:3px}\n"
+      "details{margin:1em 0;padding:0.3em 0.8em;border:1px solid #ccc;border-radius:4px}\n"
+      "summary{cursor:pointer;font-weight:bold}\n"
+      ".plots{display:flex;flex-wrap:wrap;gap:1em}.plots figure{margin:0}.plots img{max-width:100%}\n"
       "figcaption{font-size:85%;color:#555}.missing{color:#a00;font-style:italic}\n"
       "</style>\n</head>\n<body>\n";
   for (const auto& b : blocks_) {
     switch (b.kind) {
       case Block::Kind::heading: {
         const std::string tag = std::string("h") + std::to_string(b.level);
-        h += "<" + tag + ">" + html_escape(b.text) + "</" + tag + ">\n";
+        h += "<" + tag + ">" + markdown_inline_html(b.text) + "</" + tag + ">\n";
         break;
       }
       case Block::Kind::paragraph:
-        h += "<p>" + html_escape(b.text) + "</p>\n";
+        h += markdown_to_html(b.text);
         break;
       case Block::Kind::table:
-        h += "<table>\n<tr>";
-        for (const auto& c : b.header) h += "<th>" + html_escape(c) + "</th>";
+        h += "<div class=\"table\"><table>\n<tr>";
+        for (const auto& c : b.header) h += "<th>" + markdown_inline_html(c) + "</th>";
         h += "</tr>\n";
         for (const auto& row : b.rows) {
           h += "<tr>";
-          for (std::size_t i = 0; i < b.header.size(); ++i) h += "<td>" + html_escape(i < row.size() ? row[i] : "") + "</td>";
+          for (std::size_t i = 0; i < b.header.size(); ++i)
+            h += "<td>" + markdown_inline_html(i < row.size() ? row[i] : "") + "</td>";
           h += "</tr>\n";
         }
-        h += "</table>\n";
+        h += "</table></div>\n";
         break;
       case Block::Kind::plots:
         h += "<div class=\"plots\">\n";
@@ -168,6 +210,21 @@ std::string Document::html(const std::string& title) const {
             h += "<p class=\"missing\">Plot \"" + html_escape(p.title) + "\" is missing: " + html_escape(p.missing) + "</p>\n";
         }
         h += "</div>\n";
+        break;
+      case Block::Kind::facts:
+        h += "<table class=\"summary\" id=\"" + html_escape(b.text) + "\">\n";
+        for (const auto& f : b.facts) {
+          h += "<tr id=\"" + html_escape(b.text + "-" + f.key) + "\" data-key=\"" + html_escape(f.key) + "\"";
+          for (const auto& [name, value] : f.data) h += " data-" + html_escape(name) + "=\"" + html_escape(value) + "\"";
+          h += "><th>" + markdown_inline_html(f.label) + "</th><td>" + markdown_inline_html(f.text) + "</td></tr>\n";
+        }
+        h += "</table>\n";
+        break;
+      case Block::Kind::details_begin:
+        h += "<details>\n<summary>" + markdown_inline_html(b.text) + "</summary>\n";
+        break;
+      case Block::Kind::details_end:
+        h += "</details>\n";
         break;
     }
   }

@@ -44,6 +44,13 @@ inline std::string show(double v, const char* format = "%.4g") {
   return buf;
 }
 
+// A p-value for people: 3 significant digits after "p = ", or "p < 1e-300" where a double has
+// underflowed (a p of exactly 0 is never the truth).
+inline std::string show_p(double p) {
+  if (std::isfinite(p) && p >= 0 && p < 1e-300) return "p < 1e-300";
+  return "p = " + show(p, "%.3g");
+}
+
 inline std::string show_scalar(const nlohmann::json& v) {
   if (v.is_string()) return v.get<std::string>();
   if (v.is_boolean()) return v.get<bool>() ? "yes" : "no";

@@ -8,6 +8,7 @@
 #include "gnuplot.hpp"
 #include "json_view.hpp"
 #include "sections.hpp"
+#include "summary.hpp"
 
 namespace tilth::calibration {
 
@@ -53,6 +54,7 @@ ReportFiles write_reports(const std::string& dir, const nlohmann::json& report, 
   const std::string title = !options.title.empty() ? options.title
                                                    : "Calibration report" + (job.empty() ? std::string() : ": " + job);
   doc.heading(1, title);
+  doc.facts("summary", report::fit_report_summary(report));
   if (!gnuplot.available()) doc.paragraph("Plots are missing: " + gnuplot.unavailable_reason() + ". The tables are complete.");
 
   report::summary_section(c, report);

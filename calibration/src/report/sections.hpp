@@ -38,8 +38,5 @@ struct PointGroup {
 };
 std::vector<PointGroup> group_points(const nlohmann::json& points);
 std::string safe_name(const std::string& s);  // for plot file names
-// The start of a plot of one group against its axis: the rows (x first) sorted by x as datablock $D,
-// axes labelled with the covariate and the observable, key, grid and margins set.
-std::string group_plot_head(const PointGroup& g, std::vector<std::vector<std::string>> rows);
 
 }  // namespace tilth::calibration::report

@@ -1,32 +1,13 @@
-// Sections from optional blocks: sensitivity, diagnosis, before/after an added effect.
+// Sections from optional blocks: sensitivity, before/after an added effect.
 #include <algorithm>
 #include <cmath>
 #include <set>
 
+#include "data_plot.hpp"
 #include "json_view.hpp"
 #include "sections.hpp"
 
 namespace tilth::calibration::report {
-
-namespace {
-// An array of objects as a table of their scalar fields (columns in first-seen order).
-void generic_table(Document& doc, const nlohmann::json& rows) {
-  std::vector<std::string> columns;
-  std::set<std::string> seen;
-  for (const auto& r : rows)
-    if (r.is_object())
-      for (const auto& [k, v] : r.items())
-        if ((v.is_primitive() || (v.is_array() && v.size() <= 6)) && seen.insert(k).second) columns.push_back(k);
-  if (columns.empty()) return;
-  std::vector<std::vector<std::string>> cells;
-  for (const auto& r : rows) {
-    std::vector<std::string> row;
-    for (const auto& col : columns) row.push_back(r.contains(col) ? show_scalar(r.at(col)) : "");
-    cells.push_back(row);
-  }
-  doc.table(columns, cells);
-}
-}  // namespace
 
 void sensitivity_section(Context& c, const nlohmann::json& report) {
   const auto& block = field(report, "sensitivity");
@@ -92,20 +73,6 @@ void sensitivity_section(Context& c, const nlohmann::json& report) {
   }
 }
 
-void diagnosis_section(Context& c, const nlohmann::json& diagnosis) {
-  if (!diagnosis.is_object()) return;
-  c.doc.heading(2, "Diagnosis: candidate missing effects");
-  const auto& candidates = field(diagnosis, "candidates");
-  if (candidates.is_array() && !candidates.empty()) generic_table(c.doc, candidates);
-  const auto& generic = field(diagnosis, "generic");
-  if (generic.is_array() && !generic.empty()) {
-    c.doc.paragraph("Generic tests along single covariates:");
-    generic_table(c.doc, generic);
-  }
-  for (const char* key : {"summary", "sentence", "conclusion"})
-    if (field(diagnosis, key).is_string()) c.doc.paragraph(text(diagnosis, key));
-}
-
 void before_after_section(Context& c, const nlohmann::json& ba) {
   if (!ba.is_object()) return;
   const auto& before = field(ba, "before");
@@ -157,32 +124,21 @@ void before_after_section(Context& c, const nlohmann::json& ba) {
   }
   if (!prows.empty()) c.doc.table({"parameter", "unit", lb, lb + " se", la, la + " se"}, prows);
 
-  // Measured with both models per experiment, and residuals before | after side by side.
+  // Measured with both models per data set, their residuals below.
   const auto gb = group_points(field(before, "points"));
   const auto ga = group_points(field(after, "points"));
   std::vector<Plot> plots;
   for (std::size_t gi = 0; gi < ga.size(); ++gi) {
     const auto& g = ga[gi];
-    const PointGroup* other = nullptr;
+    std::vector<const nlohmann::json*> other(g.points.size(), nullptr);
     for (const auto& h : gb)
-      if (h.dataset == g.dataset && h.observable == g.observable) other = &h;
-    std::vector<std::vector<std::string>> data;
-    for (std::size_t k = 0; k < g.points.size(); ++k) {
-      const auto& p = *g.points[k];
-      const double x = g.axis.empty() ? static_cast<double>(k) : number(field(p, "covariates"), g.axis.c_str());
-      const double y = number(p, "measured"), s = number(p, "sigma"), fa = number(p, "prediction");
-      const double fb = other && k < other->points.size() ? number(*other->points[k], "prediction") : std::nan("");
-      if (!std::isfinite(x) || !std::isfinite(y)) continue;
-      data.push_back({gp_num(x), gp_num(y), std::isfinite(s) ? gp_num(s) : "0", std::isfinite(fb) ? gp_num(fb) : "NaN",
-                      std::isfinite(fa) ? gp_num(fa) : "NaN"});
-    }
-    if (data.empty()) continue;
-    std::string body = group_plot_head(g, std::move(data));
-    body += "plot $D using 1:2:3 with yerrorbars pt 7 lc rgb '#000000' title 'measured ± σ', "
-            "$D using 1:4 with linespoints pt 6 dt 2 lc rgb '#878787' title " + gp_quote(lb) + ", "
-            "$D using 1:5 with linespoints pt 6 lc rgb '#d6604d' title " + gp_quote(la) + "\n";
+      if (h.dataset == g.dataset && h.observable == g.observable)
+        for (std::size_t k = 0; k < g.points.size() && k < h.points.size(); ++k) other[k] = h.points[k];
+    const std::string body = data_model_residual_body(g, {{lb, other, "#878787", 2}, {la, g.points, "#d6604d", 1}});
+    if (body.empty()) continue;
     plots.push_back(c.gnuplot.draw(c.prefix + "before_after_" + std::to_string(gi) + "_" + safe_name(g.dataset),
-                                   g.dataset + ": " + g.observable + " (" + lb + " vs " + la + ")", body));
+                                   g.dataset + ": " + g.observable + " (" + lb + " vs " + la + ")", body, kDataPlotWidth,
+                                   kDataPlotHeight));
   }
   c.doc.plots(plots);
 

@@ -5,6 +5,7 @@
 #include <map>
 #include <set>
 
+#include "data_plot.hpp"
 #include "json_view.hpp"
 #include "sections.hpp"
 
@@ -14,14 +15,6 @@ std::string safe_name(const std::string& s) {
   std::string out;
   for (char c : s) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-') ? c : '_';
   return out.substr(0, 60);
-}
-
-std::string group_plot_head(const PointGroup& g, std::vector<std::vector<std::string>> rows) {
-  std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return std::stod(a[0]) < std::stod(b[0]); });
-  std::string body = gp_datablock("D", rows);
-  body += "set xlabel " + gp_quote(g.axis.empty() ? "point" : g.axis) + "\nset ylabel " + gp_quote(g.observable) +
-          "\nset key top left\nset grid\nset offsets graph 0.04, graph 0.04, 0, 0\n";
-  return body;
 }
 
 std::vector<PointGroup> group_points(const nlohmann::json& points) {
@@ -77,7 +70,7 @@ void summary_section(Context& c, const nlohmann::json& fit) {
   add("failed simulations", text(fit, "failed_simulations"));
   add("wall time [s]", show(number(fit, "wall_s")));
   if (rows.empty()) return;
-  c.doc.heading(2, "Summary");
+  c.doc.heading(2, "Run");
   c.doc.table({"quantity", "value"}, rows);
 }
 
@@ -217,26 +210,16 @@ void data_section(Context& c, const nlohmann::json& fit) {
   const auto groups = group_points(field(fit, "points"));
   if (groups.empty()) return;
   c.doc.heading(2, "Measured and model");
+  c.doc.paragraph("Each data set: measured ± σ and the model against its main covariate, one line per value of "
+                  "the others; below, the whitened residual (y − f)/√(σ² + se²), |r| > 2 being unusual if the "
+                  "model is right.");
   std::vector<Plot> plots;
   for (std::size_t gi = 0; gi < groups.size(); ++gi) {
     const auto& g = groups[gi];
-    std::vector<std::vector<std::string>> data;
-    for (std::size_t k = 0; k < g.points.size(); ++k) {
-      const auto& p = *g.points[k];
-      const double x = g.axis.empty() ? static_cast<double>(k) : number(field(p, "covariates"), g.axis.c_str());
-      const double y = number(p, "measured"), s = number(p, "sigma"), f = number(p, "prediction");
-      double fse = number(p, "prediction_se");
-      if (!std::isfinite(fse)) fse = 0;
-      if (!std::isfinite(x) || !std::isfinite(y)) continue;
-      data.push_back({gp_num(x), gp_num(y), std::isfinite(s) ? gp_num(s) : "0", std::isfinite(f) ? gp_num(f) : "NaN", gp_num(fse)});
-    }
-    if (data.empty()) continue;
-    std::string body = group_plot_head(g, std::move(data));
-    body += "plot $D using 1:2:3 with yerrorbars pt 7 lc rgb '#000000' title 'measured ± σ', "
-            "$D using 1:4:5 with yerrorbars pt 6 lc rgb '#d6604d' title 'model ± se', "
-            "$D using 1:4 with lines lc rgb '#d6604d' notitle\n";
+    const std::string body = data_model_residual_body(g, {{"model ± se", g.points, "#d6604d", 1}});
+    if (body.empty()) continue;
     plots.push_back(c.gnuplot.draw(c.prefix + "data_" + std::to_string(gi) + "_" + safe_name(g.dataset),
-                                   g.dataset + ": " + g.observable, body));
+                                   g.dataset + ": " + g.observable, body, kDataPlotWidth, kDataPlotHeight));
   }
   c.doc.plots(plots);
   std::vector<std::vector<std::string>> rows;

@@ -13,6 +13,7 @@
 #include "../report/document.hpp"
 #include "../report/gnuplot.hpp"
 #include "../report/sections.hpp"
+#include "../report/summary.hpp"
 #include "tilth/calibration/data/dataset.hpp"
 #include "tilth/calibration/fit/fit_result.hpp"
 #include "tilth/calibration/reproduce/pipeline.hpp"
@@ -101,15 +102,22 @@ nlohmann::json parameter_row(const FittedParameter& p, const std::string& stage,
   return row;
 }
 
-// The final estimates these data resolve more coarsely than 5% of the paper's value (the last row
-// of each parameter: a parameter fitted in several stages is judged by its last).
-std::string resolution_finding(const nlohmann::json& parameters) {
+// The last row of each parameter in the rows of reproduction_json: its final value (a parameter
+// fitted in several stages is judged by its last).
+std::vector<const nlohmann::json*> final_rows(const nlohmann::json& parameters) {
   std::vector<const nlohmann::json*> last;
   for (const auto& p : parameters) {
     auto same = std::find_if(last.begin(), last.end(), [&](const nlohmann::json* q) { return (*q)["name"] == p["name"]; });
     if (same == last.end()) last.push_back(&p);
     else *same = &p;
   }
+  return last;
+}
+
+// The final estimates these data resolve more coarsely than 5% of the paper's value (the last row
+// of each parameter: a parameter fitted in several stages is judged by its last).
+std::string resolution_finding(const nlohmann::json& parameters) {
+  const std::vector<const nlohmann::json*> last = final_rows(parameters);
   std::string names, widths, factors;
   int n = 0;
   for (const nlohmann::json* p : last) {
@@ -161,6 +169,25 @@ std::string draft_accuracy_finding(const nlohmann::json& draft) {
          " noise units (the data's σ and the prediction's own error in quadrature), a miss these data do not resolve";
   s += real_misses.empty() ? "; none beyond the noise." : "; beyond the noise at " + real_misses + ".";
   return s;
+}
+
+// The page's first screen: the plan, each stage's verdict, the diagnosis's first effect, the error
+// before and after the added effect, and the final value of each fitted parameter.
+std::vector<report::Fact> reproduction_summary(const Reproduction& r) {
+  std::vector<report::Fact> facts = {{"job", "plan", "`" + r.plan.name + "` (fidelity " + r.plan.fidelity + ")",
+                                      {{"value", r.plan.name}}}};
+  facts.push_back(report::verdict_fact(fit_result_to_json(r.static_fit), "verdict-static", "verdict, static stage"));
+  const std::string with = "with " + r.effect;
+  facts.push_back(report::verdict_fact(fit_result_to_json(r.baseline), r.effect_added ? "verdict-baseline" : "verdict",
+                                       "verdict, dynamic baseline"));
+  if (r.effect_added) facts.push_back(report::verdict_fact(fit_result_to_json(r.added.fit), "verdict", "verdict " + with));
+  report::Fact d;
+  if (report::diagnosis_fact(diagnosis_to_json(r.diagnosis), d)) facts.push_back(d);
+  if (r.effect_added) facts.push_back(report::error_fact(r.added.before.rms, r.added.after.rms, with));
+  else facts.push_back(report::error_fact(NAN, report::rms_whitened_residual(fit_result_to_json(r.baseline)), ""));
+  for (const nlohmann::json* p : final_rows(r.report["parameters"]))
+    if ((*p)["stage"] != "tied" && (*p)["stage"] != "held") facts.push_back(report::parameter_fact(*p, "param-", ""));
+  return facts;
 }
 
 }  // namespace
@@ -383,6 +410,7 @@ void write_reproduction_report(const std::string& dir, const Reproduction& r) {
   const report::Gnuplot gnuplot("gnuplot", plots_dir.string());
   const std::string title = "Reproducing the paper: " + r.plan.name;
   doc.heading(1, title);
+  doc.facts("summary", reproduction_summary(r));
   std::string simulators;
   for (const auto& d : r.plan.datasets) simulators += (simulators.empty() ? "" : ", ") + d.id + " → " + d.simulator;
   doc.paragraph("Fidelity **" + r.plan.fidelity + "**; models: " + simulators +
@@ -456,6 +484,10 @@ void write_reproduction_report(const std::string& dir, const Reproduction& r) {
   if (r.effect_added) {
     report::Context cb{doc, gnuplot, "ba_"};
     report::before_after_section(cb, before_after_json(r.added, r.baseline));
+  } else {
+    report::Context cd{doc, gnuplot, "dynamic_"};
+    doc.heading(3, "Dynamic stage: data and model");
+    report::data_section(cd, fit_result_to_json(r.baseline));
   }
 
   doc.heading(2, "Stages");
