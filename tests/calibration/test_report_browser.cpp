@@ -221,7 +221,11 @@ TEST(ReportBrowser, ADiagnosisReportLeadsWithTheMissingEffectAndTheErrorBeforeAn
   for (auto p = header.find("<th>"); p != std::string::npos; p = header.find("<th>", p + 1)) ++columns;
   EXPECT_EQ(columns, 5) << header;
   for (const char* h : {"effect", "verdict", "<th>p</th>", "predicted drop", "estimate"}) EXPECT_NE(header.find(h), std::string::npos) << h;
-  const auto details = dom.find("<details>", section), details_end = dom.find("</details>", details);
+  // The diagnosis's findings folded in their own details, before those of the candidates.
+  const auto findings = dom.find("<summary>Findings of the diagnosis (", section);
+  EXPECT_NE(findings, std::string::npos);
+  const auto details = dom.find("<summary>Details: each candidate", section), details_end = dom.find("</details>", details);
+  EXPECT_LT(findings, details);
   ASSERT_NE(details, std::string::npos);
   const std::string citation = first->at("citation").get<std::string>();
   ASSERT_FALSE(citation.empty());

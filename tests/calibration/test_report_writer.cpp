@@ -138,7 +138,7 @@ TEST(ReportWriter, RendersTablesAndEmbeddedPlotsFromAFit) {
                     "should lower χ² by about 24 |"),
             std::string::npos)
       << md;
-  EXPECT_NE(md.find("| `phi_deg` | 34.2 deg, 95% interval [32.6, 35.8] |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| before: `phi_deg` | 34.2 deg, 95% interval [32.6, 35.8] |"), std::string::npos) << md;
   EXPECT_NE(md.find("| with damping_line: `cohesion_Pa` | 2100 Pa, 95% interval [1820, 2420] |"), std::string::npos) << md;
   EXPECT_NE(html.find("<tr id=\"summary-verdict\" data-key=\"verdict\" data-p-value=\"0.79000000000000004\" "
                       "data-chi2=\"3.1000000000000001\" data-dof=\"6\" data-acceptable=\"yes\">"),

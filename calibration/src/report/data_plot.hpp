@@ -23,6 +23,7 @@ struct ModelSeries {
 // has no point with a finite x and measurement.
 std::string data_model_residual_body(const PointGroup& g, const std::vector<ModelSeries>& models);
 
-constexpr int kDataPlotWidth = 640, kDataPlotHeight = 540;
+// Two fit side by side in the page (body 1200 px wide).
+constexpr int kDataPlotWidth = 570, kDataPlotHeight = 520;
 
 }  // namespace tilth::calibration::report

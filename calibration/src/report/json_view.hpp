@@ -44,11 +44,15 @@ inline std::string show(double v, const char* format = "%.4g") {
   return buf;
 }
 
-// A p-value for people: 3 significant digits after "p = ", or "p < 1e-300" where a double has
-// underflowed (a p of exactly 0 is never the truth).
+// A p-value for people: 3 significant digits, or "< 1e-300" where a double has underflowed (a p
+// of exactly 0 is never the truth). show_p: the same after "p = " or "p ".
+inline std::string show_p_value(double p) {
+  if (std::isfinite(p) && p >= 0 && p < 1e-300) return "< 1e-300";
+  return show(p, "%.3g");
+}
 inline std::string show_p(double p) {
-  if (std::isfinite(p) && p >= 0 && p < 1e-300) return "p < 1e-300";
-  return "p = " + show(p, "%.3g");
+  const std::string v = show_p_value(p);
+  return v[0] == '<' ? "p " + v : "p = " + v;
 }
 
 inline std::string show_scalar(const nlohmann::json& v) {

@@ -14,11 +14,6 @@ namespace tilth::calibration::report {
 namespace {
 std::string code(const std::string& s) { return s.empty() ? "" : "`" + s + "`"; }
 
-// A p-value cell: the number, or "< 1e-300" where it underflowed.
-std::string p_cell(double p) {
-  const std::string s = show_p(p);
-  return s.rfind("p = ", 0) == 0 ? s.substr(4) : s.substr(2);
-}
 
 std::string verdict(const nlohmann::json& c, double alpha) {
   const std::string status = text(c, "status");
@@ -76,6 +71,9 @@ void sparse_table(Document& doc, const nlohmann::json& rows, const std::vector<C
 Column num_column(const std::string& header, const char* key, const char* format = "%.4g") {
   return {header, [key, format](const nlohmann::json& r) { return show(number(r, key), format); }};
 }
+Column p_column(const std::string& header, const char* key) {
+  return {header, [key](const nlohmann::json& r) { return show_p_value(number(r, key)); }};
+}
 Column nested_column(const std::string& header, const char* block, const char* key, const char* format = "%.4g") {
   return {header, [block, key, format](const nlohmann::json& r) { return show(number(field(r, block), key), format); }};
 }
@@ -86,7 +84,7 @@ std::string candidate_notes(const nlohmann::json& candidates) {
   for (const auto& c : candidates) {
     const std::string head = "- " + code(text(c, "effect")) + ":";
     std::string item = head;
-    if (const std::string d = text(c, "description"); !d.empty()) item += " " + d;
+    if (const std::string d = text(c, "description"); !d.empty()) item += " " + d + (d.back() == '.' ? "" : ".");
     if (const std::string r = text(c, "reason"); !r.empty()) item += " Not ranked: " + r + ".";
     if (const auto& m = field(c, "mimicked_by"); m.is_array() && !m.empty()) item += " Mimicked by " + show_scalar(m) + ".";
     if (const auto& e = field(c, "encompasses"); e.is_object())
@@ -111,14 +109,10 @@ void diagnosis_section(Context& c, const nlohmann::json& diagnosis) {
   if (any) {
     std::vector<std::vector<std::string>> rows;
     for (const auto& cand : candidates)
-      rows.push_back({code(text(cand, "effect")), verdict(cand, diagnosis_alpha(diagnosis)), p_cell(number(cand, "p_value")),
+      rows.push_back({code(text(cand, "effect")), verdict(cand, diagnosis_alpha(diagnosis)), show_p_value(number(cand, "p_value")),
                       show(number(cand, "predicted_drop"), "%.3g"), estimate(cand)});
     c.doc.table({"effect", "verdict", "p", "predicted drop in χ²", "estimate (one step)"}, rows);
   }
-  std::string findings;
-  for (const auto& f : field(diagnosis, "findings"))
-    if (f.is_string()) findings += "- " + f.get<std::string>() + "\n";
-  if (!findings.empty()) c.doc.paragraph(findings);
   for (const char* key : {"summary", "sentence", "conclusion"})
     if (field(diagnosis, key).is_string()) c.doc.paragraph(text(diagnosis, key));
 
@@ -132,9 +126,19 @@ void diagnosis_section(Context& c, const nlohmann::json& diagnosis) {
                  {{"observable", [](const nlohmann::json& g) { return text(g, "observable"); }},
                   {"covariate", [](const nlohmann::json& g) { return text(g, "covariate", "—"); }},
                   {"shape", [](const nlohmann::json& g) { return text(g, "shape"); }},
-                  num_column("p", "p_value", "%.3g"),
-                  num_column("Bonferroni p", "p_bonferroni", "%.3g"),
+                  p_column("p", "p_value"),
+                  p_column("Bonferroni p", "p_bonferroni"),
                   {"significant", [](const nlohmann::json& g) { return text(g, "significant", "—"); }}});
+  }
+  // The diagnosis's findings in its own words: long, so folded, the table above being the answer.
+  std::string findings;
+  int n_findings = 0;
+  for (const auto& f : field(diagnosis, "findings"))
+    if (f.is_string()) findings += "- " + f.get<std::string>() + "\n", ++n_findings;
+  if (!findings.empty()) {
+    c.doc.begin_details("Findings of the diagnosis (" + std::to_string(n_findings) + ")");
+    c.doc.paragraph(findings);
+    c.doc.end_details();
   }
   if (!any && shown.empty()) return;
 
@@ -144,9 +148,9 @@ void diagnosis_section(Context& c, const nlohmann::json& diagnosis) {
                  {{"effect", [](const nlohmann::json& r) { return code(text(r, "effect")); }},
                   {"status", [](const nlohmann::json& r) { return text(r, "status", "—"); }},
                   num_column("LM", "LM"),
-                  num_column("Bonferroni p", "p_bonferroni", "%.3g"),
+                  p_column("Bonferroni p", "p_bonferroni"),
                   num_column("F", "F"),
-                  num_column("p(F)", "p_value_F", "%.3g"),
+                  p_column("p(F)", "p_value_F"),
                   num_column("ν", "nu", "%.3g"),
                   num_column("ΔAIC", "delta_aic"),
                   num_column("ΔBIC", "delta_bic"),

@@ -62,7 +62,7 @@ void summary_section(Context& c, const nlohmann::json& fit) {
   add("data points", text(fit, "n_points"));
   add("χ²", show(number(fit, "chi2")));
   add("degrees of freedom", text(fit, "dof"));
-  add("p-value of χ²", show(number(fit, "p_value"), "%.3g"));
+  add("p-value of χ²", show_p_value(number(fit, "p_value")));
   add("objective Φ", show(number(fit, "objective")));
   add("RMS whitened residual", show(number(fit, "rms_whitened_residual")));
   add("simulations run", text(fit, "simulations"));
@@ -103,7 +103,9 @@ void parameter_section(Context& c, const nlohmann::json& fit) {
                     std::isfinite(lo) ? "[" + show(lo) + ", " + show(hi) + "]" : "—",
                     std::isfinite(lower) ? "[" + show(lower) + ", " + show(upper) + "]" : "—", text(p, "scale", "—"),
                     status});
-    if (!std::isfinite(value) || !std::isfinite(lo) || !std::isfinite(hi)) continue;
+    // Bars for the fitted ones only: a held value's "interval" is the value itself.
+    const bool fitted = field(p, "free").is_boolean() ? flag(p, "free") : (status == "fitted" || status == "not identified");
+    if (!fitted || !std::isfinite(value) || !std::isfinite(lo) || !std::isfinite(hi)) continue;
     const bool log_scale = text(p, "scale") == "log" && lower > 0 && upper > 0 && lo > 0;
     if (std::isfinite(lower) && std::isfinite(upper) && upper > lower) {
       auto unit = [&](double v) {

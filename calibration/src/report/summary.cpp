@@ -145,7 +145,8 @@ std::vector<Fact> fit_report_summary(const nlohmann::json& report) {
   } else if (std::isfinite(now)) {
     facts.push_back(error_fact(std::nan(""), now, ""));
   }
-  for (auto& f : fitted_parameter_facts(report, "param-", "")) facts.push_back(std::move(f));
+  const std::string before_label = after.is_object() ? (labels.size() == 2 ? labels[0] : "before") + ": " : "";
+  for (auto& f : fitted_parameter_facts(report, "param-", before_label)) facts.push_back(std::move(f));
   if (after.is_object())
     for (auto& f : fitted_parameter_facts(after, "after-param-", after_label + ": ")) facts.push_back(std::move(f));
   return facts;
