@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <fstream>
 #include <iostream>
 
 #include "test_reproduce_support.hpp"
@@ -254,6 +255,28 @@ TEST(ReproduceStandin, ReportFilesAreWritten) {
   const auto j = read_json_file((out / "report.json").string());
   EXPECT_EQ(j["format"], "tilth.reproduction/1");
   EXPECT_EQ(j["derived"][0]["name"], "Kn_N_m");
+  // The page opens with the summary: each stage's verdict by its p-value, the first-ranked effect,
+  // the RMS whitened residual before and after the added effect, the final fitted values.
+  auto slurp = [](const std::filesystem::path& p) {
+    std::ifstream in(p);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const std::string md = slurp(out / "report.md"), html = slurp(out / "report.html");
+  const auto summary = md.find("| plan | " + shared().r.plan.name + " (fidelity standin) |");
+  ASSERT_NE(summary, std::string::npos) << md.substr(0, 2000);
+  EXPECT_LT(summary, md.find("## "));
+  const auto& r = shared().r;
+  EXPECT_NE(md.find(std::string("| verdict, static stage | **fit ") + (r.static_fit.p_value >= 0.05 ? "acceptable" : "not acceptable")),
+            std::string::npos);
+  EXPECT_NE(md.find("| verdict, dynamic baseline | **fit not acceptable**"), std::string::npos);
+  EXPECT_NE(md.find(fmt::format("| RMS whitened residual | {:.3g} before → {:.3g} with damping_line", r.added.before.rms,
+                                r.added.after.rms)),
+            std::string::npos);
+  EXPECT_NE(md.find("| missing effect | `damping_line` ranked first: **significant**"), std::string::npos);
+  EXPECT_NE(html.find(fmt::format("<tr id=\"summary-param-E_c\" data-key=\"param-E_c\" data-value=\"{}\"",
+                                  fmt::format("{:.17g}", r.added.fit.parameter("E_c").value))),
+            std::string::npos);
+  EXPECT_NE(html.find("Fidelity <strong>standin</strong>"), std::string::npos) << "Markdown rendered";
 }
 
 }  // namespace

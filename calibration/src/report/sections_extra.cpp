@@ -89,7 +89,7 @@ void before_after_section(Context& c, const nlohmann::json& ba) {
   };
   row("χ²", show(number(before, "chi2")), show(number(after, "chi2")));
   row("degrees of freedom", text(before, "dof", "—"), text(after, "dof", "—"));
-  row("p-value", show(number(before, "p_value"), "%.3g"), show(number(after, "p_value"), "%.3g"));
+  row("p-value", show_p_value(number(before, "p_value")), show_p_value(number(after, "p_value")));
   row("objective Φ", show(number(before, "objective")), show(number(after, "objective")));
   row("simulations", text(before, "simulations", "—"), text(after, "simulations", "—"));
   c.doc.table({"", lb, la}, rows);

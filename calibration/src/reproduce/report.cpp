@@ -174,7 +174,7 @@ std::string draft_accuracy_finding(const nlohmann::json& draft) {
 // The page's first screen: the plan, each stage's verdict, the diagnosis's first effect, the error
 // before and after the added effect, and the final value of each fitted parameter.
 std::vector<report::Fact> reproduction_summary(const Reproduction& r) {
-  std::vector<report::Fact> facts = {{"job", "plan", "`" + r.plan.name + "` (fidelity " + r.plan.fidelity + ")",
+  std::vector<report::Fact> facts = {{"job", "plan", r.plan.name + " (fidelity " + r.plan.fidelity + ")",
                                       {{"value", r.plan.name}}}};
   facts.push_back(report::verdict_fact(fit_result_to_json(r.static_fit), "verdict-static", "verdict, static stage"));
   const std::string with = "with " + r.effect;
