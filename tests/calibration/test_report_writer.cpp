@@ -196,7 +196,8 @@ TEST(ReportWriter, RendersTablesAndEmbeddedPlotsFromAFit) {
 }
 
 // The Markdown of paragraphs, cells and headings comes out as HTML: bold, code, links, lists and
-// tables; a cell's lone "-" or "1." stays text; raw HTML in the text is never passed through.
+// tables; a cell's lone "-" or "1." stays text; raw HTML in the text is shown as text, never
+// passed through.
 TEST(ReportWriter, TheHtmlRendersTheMarkdown) {
   tilth::calibration::report::Document doc;
   doc.heading(2, "Step `one`");
@@ -204,6 +205,8 @@ TEST(ReportWriter, TheHtmlRendersTheMarkdown) {
   doc.paragraph("- first\n- second with *emphasis*");
   doc.paragraph("| a | b |\n|---|---|\n| 1 | 2 |");
   doc.paragraph("p < 0.01 and <script>alert(1)</script> & more");
+  doc.paragraph("<div>a block</div>");
+  doc.table({"error"}, {{"expected <number>, got <b>x</b>"}});
   doc.table({"x", "y"}, {{"-", "1."}, {"**bold**", "a|b"}});
   const std::string html = doc.html("t");
   EXPECT_NE(html.find("<h2>Step <code>one</code></h2>"), std::string::npos) << html;
@@ -216,6 +219,11 @@ TEST(ReportWriter, TheHtmlRendersTheMarkdown) {
   EXPECT_NE(html.find("<td>1</td>\n<td>2</td>"), std::string::npos) << html;
   EXPECT_NE(html.find("<p>p &lt; 0.01 and"), std::string::npos) << html;
   EXPECT_EQ(html.find("<script>"), std::string::npos) << html;
+  // Raw HTML shows as the text it is, neither dropped nor passed through.
+  EXPECT_NE(html.find("&lt;script&gt;alert(1)&lt;/script&gt;"), std::string::npos) << html;
+  EXPECT_NE(html.find("<p>&lt;div&gt;a block&lt;/div&gt;</p>"), std::string::npos) << html;
+  EXPECT_NE(html.find("<td>expected &lt;number&gt;, got &lt;b&gt;x&lt;/b&gt;</td>"), std::string::npos) << html;
+  EXPECT_EQ(html.find("raw HTML omitted"), std::string::npos) << html;
   EXPECT_NE(html.find("&amp; more"), std::string::npos) << html;
   EXPECT_NE(html.find("<td>-</td><td>1.</td>"), std::string::npos) << html;
   EXPECT_NE(html.find("<td><strong>bold</strong></td><td>a|b</td>"), std::string::npos) << html;

@@ -7,8 +7,39 @@
 #include <cstdlib>
 #include <memory>
 #include <mutex>
+#include <vector>
 
 namespace tilth::calibration::report {
+
+namespace {
+// Raw HTML in the text (an error message's "<number>", a name in angle brackets) shown as the text
+// it is: each HTML node becomes a text node of the same characters, which the renderer escapes.
+// (The renderer's default would drop it as "raw HTML omitted"; passing it through would let a
+// message inject markup.)
+void raw_html_as_text(cmark_node* doc) {
+  std::vector<cmark_node*> raw;
+  cmark_iter* it = cmark_iter_new(doc);
+  for (cmark_event_type ev; (ev = cmark_iter_next(it)) != CMARK_EVENT_DONE;) {
+    cmark_node* n = cmark_iter_get_node(it);
+    const auto type = cmark_node_get_type(n);
+    if (ev == CMARK_EVENT_ENTER && (type == CMARK_NODE_HTML_INLINE || type == CMARK_NODE_HTML_BLOCK)) raw.push_back(n);
+  }
+  cmark_iter_free(it);
+  for (cmark_node* n : raw) {
+    std::string literal = cmark_node_get_literal(n) ? cmark_node_get_literal(n) : "";
+    while (!literal.empty() && literal.back() == '\n') literal.pop_back();
+    cmark_node* text = cmark_node_new(CMARK_NODE_TEXT);
+    cmark_node_set_literal(text, literal.c_str());
+    cmark_node* replacement = text;
+    if (cmark_node_get_type(n) == CMARK_NODE_HTML_BLOCK) {
+      replacement = cmark_node_new(CMARK_NODE_PARAGRAPH);
+      cmark_node_append_child(replacement, text);
+    }
+    cmark_node_replace(n, replacement);
+    cmark_node_free(n);
+  }
+}
+}  // namespace
 
 std::string markdown_to_html(const std::string& markdown) {
   static std::once_flag registered;
@@ -19,6 +50,7 @@ std::string markdown_to_html(const std::string& markdown) {
     if (cmark_syntax_extension* e = cmark_find_syntax_extension(name)) cmark_parser_attach_syntax_extension(parser.get(), e);
   cmark_parser_feed(parser.get(), markdown.data(), markdown.size());
   const std::unique_ptr<cmark_node, decltype(&cmark_node_free)> doc(cmark_parser_finish(parser.get()), &cmark_node_free);
+  raw_html_as_text(doc.get());
   char* html = cmark_render_html(doc.get(), CMARK_OPT_DEFAULT, cmark_parser_get_syntax_extensions(parser.get()));
   std::string out = html ? html : "";
   std::free(html);

@@ -1,7 +1,7 @@
 #pragma once
 // Markdown → HTML for the report's text (GitHub-flavoured: bold, code, links, lists, tables) by
-// cmark-gfm, the reference CommonMark implementation. Raw HTML in the text is not passed through:
-// the report's text is data (names, messages), never markup.
+// cmark-gfm, the reference CommonMark implementation. Raw HTML in the text is shown as text, never
+// passed through: the report's text is data (names, messages), not markup.
 #include <string>
 
 namespace tilth::calibration::report {
