@@ -226,7 +226,8 @@ TEST(ReportWriter, TheHtmlRendersTheMarkdown) {
   EXPECT_EQ(html.find("raw HTML omitted"), std::string::npos) << html;
   EXPECT_NE(html.find("&amp; more"), std::string::npos) << html;
   EXPECT_NE(html.find("<td>-</td><td>1.</td>"), std::string::npos) << html;
-  EXPECT_NE(html.find("<td><strong>bold</strong></td><td>a|b</td>"), std::string::npos) << html;
+  // Words are left-aligned (class "t"), numbers right (the default).
+  EXPECT_NE(html.find("<td><strong>bold</strong></td><td class=\"t\">a|b</td>"), std::string::npos) << html;
   // The Markdown file keeps the text as written (a cell's "|" escaped).
   const std::string md = doc.markdown();
   EXPECT_NE(md.find("Fidelity **reduced**; run `tilth synthesize`"), std::string::npos) << md;

@@ -1,5 +1,7 @@
 #include "document.hpp"
 
+#include <cctype>
+
 #include "markdown_html.hpp"
 
 namespace tilth::calibration::report {
@@ -161,7 +163,21 @@ std::string base64(const std::string& bytes) {
   return out;
 }
 
+namespace {
+// Numbers line up on the right, words read from the left: a cell that starts like a number (a
+// digit, a sign, an interval's "[", "<", "±", "—") is numeric.
+bool looks_numeric(const std::string& s) {
+  if (s.empty()) return true;
+  const unsigned char c = static_cast<unsigned char>(s[0]);
+  if (std::isdigit(c) || c == '-' || c == '+' || c == '[' || c == '<' || c == '.') return true;
+  for (const char* prefix : {"±", "—", "−"})
+    if (s.rfind(prefix, 0) == 0) return true;
+  return false;
+}
+}  // namespace
+
 std::string Document::html(const std::string& title) const {
+  static const std::string empty;
   std::string h =
       "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" + html_escape(title) +
       "</title>\n<style>\n"
@@ -169,7 +185,7 @@ std::string Document::html(const std::string& title) const {
       ".table{overflow-x:auto}\n"
       "table{border-collapse:collapse;margin:1em 0;font-size:90%}\n"
       "th,td{border:1px solid #bbb;padding:3px 8px;text-align:right;vertical-align:top}\n"
-      "th{background:#eee}td:first-child,th:first-child{text-align:left}\n"
+      "th{background:#eee}td:first-child,th:first-child,td.t{text-align:left}\n"
       "table.summary{font-size:100%;border:2px solid #557}\n"
       "table.summary th{text-align:left;background:#eef;white-space:nowrap}table.summary td{text-align:left}\n"
       "code{background:#f3f3f3;padding:0 3px;border-radius:3px}\n"
@@ -194,8 +210,10 @@ std::string Document::html(const std::string& title) const {
         h += "</tr>\n";
         for (const auto& row : b.rows) {
           h += "<tr>";
-          for (std::size_t i = 0; i < b.header.size(); ++i)
-            h += "<td>" + markdown_inline_html(i < row.size() ? row[i] : "") + "</td>";
+          for (std::size_t i = 0; i < b.header.size(); ++i) {
+            const std::string& cell = i < row.size() ? row[i] : empty;
+            h += (i > 0 && !looks_numeric(cell) ? "<td class=\"t\">" : "<td>") + markdown_inline_html(cell) + "</td>";
+          }
           h += "</tr>\n";
         }
         h += "</table></div>\n";
