@@ -124,7 +124,10 @@ void diagnosis_section(Context& c, const nlohmann::json& diagnosis) {
     c.doc.paragraph("Generic tests along single covariates (the best shape per observable and covariate):");
     sparse_table(c.doc, shown,
                  {{"observable", [](const nlohmann::json& g) { return text(g, "observable"); }},
-                  {"covariate", [](const nlohmann::json& g) { return text(g, "covariate", "—"); }},
+                  {"covariate", [](const nlohmann::json& g) {
+                     const std::string cov = text(g, "covariate");
+                     return cov.empty() ? std::string("—") : cov;
+                   }},
                   {"shape", [](const nlohmann::json& g) { return text(g, "shape"); }},
                   p_column("p", "p_value"),
                   p_column("Bonferroni p", "p_bonferroni"),
