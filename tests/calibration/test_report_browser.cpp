@@ -218,7 +218,7 @@ TEST(ReportBrowser, ADiagnosisReportLeadsWithTheMissingEffectAndTheErrorBeforeAn
   const auto table = dom.find("<table>", section), header_end = dom.find("</tr>", table);
   const std::string header = dom.substr(table, header_end - table);
   int columns = 0;
-  for (auto p = header.find("<th>"); p != std::string::npos; p = header.find("<th>", p + 1)) ++columns;
+  for (auto p = header.find("</th>"); p != std::string::npos; p = header.find("</th>", p + 1)) ++columns;
   EXPECT_EQ(columns, 5) << header;
   for (const char* h : {"effect", "verdict", "<th>p</th>", "predicted drop", "estimate"}) EXPECT_NE(header.find(h), std::string::npos) << h;
   // The diagnosis's findings folded in their own details, before those of the candidates.

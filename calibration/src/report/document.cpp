@@ -185,7 +185,7 @@ std::string Document::html(const std::string& title) const {
       ".table{overflow-x:auto}\n"
       "table{border-collapse:collapse;margin:1em 0;font-size:90%}\n"
       "th,td{border:1px solid #bbb;padding:3px 8px;text-align:right;vertical-align:top}\n"
-      "th{background:#eee}td:first-child,th:first-child,td.t{text-align:left}\n"
+      "th{background:#eee}td:first-child,th:first-child,td.t,th.t{text-align:left}\n"
       "table.summary{font-size:100%;border:2px solid #557}\n"
       "table.summary th{text-align:left;background:#eef;white-space:nowrap}table.summary td{text-align:left}\n"
       "code{background:#f3f3f3;padding:0 3px;border-radius:3px}\n"
@@ -206,7 +206,11 @@ std::string Document::html(const std::string& title) const {
         break;
       case Block::Kind::table:
         h += "<div class=\"table\"><table>\n<tr>";
-        for (const auto& c : b.header) h += "<th>" + markdown_inline_html(c) + "</th>";
+        for (std::size_t i = 0; i < b.header.size(); ++i) {
+          // A header sits over its column as the column's first cell does.
+          const bool text = i > 0 && !b.rows.empty() && b.rows[0].size() > i && !looks_numeric(b.rows[0][i]);
+          h += (text ? "<th class=\"t\">" : "<th>") + markdown_inline_html(b.header[i]) + "</th>";
+        }
         h += "</tr>\n";
         for (const auto& row : b.rows) {
           h += "<tr>";
