@@ -191,6 +191,17 @@ EmulatorConfirmation confirm(StageObjective& obj, const EmulatorStage& st, const
 
 }  // namespace
 
+std::size_t emulator_design_points(const OptimiserOptions& o, std::size_t p) {
+  return o.design_points > 0 ? static_cast<std::size_t>(o.design_points) : std::max<std::size_t>(10 * p, 12);
+}
+std::size_t emulator_wave_points(const OptimiserOptions& o, std::size_t p) {
+  return o.wave_points > 0 ? static_cast<std::size_t>(o.wave_points) : std::max<std::size_t>(4 * p, 6);
+}
+std::size_t emulator_max_sets(const OptimiserOptions& o, std::size_t p) {
+  return o.max_evaluations > 0 ? static_cast<std::size_t>(o.max_evaluations)
+                               : emulator_design_points(o, p) + 4 * emulator_wave_points(o, p);
+}
+
 EmulatorLikelihood stage_likelihood(const EmulatorStage& stage) {
   return EmulatorLikelihood(stage.emulators, stage.y, stage.sigma, stage.priors);
 }
@@ -200,15 +211,15 @@ EmulatorStage run_emulator_stage(StageObjective& obj, const Job& job, const std:
   const std::string where = "job '" + job.path + "': " + field;
   if (p == 0) throw std::invalid_argument(where + ": the emulator needs at least one free parameter");
   const std::size_t min_sets = p + 3;
-  const std::size_t n0 = o.design_points > 0 ? static_cast<std::size_t>(o.design_points) : std::max<std::size_t>(10 * p, 12);
-  const std::size_t wave = o.wave_points > 0 ? static_cast<std::size_t>(o.wave_points) : std::max<std::size_t>(4 * p, 6);
+  const std::size_t n0 = emulator_design_points(o, p);
+  const std::size_t wave = emulator_wave_points(o, p);
   if (n0 < min_sets)
     throw std::invalid_argument(where + ".design_points: " + std::to_string(n0) + " runs cannot emulate " + std::to_string(p) +
                                 " free parameters; expected at least " + std::to_string(min_sets));
   // DEM runs one parameter set costs: its requests (replicates x distinct covariates).
   const std::size_t per_set = std::max<std::size_t>(1, plan_requests(job, obj.physical(std::vector<double>(p, 0.5)), obj.selection()).requests.size());
   const std::size_t confirm_sets = o.specimens == "common" ? 1 : static_cast<std::size_t>(o.confirm_sets);
-  std::size_t max_sets = o.max_evaluations > 0 ? static_cast<std::size_t>(o.max_evaluations) : n0 + 4 * wave;
+  std::size_t max_sets = emulator_max_sets(o, p);
   if (o.budget_runs > 0) {
     const std::size_t affordable = static_cast<std::size_t>(o.budget_runs) / per_set;
     if (affordable < n0 + confirm_sets)

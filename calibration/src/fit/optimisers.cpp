@@ -2,6 +2,8 @@
 // StageObjective, so every run is batched, memoised and recorded in the history.
 #include "tilth/calibration/fit/optimisers.hpp"
 
+#include "tilth/calibration/emulator/emulator_stage.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -18,6 +20,7 @@ int default_max_evaluations(const OptimiserOptions& o, std::size_t n_free) {
   if (o.method == "sbplx") return 150 * (p + 1);
   if (o.method == "lm") return 30 * (2 * p + 1);
   if (o.method == "global") return (o.points > 0 ? o.points : 8 * p) + 60 * (p + 1);
+  if (o.method == "emulator") return static_cast<int>(emulator_max_sets(o, static_cast<std::size_t>(p)));
   return 60 * (p + 1);
 }
 

@@ -65,6 +65,7 @@ ReportFiles write_reports(const std::string& dir, const nlohmann::json& report, 
   report::residual_section(c, report);
   report::history_section(c, report);
   report::stage_section(c, report);
+  report::emulator_section(c, report);
   report::failure_section(c, report);
   report::sensitivity_section(c, report);
   report::diagnosis_section(c, report::field(report, "diagnosis"));

@@ -28,6 +28,7 @@ void sensitivity_section(Context& c, const nlohmann::json& report);
 void diagnosis_section(Context& c, const nlohmann::json& diagnosis);
 void before_after_section(Context& c, const nlohmann::json& before_after);
 void failure_section(Context& c, const nlohmann::json& fit);
+void emulator_section(Context& c, const nlohmann::json& fit);
 void closing_note(Context& c, const nlohmann::json& fit);
 
 // Points grouped by (dataset, observable), in data order; helpers shared by sections.

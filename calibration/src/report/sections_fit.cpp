@@ -99,8 +99,9 @@ void parameter_section(Context& c, const nlohmann::json& fit) {
       else status = "fixed";
       if (flag(p, "at_bound")) status += ", at bound";
     }
-    rows.push_back({text(p, "name"), text(p, "unit"), show(value, "%.6g"), show(se), 
+    rows.push_back({text(p, "name"), text(p, "unit"), show(value, "%.6g"), show(se),
                     std::isfinite(lo) ? "[" + show(lo) + ", " + show(hi) + "]" : "—",
+                    show(number(p, "data_only_half_width")),
                     std::isfinite(lower) ? "[" + show(lower) + ", " + show(upper) + "]" : "—", text(p, "scale", "—"),
                     status});
     // Bars for the fitted ones only: a held value's "interval" is the value itself.
@@ -117,7 +118,7 @@ void parameter_section(Context& c, const nlohmann::json& fit) {
       bars.push_back({text(p, "name"), 0.0, 100 * (lo / value - 1), 100 * (hi / value - 1)});
     }
   }
-  c.doc.table({"parameter", "unit", "value", "std. error", "95% interval", "bounds", "scale", "status"}, rows);
+  c.doc.table({"parameter", "unit", "value", "std. error", "95% interval", "data-only ± (95%)", "bounds", "scale", "status"}, rows);
   if (bars.empty()) return;
   std::vector<std::vector<std::string>> data;
   std::vector<std::string> names;

@@ -37,6 +37,12 @@ namespace tilth::calibration {
 // its scatter probes (at most 100) and the diagnosis.
 inline constexpr std::uint64_t kDesignSeedBlock = 1000;
 
+// The option defaults for p free parameters: the first design, a wave, and the parameter sets in
+// all (design and four waves, unless max_evaluations says otherwise).
+std::size_t emulator_design_points(const OptimiserOptions& o, std::size_t p);
+std::size_t emulator_wave_points(const OptimiserOptions& o, std::size_t p);
+std::size_t emulator_max_sets(const OptimiserOptions& o, std::size_t p);
+
 struct EmulatorConfirmation {
   std::vector<Prediction> dem;          // per point: the mean of confirm_sets prediction sets
   std::vector<GpPrediction> emulator;   // per point at the mode
