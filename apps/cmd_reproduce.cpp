@@ -11,6 +11,7 @@
 #include "tilth/calibration/executors.hpp"
 #include "tilth/calibration/reproduce/pipeline.hpp"
 #include "tilth/calibration/reproduce/plan.hpp"
+#include "tilth/calibration/reproduce/report.hpp"
 #include "tilth/calibration/reproduce/standin.hpp"
 
 namespace {
@@ -55,6 +56,7 @@ int run(const Args& a) {
     for (const auto& f : r.report["findings"]) std::cerr << "tilth reproduce: " << f.get<std::string>() << "\n";
     std::cerr << "tilth reproduce: " << r.simulations << " simulations run, " << r.cache_hits << " from the store, "
               << r.wall_s << " s; report: " << out << "/report.html\n";
+    std::cout << "\nSummary (" << out << "/report.html):\n" << reproduction_summary_text(r);
   }
   return 0;
 }

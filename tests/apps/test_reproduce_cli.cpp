@@ -47,6 +47,18 @@ TEST(ReproduceCli, RunsWritesReportAndResumesFromItsStore) {
   EXPECT_EQ(again["timing"]["simulations"], 0);
   EXPECT_GT(again["timing"]["cache_hits"].get<int>(), 0);
   EXPECT_EQ(again["parameters"], report["parameters"]);
+
+  // Without --quiet the run ends on the report's path and its one-screen summary, in plain text:
+  // the verdict and the error before and after the added effect, with the report's numbers.
+  const CmdResult d = reproapp::tilth("reproduce --plan reference/reproduce_standin.json --out out --resume", dir);
+  ASSERT_EQ(d.status, 0) << d.output;
+  EXPECT_NE(d.output.find("Summary (out/report.html):"), std::string::npos) << d.output;
+  EXPECT_NE(d.output.find("verdict"), std::string::npos) << d.output;
+  EXPECT_NE(d.output.find("with damping_line"), std::string::npos) << d.output;
+  EXPECT_EQ(d.output.find("**"), std::string::npos) << d.output;
+  char rms[64];
+  std::snprintf(rms, sizeof rms, "%.3g", report["before_after"]["rms_after"].get<double>());
+  EXPECT_NE(d.output.find(rms), std::string::npos) << rms << "\n" << d.output;
 }
 
 TEST(ReproduceCli, MissingAndModifiedDataFilesAreNamed) {

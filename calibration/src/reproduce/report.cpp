@@ -402,6 +402,24 @@ nlohmann::json reproduction_json(const Reproduction& r) {
   return j;
 }
 
+std::string reproduction_summary_text(const Reproduction& r) {
+  // The facts are Markdown; a terminal shows them without the emphasis marks.
+  auto plain = [](std::string t) {
+    std::string out;
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      if (t[k] == '`' || (t[k] == '*' && k + 1 < t.size() && t[k + 1] == '*')) {
+        if (t[k] == '*') ++k;
+        continue;
+      }
+      out += t[k];
+    }
+    return out;
+  };
+  std::string text;
+  for (const auto& f : reproduction_summary(r)) text += plain(f.label) + ": " + plain(f.text) + "\n";
+  return text;
+}
+
 void write_reproduction_report(const std::string& dir, const Reproduction& r) {
   const nlohmann::json& j = r.report;
   const fs::path root(dir), plots_dir = root / "plots";

@@ -30,5 +30,7 @@ struct Reproduction;
 nlohmann::json reproduction_json(const Reproduction& r);
 // Writes OUT/report.md, OUT/report.html and OUT/plots/ from r (and r.report).
 void write_reproduction_report(const std::string& dir, const Reproduction& r);
+// The report's one-screen summary as plain text lines ("label: text"), for the terminal.
+std::string reproduction_summary_text(const Reproduction& r);
 
 }  // namespace tilth::calibration
