@@ -52,7 +52,7 @@ double bonded_series(const BondedOpts& o, const std::string& fidelity, const std
               "settle_s", "pstep/s", "draft_N", "se_N", "broken", "steady");
   for (double v : speeds) {
     nlohmann::json j = {{"fidelity", fidelity}, {"speed_m_s", v}, {"depth_m", o.depth}, {"seed", seed},
-                        {"threads", threads}, {"cache_dir", cache}, {"damping", o.damping},
+                        {"threads", threads}, {"cache_dir", cache}, {"effects", {{"damping_line", o.damping}}},
                         {"bonds", {{"enabled", o.bonds}}}};
     const SoilBinSpec s = soil_bin_spec_from_json(j, "bench soilbin-bonded");
     const SoilBinResult r = run_soil_bin(s);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "tilth/solver/types.hpp"
 
@@ -61,6 +62,17 @@ double damping_ratio_for_restitution(double e) {
   if (e == 1.0) return 0.0;
   const double l = std::log(e);
   return -l / std::sqrt(kPi * kPi + l * l);
+}
+
+void set_absolute_damping(ContactModel& law, double c) {
+  if (!(c >= 0.0)) throw std::invalid_argument("damping: c must be >= 0 Ns/m (got " + std::to_string(c) + ")");
+  if (c > 0.0) {
+    law.damping = DampingMode::Absolute;
+    law.cn = law.cs = c;
+  } else {
+    law.damping = DampingMode::None;
+    law.cn = law.cs = 0.0;
+  }
 }
 
 }  // namespace tilth::solver

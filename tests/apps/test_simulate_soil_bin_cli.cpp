@@ -25,7 +25,7 @@ void write(const fs::path& p, const nlohmann::json& j) { cliapp::write_json(p, j
 // The reduced bin at 2.5 m/s: a short cut (~1,500 steps).
 nlohmann::json bin(const nlohmann::json& damping) {
   return {{"kind", "soil_bin"}, {"fidelity", "reduced"}, {"seed", 3}, {"speed_m_s", 2.5}, {"depth_m", 0.2},
-          {"bonds", {{"enabled", true}}}, {"damping", damping}, {"cache_dir", "cache"}};
+          {"bonds", {{"enabled", true}}}, {"effects", {{"damping_line", damping}}}, {"cache_dir", "cache"}};
 }
 
 }  // namespace
@@ -56,12 +56,13 @@ TEST(SimulateSoilBinCli, WritesResultAndClampedDampingLineIsOffAboveItsZero) {
 TEST(SimulateSoilBinCli, BadFieldExitsTwoNamingFileAndField) {
   const auto dir = temp_dir("bad");
   auto j = bin("off");
-  j["damping"] = "sometimes";
+  j["effects"] = {{"damping_line", "sometimes"}};
   write(dir / "bad.json", j);
   const CmdResult r = run_in("simulate bad.json", dir);
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("bad.json"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("damping"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("effects.damping_line"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("\"paper\""), std::string::npos) << "names the allowed values: " << r.err;
   auto k = bin("off");
   k["bin"] = {{"width", -1.0}};
   write(dir / "neg.json", k);

@@ -16,7 +16,7 @@ inline double soil_bin_draft(nlohmann::json j, std::uint64_t seed) {
   j["seed"] = seed;
   j["threads"] = 1;
   j["cache_dir"] = ::testing::TempDir() + "/tilth_soil_bin_trend_cache";
-  if (!j.contains("damping")) j["damping"] = "off";  // the trends of Figs. 8-10 are without damping
+  if (!j.contains("effects")) j["effects"] = {{"damping_line", "off"}};  // the trends of Figs. 8-10 are without damping
   if (!j.contains("bin")) j["bin"] = {{"length", 0.8}, {"width", 0.4}, {"height", 0.35}};
   const SoilBinSpec s = soil_bin_spec_from_json(j, "trend test");
   const SoilBinResult r = run_soil_bin(s);

@@ -32,7 +32,8 @@ TEST(SoilBinInput, ErrorsNameTheField) {
   EXPECT_NE(error_of(R"({"fidelity": "huge"})").find("fidelity"), std::string::npos);
   EXPECT_NE(error_of(R"({"bin": {"lenght": 1}})").find("bin.lenght: unknown field"), std::string::npos);
   EXPECT_NE(error_of(R"({"tool": {"generator": {"rake_deg": 0}}})").find("tool.generator.rake_deg"), std::string::npos);
-  EXPECT_NE(error_of(R"({"damping": "sometimes"})").find("damping"), std::string::npos);
+  EXPECT_NE(error_of(R"({"effects": {"damping_line": "sometimes"}})").find("bin.json: effects.damping_line: unknown preset"), std::string::npos);
+  EXPECT_NE(error_of(R"({"effects": {"capillary": {"water": 0.7}}})").find("bin.json: effects.capillary.water: must be in [0, 0.45]"), std::string::npos);
   EXPECT_NE(error_of(R"({"soil": {"porosity": 0.95}})").find("soil.porosity"), std::string::npos);
   const std::string obj = ::testing::TempDir() + "/flat.obj";
   std::ofstream(obj) << "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n";

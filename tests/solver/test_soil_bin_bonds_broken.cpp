@@ -12,7 +12,7 @@ using namespace tilth::solver;
 
 TEST(SoilBinBonds, PathLosesMoreBondsThanTheRestAndTheSplitAddsUp) {
   const nlohmann::json j = {{"fidelity", "reduced"}, {"seed", 1}, {"threads", 1}, {"speed_m_s", 2.1}, {"depth_m", 0.25},
-                            {"damping", "off"}, {"bonds", {{"enabled", true}}},
+                            {"effects", {{"damping_line", "off"}}}, {"bonds", {{"enabled", true}}},
                             {"cache_dir", ::testing::TempDir() + "/tilth_soil_bin_bonds_cache"}};
   const SoilBinResult r = run_soil_bin(soil_bin_spec_from_json(j, "bonds test"));
   ASSERT_FALSE(std::isnan(r.bonds_broken_fraction));

@@ -24,8 +24,8 @@ TEST(SoilBinFiles, PaperFidelityHoldsTenThousandBallsInThePapersBin) {
   EXPECT_DOUBLE_EQ(s.width, 1.0);
   EXPECT_DOUBLE_EQ(s.height, 0.45);
   EXPECT_TRUE(s.bonds);
-  EXPECT_DOUBLE_EQ(s.damping.c0, 31.5);
-  EXPECT_DOUBLE_EQ(s.damping.c1, -13.6);
+  EXPECT_DOUBLE_EQ(effect_value(s.effects, "damping_line", "c0"), 31.5);
+  EXPECT_DOUBLE_EQ(effect_value(s.effects, "damping_line", "c1"), -13.6);
   const double a = s.sizes.r_min, b = s.sizes.r_max;
   EXPECT_NEAR(b / a, 1.3, 1e-3);
   const double mean_v = 4.0 / 3.0 * kPi * (std::pow(b, 4) - std::pow(a, 4)) / (4.0 * (b - a));
@@ -42,8 +42,14 @@ TEST(SoilBinFiles, PaperFidelityHoldsTenThousandBallsInThePapersBin) {
 
 TEST(SoilBinFiles, DampingDefaultsToThePapersLineAndCanBeSwitchedOff) {
   const SoilBinSpec d = soil_bin_spec_from_json(nlohmann::json::object(), "default.json");
-  EXPECT_DOUBLE_EQ(d.damping.at(0.8), 31.5 - 13.6 * 0.8);
-  EXPECT_DOUBLE_EQ(d.damping.at(2.8), 0.0);  // clamped at zero above 31.5 / 13.6 = 2.32 m/s
-  const SoilBinSpec off = soil_bin_spec_from_json({{"damping", "off"}}, "off.json");
-  EXPECT_DOUBLE_EQ(off.damping.at(0.8), 0.0);
+  const EffectSet on(d.effects, "default.json", "soil_bin");
+  EXPECT_DOUBLE_EQ(on.dashpot(0.8), 31.5 - 13.6 * 0.8);
+  EXPECT_DOUBLE_EQ(on.dashpot(2.8), 0.0);  // clamped at zero above 31.5 / 13.6 = 2.32 m/s
+  const SoilBinSpec off = soil_bin_spec_from_json({{"effects", {{"damping_line", "off"}}}}, "off.json");
+  EXPECT_DOUBLE_EQ(EffectSet(off.effects, "off.json", "soil_bin").dashpot(0.8), 0.0);
+  // The paper's line by its preset name, and a line of one's own.
+  const SoilBinSpec paper = soil_bin_spec_from_json({{"effects", {{"damping_line", "paper"}}}}, "paper.json");
+  EXPECT_DOUBLE_EQ(EffectSet(paper.effects, "paper.json", "soil_bin").dashpot(1.0), 31.5 - 13.6);
+  const SoilBinSpec own = soil_bin_spec_from_json({{"effects", {{"damping_line", {{"c0", 10.0}}}}}}, "own.json");
+  EXPECT_DOUBLE_EQ(EffectSet(own.effects, "own.json", "soil_bin").dashpot(3.0), 10.0);  // c1 left out: 0
 }

@@ -12,11 +12,11 @@
 
 TEST(SoilBinTrend, DampingRaisesLowSpeedDraftAndNothingAbove232) {
   const nlohmann::json kLongBin = {{"length", 2.0}, {"width", 0.4}, {"height", 0.35}};
-  const auto low = tilth::solver::testing::soil_bin_trend({{"speed_m_s", 0.8}, {"bin", kLongBin}, {"damping", "off"}},
-                                                          {{"speed_m_s", 0.8}, {"bin", kLongBin}, {"damping", "paper"}}, 3);
+  const auto low = tilth::solver::testing::soil_bin_trend({{"speed_m_s", 0.8}, {"bin", kLongBin}, {"effects", {{"damping_line", "off"}}}},
+                                                          {{"speed_m_s", 0.8}, {"bin", kLongBin}, {"effects", {{"damping_line", "paper"}}}}, 3);
   EXPECT_GT(low.high - low.low, 3.0 * low.se);
   EXPECT_GT(low.high - low.low, 2.0 * low.noise);
-  const double off = tilth::solver::testing::soil_bin_draft({{"speed_m_s", 2.8}, {"depth_m", 0.15}, {"damping", "off"}}, 1);
-  const double on = tilth::solver::testing::soil_bin_draft({{"speed_m_s", 2.8}, {"depth_m", 0.15}, {"damping", "paper"}}, 1);
+  const double off = tilth::solver::testing::soil_bin_draft({{"speed_m_s", 2.8}, {"depth_m", 0.15}, {"effects", {{"damping_line", "off"}}}}, 1);
+  const double on = tilth::solver::testing::soil_bin_draft({{"speed_m_s", 2.8}, {"depth_m", 0.15}, {"effects", {{"damping_line", "paper"}}}}, 1);
   EXPECT_EQ(off, on);
 }

@@ -58,6 +58,10 @@ void register_capillary_effect() {
   e.constants = {{"capillary_surface_tension", 0.072}, {"capillary_grain_radius_m", 2.5e-4}};
   e.covariates = {"depth_m", "normal_stress_Pa", "confining_Pa"};
   e.analytic_surrogate = capillary_surrogate;
+  e.solver_part = "capillary";
+  e.solver_parameters = {{"capillary_water", "water"},
+                         {"capillary_surface_tension", "surface_tension"},
+                         {"capillary_grain_radius_m", "grain_radius_m"}};
   register_effect(std::move(e));
 }
 

@@ -84,6 +84,11 @@ void register_damping_line_effect() {
                    true});
     return out;
   };
+  e.solver_part = "damping_line";
+  e.solver_parameters = {{"damping_c0", "c0"}, {"damping_c1", "c1"}};
+  // The line is a function of the tool's speed (the paper's eq. 6, fitted per tillage speed); the
+  // paper calibrated the quasi-static tests without it, so it acts in the soil bin only.
+  e.dem_scenarios = {"soil_bin"};
   register_effect(std::move(e));
 }
 

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <mutex>
@@ -7,6 +8,7 @@
 #include "tilth/calibration/effects/effect.hpp"
 
 #include "tilth/calibration/data/names.hpp"
+#include "tilth/solver/effect_parts.hpp"
 
 namespace tilth::calibration {
 
@@ -20,6 +22,32 @@ EffectRegistry& effect_registry() {
   return r;
 }
 
+// The solver part exists, every mapped name is one of ours and one of the part's, and a fit's
+// bounds lie inside the values the part's law is valid for.
+void validate_solver_part(const Effect& e, const std::string& where) {
+  if (e.solver_part.empty()) {
+    if (!e.solver_parameters.empty()) throw std::invalid_argument(where + ": solver_parameters without a solver_part");
+    return;
+  }
+  const solver::EffectPartType* part = solver::find_effect_part(e.solver_part);
+  if (!part) throw std::invalid_argument(where + ": solver_part: no solver effect part '" + e.solver_part + "'");
+  if (e.solver_parameters.empty()) throw std::invalid_argument(where + ": solver_parameters: expected at least one");
+  for (const auto& [ours, theirs] : e.solver_parameters) {
+    const auto p = std::find_if(e.parameters.begin(), e.parameters.end(), [&](const auto& q) { return q.name == ours; });
+    if (p == e.parameters.end() && !e.constants.count(ours))
+      throw std::invalid_argument(where + ": solver_parameters: '" + ours + "' is neither a parameter nor a constant");
+    const auto t = std::find_if(part->parameters.begin(), part->parameters.end(), [&](const auto& q) { return q.name == theirs; });
+    if (t == part->parameters.end())
+      throw std::invalid_argument(where + ": solver_parameters: part '" + part->name + "' has no parameter '" + theirs + "'");
+    if (p != e.parameters.end() && (p->lower < t->lower || p->upper > t->upper))
+      throw std::invalid_argument(where + ": parameter '" + ours + "': bounds leave the solver part's [" + std::to_string(t->lower) +
+                                  ", " + std::to_string(t->upper) + "]");
+  }
+  for (const auto& kind : e.dem_scenarios)
+    if (!part->can_act_in(kind))
+      throw std::invalid_argument(where + ": dem_scenarios: part '" + part->name + "' cannot act in '" + kind + "'");
+}
+
 void validate(const Effect& e) {
   const std::string where = "effect '" + e.name + "'";
   if (e.name.empty()) throw std::invalid_argument("effect registration: name is empty");
@@ -27,6 +55,7 @@ void validate(const Effect& e) {
   if (e.name == "best") throw std::invalid_argument("effect registration: 'best' is reserved (--add best)");
   if (e.parameters.empty()) throw std::invalid_argument(where + ": parameters: expected at least one");
   if (e.citation.empty()) throw std::invalid_argument(where + ": citation: expected the published model it follows");
+  validate_solver_part(e, where);
   std::set<std::string> seen;
   for (const auto& p : e.parameters) {
     const std::string pw = where + ": parameter '" + p.name + "'";
@@ -54,6 +83,10 @@ void validate(const Effect& e) {
   }
 }
 }  // namespace
+
+bool Effect::acts_in_dem(const std::string& scenario_kind) const {
+  return dem_scenarios.empty() || std::find(dem_scenarios.begin(), dem_scenarios.end(), scenario_kind) != dem_scenarios.end();
+}
 
 StepRule EffectParameter::resolved_step_rule() const {
   if (step_rule != StepRule::Auto) return step_rule;
@@ -104,6 +137,16 @@ nlohmann::json Effect::to_json() const {
                                {"meaning", p.meaning}});
   j["constants"] = constants;
   j["analytic_surrogate"] = static_cast<bool>(analytic_surrogate);
+  if (!solver_part.empty()) {
+    nlohmann::json part = {{"name", solver_part}, {"parameters", solver_parameters}};
+    if (const auto* t = solver::find_effect_part(solver_part)) {
+      nlohmann::json acts = nlohmann::json::array();
+      for (const auto& k : t->acts_in)
+        if (acts_in_dem(k)) acts.push_back(k);
+      part["scenarios"] = acts;
+    }
+    j["solver_part"] = part;
+  }
   return j;
 }
 

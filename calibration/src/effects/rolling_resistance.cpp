@@ -39,6 +39,8 @@ void register_rolling_resistance_effect() {
   e.parameters = {p};
   e.covariates = {"depth_m", "normal_stress_Pa", "confining_Pa"};
   e.analytic_surrogate = rolling_surrogate;
+  e.solver_part = "rolling_resistance";
+  e.solver_parameters = {{"rolling_mu_r", "mu_r"}};
   register_effect(std::move(e));
 }
 

@@ -47,6 +47,8 @@ void register_tool_friction_effect() {
   e.parameters = {p};
   e.covariates = {"depth_m", "speed_m_s"};
   e.analytic_surrogate = tool_friction_surrogate;
+  e.solver_part = "tool_friction";
+  e.solver_parameters = {{"tool_mu_ratio", "mu_ratio"}};
   register_effect(std::move(e));
 }
 

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <functional>
 
+#include "dem_effect_blocks.hpp"
 #include "dem_static_params.hpp"
 #include "tilth/calibration/models/dem_static.hpp"
 #include "tilth/solver/scenarios/shear_box.hpp"
@@ -31,14 +32,9 @@ SimulationResult run_static_simulation(const SimulationRequest& r, const std::st
     spec.mu = param(r, "mu", spec.mu);
     spec.porosity = param(r, "porosity", spec.porosity);
     spec.density = param(r, "density", spec.density);
-    // The damping line c(v) is a function of the tool's speed (the paper's eq. 6, fitted per
-    // tillage speed); a quasi-static test has no tool, and the paper calibrated both tests without
-    // it. damping_c0/c1 are accepted and leave these tests undamped, like tool_mu_ratio.
-    spec.damping_c0 = spec.damping_c1 = 0.0;
-    spec.rolling_mu_r = param(r, "rolling_mu_r", 0.0);
-    spec.capillary_water = param(r, "capillary_water", 0.0);
-    spec.capillary_surface_tension = param(r, "capillary_surface_tension", spec.capillary_surface_tension);
-    spec.capillary_grain_radius = param(r, "capillary_grain_radius_m", spec.capillary_grain_radius);
+    // The effects that act here (an effect whose part cannot, e.g. the tool's, is accepted and
+    // changes nothing: the test has nothing for it to act on).
+    spec.effects = dem_effect_blocks(r, sim, sim.substr(sim.find('.') + 1));
     read_bond(r, spec.bond);
     spec.seed = r.seed;
     spec.threads = threads < 1 ? 1 : threads;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "dem_effect_blocks.hpp"
 #include "tilth/solver/scenarios/soil_bin.hpp"
 #include "tilth/solver/version.hpp"
 
@@ -48,15 +49,10 @@ json soil_bin_json(const SimulationRequest& req, int threads) {
   bool bonds = any_pb;
   if (sc.contains("bonds") && sc.at("bonds").contains("enabled")) bonds = sc.at("bonds").at("enabled").get<bool>();
   if (bonds || any_pb) j["bonds"]["enabled"] = bonds;
-  if (P.count("damping_c0") || P.count("damping_c1"))
-    j["damping"] = {{"c0", P.count("damping_c0") ? P.at("damping_c0") : 0.0}, {"c1", P.count("damping_c1") ? P.at("damping_c1") : 0.0}};
-  else
-    j["damping"] = "off";  // damping is a fit parameter here: none given, none applied
-  put("effects", "rolling_mu_r", "rolling_mu_r");
-  put("effects", "capillary_water", "capillary_water");
-  put("effects", "capillary_surface_tension", "capillary_surface_tension");
-  put("effects", "capillary_grain_radius_m", "capillary_grain_radius_m");
-  put("effects", "tool_mu_ratio", "tool_mu_ratio");
+  // Every effect's block, its parameters absent at the part's neutral value: an effect is on only
+  // when the request sets it (the scenario's own default damping line included).
+  j["effects"] = json::object();
+  for (const auto& [part, block] : detail::dem_effect_blocks(req, "dem.soil_bin", "soil_bin")) j["effects"][part] = block;
   return j;
 }
 

@@ -8,21 +8,18 @@
 
 #include <nlohmann/json.hpp>
 
+#include "dem_effect_blocks.hpp"
 #include "tilth/calibration/simulation.hpp"
 #include "tilth/solver/bond.hpp"
 
 namespace tilth::calibration::detail {
 
-// The registry's ball-ball effects act here as in the soil bin (rolling resistance, liquid
-// bridges); the tool's (tool_mu_ratio, and the damping line, a function of tool speed) are
-// accepted and have nothing to act on: the static tests have no tool.
+// The soil's parameters, and every registered effect's (dem_effect_blocks.hpp passes those on).
 inline void check_parameter_names(const SimulationRequest& r, const std::string& sim) {
-  static const std::set<std::string> known{"E_c",        "kappa",      "mu",           "pb_sigma",        "pb_tau",
-                                           "pb_lambda",  "pb_kn",      "pb_ks",        "porosity",        "density",
-                                           "damping_c0", "damping_c1", "rolling_mu_r", "capillary_water", "capillary_surface_tension", "capillary_grain_radius_m",
-                                           "tool_mu_ratio"};
+  static const std::set<std::string> known{"E_c",   "kappa", "mu",       "pb_sigma", "pb_tau",
+                                           "pb_lambda", "pb_kn", "pb_ks", "porosity", "density"};
   for (const auto& [name, value] : r.parameters)
-    if (!known.count(name)) throw std::invalid_argument(sim + ": unknown parameter '" + name + "'");
+    if (!known.count(name) && !is_effect_input(name)) throw std::invalid_argument(sim + ": unknown parameter '" + name + "'");
 }
 
 inline double param(const SimulationRequest& r, const std::string& name, double fallback) {

@@ -3,20 +3,22 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
+#include "tilth/solver/effect_parts.hpp"
 #include "tilth/solver/system.hpp"
 
 namespace tilth::solver {
 
 CapillaryBridge::CapillaryBridge(CapillaryParams p) : p_(p) {
-  if (!(p_.water >= 0.0 && p_.water < 1.0)) throw std::invalid_argument("capillary_water: must be in [0, 1) (got " + std::to_string(p_.water) + ")");
-  if (!(p_.surface_tension > 0.0)) throw std::invalid_argument("capillary_surface_tension: must be > 0 N/m");
+  if (!(p_.water >= 0.0 && p_.water < 1.0)) throw std::invalid_argument("capillary water: must be in [0, 1) (got " + std::to_string(p_.water) + ")");
+  if (!(p_.surface_tension > 0.0)) throw std::invalid_argument("capillary surface_tension: must be > 0 N/m");
   if (!(p_.contact_angle_rad >= 0.0 && p_.contact_angle_rad < kPi / 2)) throw std::invalid_argument("capillary contact angle: must be in [0, pi/2)");
   if (!(p_.porosity > 0.0 && p_.porosity < 1.0)) throw std::invalid_argument("capillary porosity: must be in (0, 1)");
   if (!(p_.coordination > 0.0)) throw std::invalid_argument("capillary coordination: must be > 0");
-  if (!(p_.grain_radius >= 0.0)) throw std::invalid_argument("capillary_grain_radius_m: must be >= 0 m (0: the balls are the grains)");
+  if (!(p_.grain_radius >= 0.0)) throw std::invalid_argument("capillary grain_radius_m: must be >= 0 m (0: the balls are the grains)");
 }
 
 void CapillaryBridge::attach(System& system) { off_ = system.pairs().add_field("capillary_bridge", 1, /*odd=*/false); }
@@ -81,6 +83,42 @@ void CapillaryBridge::add_forces(System& sys, ForceSink& sink) {
     sink.add_force(tid, b, Fb);
     sink.add_force(tid, a, -Fb);
   });
+}
+
+namespace {
+// The effect part: adds the CapillaryBridge ContactPart when water > 0, with the specimen's porosity.
+class CapillaryEffect final : public EffectPart {
+ public:
+  explicit CapillaryEffect(CapillaryParams p) : p_(p) {}
+  void add_contact_parts(System& system, const EffectSite& site) const override {
+    if (!(p_.water > 0.0)) return;
+    CapillaryParams p = p_;
+    p.porosity = site.porosity;
+    system.add_part(std::make_unique<CapillaryBridge>(p));
+  }
+
+ private:
+  CapillaryParams p_;
+};
+}  // namespace
+
+void register_capillary_part() {
+  EffectPartType t;
+  t.name = "capillary";
+  t.description = "liquid-bridge cohesion between balls from the volumetric water content (Willett et al. 2000)";
+  // Water below 0.45: at most the pore volume of the packings the scenarios make (porosity < 0.45).
+  t.parameters = {{"water", "-", 0.0, 0.45, 0.0, "volumetric water content (water volume per bulk volume)"},
+                  {"surface_tension", "N/m", 1e-4, 1.0, 0.072, "surface tension of the liquid (water at ~20 C: 0.072)"},
+                  {"grain_radius_m", "m", 0.0, 0.1, 2.5e-4, "radius of the real grains behind a ball (0: the balls are the grains)"}};
+  t.acts_in = {"soil_bin", "shear_box", "triaxial"};
+  t.make = [](const EffectValues& v) {
+    CapillaryParams p;
+    p.water = v.at("water");
+    p.surface_tension = v.at("surface_tension");
+    p.grain_radius = v.at("grain_radius_m");
+    return std::make_unique<CapillaryEffect>(p);
+  };
+  register_effect_part(std::move(t));
 }
 
 }  // namespace tilth::solver

@@ -2,15 +2,17 @@
 #include "tilth/solver/effects/rolling_resistance.hpp"
 
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
+#include "tilth/solver/effect_parts.hpp"
 #include "tilth/solver/system.hpp"
 
 namespace tilth::solver {
 
 RollingResistance::RollingResistance(RollingResistanceParams p) : p_(p) {
-  if (!(p_.mu_r >= 0.0)) throw std::invalid_argument("rolling_mu_r: must be >= 0 (got " + std::to_string(p_.mu_r) + ")");
+  if (!(p_.mu_r >= 0.0)) throw std::invalid_argument("rolling_resistance mu_r: must be >= 0 (got " + std::to_string(p_.mu_r) + ")");
   if (!(p_.eta_r >= 0.0)) throw std::invalid_argument("rolling eta_r: must be >= 0 (got " + std::to_string(p_.eta_r) + ")");
 }
 
@@ -68,6 +70,33 @@ void RollingResistance::add_forces(System& sys, ForceSink& sink) {
     sink.add_torque(tid, b, Mt);
     sink.add_torque(tid, a, -Mt);
   });
+}
+
+namespace {
+// The effect part: adds the RollingResistance ContactPart when mu_r > 0.
+class RollingResistanceEffect final : public EffectPart {
+ public:
+  explicit RollingResistanceEffect(RollingResistanceParams p) : p_(p) {}
+  void add_contact_parts(System& system, const EffectSite& /*site*/) const override {
+    if (p_.mu_r > 0.0) system.add_part(std::make_unique<RollingResistance>(p_));
+  }
+
+ private:
+  RollingResistanceParams p_;
+};
+}  // namespace
+
+void register_rolling_resistance_part() {
+  EffectPartType t;
+  t.name = "rolling_resistance";
+  t.description = "rolling-friction torque between touching balls (Ai et al. 2011, type C)";
+  t.parameters = {{"mu_r", "-", 0.0, 1.0, 0.0, "rolling-friction coefficient (torque arm as a fraction of R*)"},
+                  {"eta_r", "-", 0.0, 1.0, 0.3, "viscous ratio of the rolling dashpot (Ai et al. use 0.3)"}};
+  t.acts_in = {"soil_bin", "shear_box", "triaxial"};
+  t.make = [](const EffectValues& v) {
+    return std::make_unique<RollingResistanceEffect>(RollingResistanceParams{v.at("mu_r"), v.at("eta_r")});
+  };
+  register_effect_part(std::move(t));
 }
 
 }  // namespace tilth::solver

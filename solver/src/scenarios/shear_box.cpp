@@ -67,9 +67,9 @@ ShearBoxResult run_shear_box(const ShearBoxSpec& sp) {
   ShearBoxResult res;
   res.specimen_from_cache = spc.from_cache;
   res.balls = s.balls.size();
-  const double c = detail::test_damping(sp, sp.shear_velocity);
+  const double c = detail::test_damping(sp, "shear_box", sp.shear_velocity);
   const ContactModel wall = detail::set_test_contact_law(s, sp, c);
-  detail::add_contact_effects(s, sp);
+  detail::add_contact_effects(s, sp, "shear_box");
 
   // Walls: the lower half (bottom plane + four quads) moves; the upper half and the plate do not
   // (the plate only along z, by its servo).

@@ -10,9 +10,7 @@
 #include <utility>
 
 #include "soil_bin_internal.hpp"
-#include "tilth/solver/effects/capillary.hpp"
-#include "tilth/solver/effects/rolling_resistance.hpp"
-#include "tilth/solver/effects/tool_friction.hpp"
+#include "tilth/solver/effect_parts.hpp"
 #include "tilth/solver/specimen.hpp"
 #include "tilth/solver/tool.hpp"
 
@@ -48,6 +46,8 @@ SoilBinResult run_soil_bin(const SoilBinSpec& spec) {
     bad(spec, "tool_y", "the tool (y from " + std::to_string(ty + body.lo.y()) + " to " + std::to_string(ty + body.hi.y()) +
                             " m) lies outside the bin (width " + std::to_string(spec.width) + " m)");
 
+  const EffectSet effects(spec.effects, spec.source, "soil_bin");  // built once, before the cut
+  const double c_dashpot = effects.dashpot(spec.speed);
   SoilBinResult res;
   detail::Specimen sp;
   detail::build_specimen(spec, sp);
@@ -67,13 +67,12 @@ SoilBinResult run_soil_bin(const SoilBinSpec& spec) {
   if (spec.depth - (body.hi.z() - body.lo.z()) > 0.0)
     bad(spec, "depth_m", "the tool is only " + std::to_string(body.hi.z() - body.lo.z()) + " m tall, less than the depth");
 
-  // Bonds on the settled packing (before the tool exists), with the contacts' dashpot c(v).
+  // Bonds on the settled packing (before the tool exists), with the contacts' dashpot.
   BondPart* bonds = nullptr;
   if (spec.bonds) {
     BondModel bm = spec.bond;
-    const double cb = spec.damping.at(spec.speed);
-    bm.damping = cb > 0.0 ? DampingMode::Absolute : DampingMode::None;
-    bm.cn = bm.cs = cb;
+    bm.damping = c_dashpot > 0.0 ? DampingMode::Absolute : DampingMode::None;
+    bm.cn = bm.cs = c_dashpot;
     bm.validate(spec.source + ": bonds");
     bonds = &install_bonds(sys, bm);
   }
@@ -97,23 +96,24 @@ SoilBinResult run_soil_bin(const SoilBinSpec& spec) {
   sys.options.local_damping = 0.0;
   sys.walls[0].position.x() = -100.0;
   const double x_front0 = -0.5 * rmax;  // the tool's front clears the soil face at the start
-  Wall tool = Wall::from_mesh("tool", mesh, tool_contact_material(spec.tool_kn, spec.tool_ks, spec.mu, spec.tool_mu_ratio),
-                              Vec3(x_front0 - body.hi.x(), ty, zt - body.lo.z()));
+  // The tool's own stiffness (the paper's mesh: Kn 1e9, Ks 0.5e9 N/m, limited by
+  // SystemOptions::wall_stiffness_cap, see docs/solver.md) and the ball-ball mu, unless a part changes it.
+  ContactModel tool_material;
+  tool_material.stiffness = StiffnessMode::Fixed;
+  tool_material.kn = spec.tool_kn;
+  tool_material.ks = spec.tool_ks;
+  tool_material.mu = spec.mu;
+  effects.set_tool_material(tool_material);
+  Wall tool = Wall::from_mesh("tool", mesh, tool_material, Vec3(x_front0 - body.hi.x(), ty, zt - body.lo.z()));
   tool.rotation = rot;
   const std::size_t tw = sys.add_wall(std::move(tool));
-  std::vector<std::size_t> damped;
-  for (std::size_t w = 0; w < sys.walls.size(); ++w) damped.push_back(w);
-  apply_damping_line(sys, spec.damping, spec.speed, damped);
-  res.c_damping = spec.damping.at(spec.speed);
-  if (spec.rolling_mu_r > 0.0) sys.add_part(std::make_unique<RollingResistance>(RollingResistanceParams{spec.rolling_mu_r, 0.3}));
-  if (spec.capillary_water > 0.0) {
-    CapillaryParams cp;
-    cp.water = spec.capillary_water;
-    cp.surface_tension = spec.capillary_surface_tension;
-    cp.grain_radius = spec.capillary_grain_radius;
-    cp.porosity = std::clamp(1.0 - vs / (spec.length * spec.width * sp.surface_z), 0.05, 0.95);
-    sys.add_part(std::make_unique<CapillaryBridge>(cp));
-  }
+  // The parts' dashpot in every contact and wall contact (the bonds got it above).
+  set_absolute_damping(sys.contact, c_dashpot);
+  for (Wall& w : sys.walls) set_absolute_damping(w.material, c_dashpot);
+  res.c_damping = c_dashpot;
+  EffectSite site;
+  site.porosity = std::clamp(1.0 - vs / (spec.length * spec.width * sp.surface_z), 0.05, 0.95);
+  effects.add_contact_parts(sys, site);
   sys.prepare();
   sys.walls[tw].velocity = Vec3(spec.speed, 0.0, 0.0);
   res.dt = sys.dt();

@@ -137,7 +137,6 @@ SoilBinSpec soil_bin_spec_from_json(const json& j, const std::string& source) {
     s.tool_y = finite(t, "y", s.tool_y);
     s.tool_kn = finite(t, "kn", s.tool_kn);
     s.tool_ks = finite(t, "ks", s.tool_ks);
-    s.tool_mu_ratio = finite(t, "mu_ratio", s.tool_mu_ratio);
     t.finish();
   }
   if (r.has("bonds")) {
@@ -150,32 +149,7 @@ SoilBinSpec soil_bin_spec_from_json(const json& j, const std::string& source) {
     s.bond.lambda = finite(b, "pb_lambda", s.bond.lambda);
     b.finish();
   }
-  if (r.has("damping")) {
-    const json& d = r.raw("damping");
-    if (d.is_string()) {
-      const std::string v = d.get<std::string>();
-      if (v == "paper")
-        s.damping = DampingLine::paper();
-      else if (v == "off")
-        s.damping = DampingLine{};
-      else
-        r.fail("damping", "expected \"paper\", \"off\" or {\"c0\": .., \"c1\": ..}");
-    } else {
-      ObjectReader dr(d, source, "damping");
-      s.damping.c0 = finite(dr, "c0", s.damping.c0);
-      s.damping.c1 = finite(dr, "c1", s.damping.c1);
-      dr.finish();
-    }
-  }
-  if (r.has("effects")) {
-    ObjectReader e = r.object("effects");
-    s.rolling_mu_r = finite(e, "rolling_mu_r", s.rolling_mu_r);
-    s.capillary_water = finite(e, "capillary_water", s.capillary_water);
-    s.capillary_surface_tension = finite(e, "capillary_surface_tension", s.capillary_surface_tension);
-    s.capillary_grain_radius = finite(e, "capillary_grain_radius_m", s.capillary_grain_radius);
-    s.tool_mu_ratio = finite(e, "tool_mu_ratio", s.tool_mu_ratio);
-    e.finish();
-  }
+  if (r.has("effects")) s.effects = read_effect_blocks(r.raw("effects"), source, "soil_bin", s.effects);
   if (r.has("numerics")) {
     ObjectReader n = r.object("numerics");
     s.dt_safety = finite(n, "dt_safety", s.dt_safety);
@@ -209,13 +183,9 @@ void validate_soil_bin(const SoilBinSpec& s) {
   if (!(s.depth < s.height)) bad("depth_m", "the tool (" + std::to_string(s.depth) + " m) would be deeper than the soil (bin.height " + std::to_string(s.height) + " m)");
   if (!(s.tool_kn > 0.0)) bad("tool.kn", "must be > 0 N/m");
   if (!(s.tool_ks >= 0.0)) bad("tool.ks", "must be >= 0 N/m");
-  if (!(s.tool_mu_ratio >= 0.0)) bad("tool.mu_ratio", "must be >= 0");
   if (!(s.mesh_scale > 0.0)) bad("tool.mesh_scale", "must be > 0");
   if (!std::isnan(s.tool_y) && !(s.tool_y > 0.0 && s.tool_y < s.width)) bad("tool.y", "must lie inside the bin (0, bin.width)");
-  if (!(s.rolling_mu_r >= 0.0)) bad("effects.rolling_mu_r", "must be >= 0");
-  if (!(s.capillary_water >= 0.0 && s.capillary_water < 0.5)) bad("effects.capillary_water", "must be in [0, 0.5)");
-  if (!(s.capillary_surface_tension > 0.0)) bad("effects.capillary_surface_tension", "must be > 0 N/m");
-  if (!(s.capillary_grain_radius >= 0.0)) bad("effects.capillary_grain_radius_m", "must be >= 0 m (0: the balls are the grains)");
+  validate_effect_blocks(s.effects, s.source, "soil_bin");
   if (!(s.end_margin >= 0.0 && s.end_margin < 0.8 * s.length)) bad("numerics.end_margin_m", "must be in [0, 0.8 bin.length)");
   if (!(s.settle_time_s > 0.0)) bad("numerics.settle_time_s", "must be > 0 s");
   if (!(s.dt_safety > 0.0 && s.dt_safety <= 1.0)) bad("numerics.dt_safety", "must be in (0, 1]");

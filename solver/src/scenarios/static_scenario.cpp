@@ -54,7 +54,8 @@ std::vector<std::uint64_t> read_seeds(ObjectReader& r) {
   return out;
 }
 
-void read_physics(ObjectReader& r, StaticTestSpec& s, const std::filesystem::path& base) {
+void read_physics(ObjectReader& r, StaticTestSpec& s, const std::filesystem::path& base, const std::string& source,
+                  const std::string& kind) {
   s.fidelity = r.string("fidelity", s.fidelity);
   if (s.fidelity != "reduced" && s.fidelity != "paper")
     r.fail(r.field("fidelity"), "expected \"reduced\" or \"paper\" (got \"" + s.fidelity + "\")");
@@ -95,12 +96,7 @@ void read_physics(ObjectReader& r, StaticTestSpec& s, const std::filesystem::pat
     m.install_gap = b.non_negative("install_gap", m.install_gap);
     b.finish();
   }
-  if (r.has("damping")) {
-    ObjectReader d = r.object("damping");
-    s.damping_c0 = d.number("c0", 0.0);
-    s.damping_c1 = d.number("c1", 0.0);
-    d.finish();
-  }
+  if (r.has("effects")) s.effects = read_effect_blocks(r.raw("effects"), source, kind);
   std::string cache;
   if (r.has("specimen")) {
     ObjectReader p = r.object("specimen");
@@ -230,7 +226,7 @@ StaticScenario parse_static_scenario(const json& j, const std::string& source) {
     common = &sc.triaxial;
     sc.stresses = read_stresses(r, "confining_Pa", "confining_stresses_Pa");
   }
-  read_physics(r, *common, base);
+  read_physics(r, *common, base, source, sc.kind);
   if (r.has("test")) {
     ObjectReader t = r.object("test");
     read_common_test(t, *common);

@@ -7,8 +7,6 @@
 #include <stdexcept>
 
 #include "../specimen/static_test_setup.hpp"
-#include "tilth/solver/effects/capillary.hpp"
-#include "tilth/solver/effects/rolling_resistance.hpp"
 
 namespace tilth::solver {
 
@@ -37,10 +35,7 @@ void StaticTestSpec::validate_common(const std::string& prefix) const {
   if (consolidation_steps <= 0) bad("consolidation_steps", "must be > 0");
   if (sample_every <= 0) bad("sample_every", "must be > 0");
   if (bonded) bond.validate(prefix + ".bond");
-  if (!(rolling_mu_r >= 0.0)) bad("rolling_mu_r", "must be >= 0");
-  if (!(capillary_water >= 0.0 && capillary_water < 0.5)) bad("capillary_water", "must be in [0, 0.5)");
-  if (!(capillary_surface_tension > 0.0)) bad("capillary_surface_tension", "must be > 0 N/m");
-  if (!(capillary_grain_radius >= 0.0)) bad("capillary_grain_radius_m", "must be >= 0 m (0: the balls are the grains)");
+  validate_effect_blocks(effects, prefix, prefix);
 }
 
 namespace detail {
@@ -61,7 +56,9 @@ SpecimenSpec static_specimen_spec(const StaticTestSpec& sp, const Vec3& hi, doub
   return ss;
 }
 
-double test_damping(const StaticTestSpec& sp, double speed) { return std::max(0.0, sp.damping_c0 + sp.damping_c1 * speed); }
+double test_damping(const StaticTestSpec& sp, const std::string& kind, double speed) {
+  return EffectSet(sp.effects, kind, kind).dashpot(speed);
+}
 
 ContactModel set_test_contact_law(System& s, const StaticTestSpec& sp, double c) {
   s.contact = ContactModel{};
@@ -79,17 +76,10 @@ ContactModel set_test_contact_law(System& s, const StaticTestSpec& sp, double c)
   return wall;
 }
 
-void add_contact_effects(System& s, const StaticTestSpec& sp) {
-  // 0.3: the rolling-stiffness factor the soil bin uses (soil_bin_run.cpp).
-  if (sp.rolling_mu_r > 0.0) s.add_part(std::make_unique<RollingResistance>(RollingResistanceParams{sp.rolling_mu_r, 0.3}));
-  if (sp.capillary_water > 0.0) {
-    CapillaryParams cp;
-    cp.water = sp.capillary_water;
-    cp.surface_tension = sp.capillary_surface_tension;
-    cp.grain_radius = sp.capillary_grain_radius;
-    cp.porosity = sp.porosity;  // the specimen is made at this porosity
-    s.add_part(std::make_unique<CapillaryBridge>(cp));
-  }
+void add_contact_effects(System& s, const StaticTestSpec& sp, const std::string& kind) {
+  EffectSite site;
+  site.porosity = sp.porosity;  // the specimen is made at this porosity
+  EffectSet(sp.effects, kind, kind).add_contact_parts(s, site);
 }
 
 BondPart* start_loading(System& s, const StaticTestSpec& sp, double c, std::size_t& bonds_installed) {

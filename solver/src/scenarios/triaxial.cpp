@@ -59,9 +59,9 @@ TriaxialResult run_triaxial(const TriaxialSpec& sp) {
   // otherwise make the bottom platen carry more than the top and the stress state non-uniform.
   s.options.gravity = Vec3::Zero();
   const double strain_v = sp.strain_rate * 0.5 * H;  // speed of each axial wall
-  const double c = detail::test_damping(sp, strain_v);
+  const double c = detail::test_damping(sp, "triaxial", strain_v);
   const ContactModel wall = detail::set_test_contact_law(s, sp, c);
-  detail::add_contact_effects(s, sp);
+  detail::add_contact_effects(s, sp, "triaxial");
 
   // Walls: x0, x1, y0, y1 (lateral), z0, z1 (axial). The container's planes are replaced.
   s.walls.clear();

@@ -44,5 +44,7 @@ struct ContactModel {
 double deformability_kn(double E, double r1, double r2);
 // Critical damping ratio that gives restitution e for a linear spring: e = exp(-pi b/sqrt(1-b^2)).
 double damping_ratio_for_restitution(double e);
+// Sets an absolute dashpot c_n = c_s = c on a law (c = 0: DampingMode::None, no dashpot at all).
+void set_absolute_damping(ContactModel& law, double c);
 
 }  // namespace tilth::solver

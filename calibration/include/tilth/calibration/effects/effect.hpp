@@ -88,6 +88,18 @@ struct Effect {
   // diagnosis tests only the alternatives inside (diagnosis/restriction.hpp). The neutral values
   // must satisfy it.
   std::function<std::vector<DomainConstraint>(const CovariateRanges&)> domain;
+  // The solver's effect part that realises the effect in the DEM (solver/include/tilth/solver/
+  // effect_parts.hpp), and which of its parameters each of ours or of our constants sets (ours →
+  // the part's). The DEM simulators pass them through by these two fields alone. Empty: the
+  // effect has no DEM implementation (analytic surrogate only).
+  std::string solver_part;
+  std::map<std::string, std::string> solver_parameters;
+  // Solver scenario kinds ("soil_bin", "shear_box", "triaxial") the effect acts in, where its part
+  // could act in more; empty: wherever the part can act.
+  std::vector<std::string> dem_scenarios;
+
+  // True when the effect acts in a DEM scenario of that kind (given its part can).
+  bool acts_in_dem(const std::string& scenario_kind) const;
 
   const EffectParameter& parameter(const std::string& name) const;  // throws if absent
   // The parameters at neutral: merged into a request, they switch the effect off explicitly.

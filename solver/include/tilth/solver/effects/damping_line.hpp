@@ -25,8 +25,6 @@ struct DampingLine {
   bool off_at(double speed_m_s) const { return !(at(speed_m_s) > 0.0); }
 };
 
-// Sets an absolute dashpot c_n = c_s = c on a law (c = 0: DampingMode::None).
-void set_absolute_damping(ContactModel& law, double c);
 // Applies c(v) to the ball–ball law and to the materials of the walls listed (indices into
 // System::walls). Call before System::prepare() (the time step accounts for the dashpot).
 void apply_damping_line(System& sys, const DampingLine& line, double speed_m_s, const std::vector<std::size_t>& walls);

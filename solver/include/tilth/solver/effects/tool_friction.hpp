@@ -1,6 +1,6 @@
 #pragma once
-// Effect `tool_friction` (NAMES.md `tool_mu_ratio`): the ball–tool Coulomb friction is its own
-// coefficient, μ_tool = tool_mu_ratio · μ (μ = ball–ball friction). Neutral ratio 1 = the paper's
+// Effect part `tool_friction` (block parameter `mu_ratio`): the ball–tool Coulomb friction is its
+// own coefficient, μ_tool = mu_ratio · μ (μ = ball–ball friction). Neutral ratio 1 = the paper's
 // set-up (μ 0.6 for ball–ball and ball–tool). It only sets the tool wall's material; the wall
 // contact loop is unchanged, so the effect costs nothing.
 #include <stdexcept>
@@ -11,7 +11,7 @@
 namespace tilth::solver {
 
 inline double tool_friction_mu(double mu, double tool_mu_ratio) {
-  if (!(tool_mu_ratio >= 0.0)) throw std::invalid_argument("tool_mu_ratio: must be >= 0 (got " + std::to_string(tool_mu_ratio) + ")");
+  if (!(tool_mu_ratio >= 0.0)) throw std::invalid_argument("tool_friction mu_ratio: must be >= 0 (got " + std::to_string(tool_mu_ratio) + ")");
   return tool_mu_ratio * mu;
 }
 

@@ -21,7 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "tilth/solver/effects/damping_line.hpp"
+#include "tilth/solver/effect_parts.hpp"
 #include "tilth/solver/bond.hpp"
 #include "tilth/solver/insertion.hpp"
 #include "tilth/solver/measure.hpp"
@@ -54,18 +54,15 @@ struct SoilBinSpec {
   Vec3 tool_rotation_deg = Vec3::Zero();  // pose: Euler x, y, z [deg] applied to the body frame
   double tool_y = std::numeric_limits<double>::quiet_NaN();  // lateral position (NaN: bin centre)
   double tool_kn = 1e9, tool_ks = 0.5e9;  // the paper's mesh stiffness (capped, docs/solver.md)
-  double tool_mu_ratio = 1.0;             // tool_friction effect
   double depth = 0.25;                    // depth_m below the settled surface
   double speed = 2.1;                     // speed_m_s
   // Parallel bonds (bonded's BondPart), installed on the settled specimen before the cut, so one
   // cached packing serves every bond parameter set. Bonds share the contacts' dashpot c(v).
   bool bonds = false;
   BondModel bond = paper_soil_bin_bonds();  // pb_kn, pb_ks (per area), pb_sigma, pb_tau, pb_lambda
-  // Effects.
-  DampingLine damping = DampingLine::paper();  // damping_line: the paper's c(v) = max(0, 31.5 - 13.6 v) unless "off"
-  double rolling_mu_r = 0.0;  // rolling_resistance
-  double capillary_water = 0.0, capillary_surface_tension = 0.072;  // capillary
-  double capillary_grain_radius = 2.5e-4;  // real grains behind a ball [m] (coarse graining; capillary.hpp)
+  // Effect parts by name (effect_parts.hpp), read from "effects". The paper's soil bin is damped
+  // by its c(v) = max(0, 31.5 - 13.6 v) unless a file says "effects": {"damping_line": "off"}.
+  EffectBlocks effects = {{"damping_line", {{"c0", 31.5}, {"c1", -13.6}}}};
   // Numerics and durations.
   std::uint64_t seed = 1;
   int threads = 1;

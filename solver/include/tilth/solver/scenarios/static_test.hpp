@@ -5,6 +5,7 @@
 #include <string>
 
 #include "tilth/solver/bond.hpp"
+#include "tilth/solver/effect_parts.hpp"
 
 namespace tilth::solver {
 
@@ -21,12 +22,9 @@ struct StaticTestSpec {
   double density = 0.0;               // ball density; 0 = 1850 / (1 − porosity) (the tables' bulk 1850)
   bool bonded = true;
   BondModel bond;
-  double damping_c0 = 0.0, damping_c1 = 0.0;  // damping_line effect at the test speed (contacts + bonds)
-  // Ball–ball effects of the registry (as in the soil bin, NAMES.md): rolling_resistance and
-  // capillary. There is no tool here, so tool_friction has nothing to act on.
-  double rolling_mu_r = 0.0;
-  double capillary_water = 0.0, capillary_surface_tension = 0.072;
-  double capillary_grain_radius = 2.5e-4;  // real grains behind a ball (coarse graining; capillary.hpp)
+  // Effect parts by name (effect_parts.hpp): those that act in a static test (no tool). A dashpot
+  // part acts at the test speed, in contacts and bonds.
+  EffectBlocks effects;
   // Specimen: "grow" (radius growth to the target porosity) or "pour" (poured and settled under
   // gravity, then closed by the lid): see specimen.hpp.
   std::string specimen_method = "grow";
@@ -40,6 +38,7 @@ struct StaticTestSpec {
   // A bond with stiffness per area k̄n, k̄s [Pa/m], strengths σ̄, τ̄ [Pa] and radius multiplier λ̄.
   static BondModel per_area_bond(double kn, double ks, double sigma_c, double tau_c, double lambda);
   // The checks common to both tests; throws std::invalid_argument "<prefix>.<field>: ...".
+  // `prefix` is the test's kind ("shear_box", "triaxial"), against which the effects are checked.
   void validate_common(const std::string& prefix) const;
   // Ball density used by the test (the given one, or from the bulk density and porosity).
   double ball_density() const { return density > 0.0 ? density : 1850.0 / (1.0 - porosity); }
