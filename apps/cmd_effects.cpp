@@ -1,14 +1,37 @@
-// `tilth effects`: the registered candidate effects, their parameters and the covariates they act
-// along (text, or --json).
+// `tilth effects`: the registered candidate effects, their parameters, the covariates they act
+// along and the solver part that realises each in the DEM (text, or --json).
 #include <iostream>
 
 #include <fmt/format.h>
 
 #include "command.hpp"
 #include "tilth/calibration/effects/effect.hpp"
+#include "tilth/solver/effect_parts.hpp"
 
 namespace {
 using namespace tilth::calibration;
+
+// "  DEM: solver part P in soil_bin, shear_box; its parameters as the effect's names map them."
+void print_solver_part(const Effect& e) {
+  if (e.solver_part.empty()) {
+    std::cout << "  DEM: none (analytic surrogate only)\n";
+    return;
+  }
+  const tilth::solver::EffectPartType* part = tilth::solver::find_effect_part(e.solver_part);
+  if (!part) {
+    std::cout << fmt::format("  DEM: solver part '{}' is not registered\n", e.solver_part);
+    return;
+  }
+  std::string kinds;
+  for (const auto& k : part->acts_in)
+    if (e.acts_in_dem(k)) kinds += (kinds.empty() ? "" : ", ") + k;
+  std::cout << fmt::format("  DEM: solver part {} (\"effects\": {{\"{}\": {{...}}}}), acts in: {}\n", part->name, part->name, kinds);
+  for (const auto& [ours, theirs] : e.solver_parameters) {
+    const auto& p = part->parameter(theirs);
+    std::cout << fmt::format("    {:<26} -> {:<16} [{}] default {:g}, valid [{:g}, {:g}]\n", ours, theirs, p.unit, p.neutral,
+                             p.lower, p.upper);
+  }
+}
 
 tilth::app::Registration reg{{"effects", "list the registered candidate effects and their parameters",
                               [](CLI::App& sub) {
@@ -35,6 +58,7 @@ tilth::app::Registration reg{{"effects", "list the registered candidate effects 
                                           to_string(p.resolved_step_rule()), p.meaning);
                                     for (const auto& [n, v] : e.constants)
                                       std::cout << fmt::format("  {:<16} constant, default {:g} (never fitted)\n", n, v);
+                                    print_solver_part(e);
                                   }
                                   return 0;
                                 };

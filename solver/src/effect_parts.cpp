@@ -189,6 +189,10 @@ double EffectSet::dashpot(double speed_m_s) const {
   return c;
 }
 
+void EffectSet::set_bond_model(BondModel& bond, double speed_m_s) const {
+  for (const auto& p : parts_) p->set_bond_model(bond, speed_m_s);
+}
+
 void EffectSet::set_tool_material(ContactModel& tool) const {
   for (const auto& p : parts_) p->set_tool_material(tool);
 }

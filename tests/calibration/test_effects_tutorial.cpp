@@ -1,16 +1,56 @@
-// The tutorial "Adding a fifth effect" (docs/effects.md), built and checked: a loading-rate-dependent bond
-// strength, declared in one function with its analytic surrogate, registered with one call, and
-// found by the unchanged diagnosis on data generated with it.
+// The tutorial "Adding a fifth effect" (docs/effects.md), built and checked: a loading-rate-dependent
+// bond strength, written as the tutorial's two files (the solver part, the calibration effect)
+// and registered with their two calls; found by the unchanged diagnosis on data generated with
+// it, and acting in the DEM through the simulators' generic pass-through.
 #include <cmath>
+#include <filesystem>
+#include <memory>
 
 #include <gtest/gtest.h>
 
+#include "scratch_dir.hpp"
 #include "test_diag_support.hpp"
+#include "tilth/calibration/builtin_simulators.hpp"
 #include "tilth/calibration/diagnosis/add_effect.hpp"
 #include "tilth/calibration/diagnosis/diagnosis.hpp"
 #include "tilth/calibration/effects/effect.hpp"
+#include "tilth/solver/effect_parts.hpp"
 
 // ---- tutorial code (docs/effects.md, "Adding a fifth effect") -------------------------------
+// File 1, solver/src/effects/rate_bond_strength.cpp: the solver part.
+namespace tilth::solver {
+
+namespace {
+// Scales the bonds' tensile and shear strengths by 1 + beta ln(1 + v / v_ref) at the loading
+// speed v, before they are installed: nothing changes in the step loop.
+class RateBondStrength final : public EffectPart {
+ public:
+  RateBondStrength(double beta, double v_ref) : beta_(beta), v_ref_(v_ref) {}
+  void set_bond_model(BondModel& bond, double speed_m_s) const override {
+    const double gain = 1.0 + beta_ * std::log1p(speed_m_s / v_ref_);
+    bond.sigma_c *= gain;
+    bond.tau_c *= gain;
+  }
+
+ private:
+  double beta_, v_ref_;
+};
+}  // namespace
+
+void register_rate_bond_strength_part() {
+  EffectPartType t;
+  t.name = "rate_bond_strength";
+  t.description = "parallel-bond strengths x (1 + beta ln(1 + v / v_ref)), v the loading speed";
+  t.parameters = {{"beta", "-", 0.0, 2.0, 0.0, "strength gain per e-fold of loading rate"},
+                  {"v_ref_m_s", "m/s", 1e-3, 10.0, 1.0, "reference loading speed"}};
+  t.acts_in = {"soil_bin", "shear_box", "triaxial"};
+  t.make = [](const EffectValues& v) { return std::make_unique<RateBondStrength>(v.at("beta"), v.at("v_ref_m_s")); };
+  register_effect_part(std::move(t));
+}
+
+}  // namespace tilth::solver
+
+// File 2, calibration/src/effects/rate_bond_strength.cpp: the calibration effect.
 namespace tilth::calibration {
 
 // Bonds (and the cohesion they give the soil) are stronger when loaded faster: logarithmic rate
@@ -36,6 +76,9 @@ void register_rate_bond_strength_effect() {
     const double b = effect_parameter(ctx.request, "bond_rate_beta");
     ctx.base["cohesion_Pa"] *= 1.0 + b * std::log1p(ctx.speed_m_s / 1.0);
   };
+  // In the DEM: the solver part of file 1, our bond_rate_beta setting its beta.
+  e.solver_part = "rate_bond_strength";
+  e.solver_parameters = {{"bond_rate_beta", "beta"}};
   register_effect(std::move(e));
 }
 
@@ -44,9 +87,18 @@ void register_rate_bond_strength_effect() {
 
 using namespace tilth::calibration;
 
-TEST(EffectsTutorial, FifthEffectIsRegisteredListedAndRankedFirst) {
+namespace {
+// The two registration lines (solver/src/effects/builtin_parts.cpp and
+// calibration/src/effects/builtin.cpp), here once per test process.
+void register_tutorial_effect() {
   diagtest::register_all();
+  if (!tilth::solver::find_effect_part("rate_bond_strength")) tilth::solver::register_rate_bond_strength_part();
   if (!has_effect("rate_bond_strength")) register_rate_bond_strength_effect();
+}
+}  // namespace
+
+TEST(EffectsTutorial, FifthEffectIsRegisteredListedAndRankedFirst) {
+  register_tutorial_effect();
   ASSERT_TRUE(has_effect("rate_bond_strength"));
   EXPECT_EQ(effect_names().size(), 5u);
   EXPECT_EQ(find_effect("rate_bond_strength").parameter("bond_rate_beta").resolved_step_rule(), StepRule::Forward);
@@ -76,4 +128,40 @@ TEST(EffectsTutorial, FifthEffectIsRegisteredListedAndRankedFirst) {
   EXPECT_LE(a.after.rms, 1.5);
   EXPECT_GT(a.drop_ratio, 0.5);
   EXPECT_LT(a.drop_ratio, 2.0);
+}
+
+// The same effect in the DEM, with no change to any simulator: dem.soil_bin passes bond_rate_beta
+// to the solver part, which scales the bond strengths at the tool speed. Independent expectation:
+// beta at speed v is exactly the baseline with pb_sigma and pb_tau multiplied by
+// 1 + beta ln(1 + v / 1 m/s), bit for bit; and stronger bonds break less.
+TEST(EffectsTutorial, FifthEffectActsInTheDemThroughTheGenericPassThrough) {
+  register_tutorial_effect();
+  register_builtin_simulators();
+  const auto cache = tilth::testing_support::scratch_dir("tutorial_dem");
+  const double v = 2.1, beta = 0.5;
+  auto request = [&](double sigma, double tau, double b) {
+    SimulationRequest r;
+    r.simulator = "dem.soil_bin";
+    r.scenario = {{"fidelity", "reduced"}, {"speed_m_s", v}, {"depth_m", 0.25}, {"cache_dir", cache.string()}};
+    r.parameters = {{"pb_sigma", sigma}, {"pb_tau", tau}};
+    if (b > 0.0) r.parameters["bond_rate_beta"] = b;
+    return simulator("dem.soil_bin")(r, 1);
+  };
+  const double gain = 1.0 + beta * std::log1p(v / 1.0);
+  const SimulationResult base = request(2e4, 1e4, 0.0);
+  const SimulationResult rate = request(2e4, 1e4, beta);
+  const SimulationResult scaled = request(2e4 * gain, 1e4 * gain, 0.0);
+  ASSERT_TRUE(base.ok && rate.ok && scaled.ok) << base.error << rate.error << scaled.error;
+  EXPECT_EQ(rate.observables.at("draft_N").value, scaled.observables.at("draft_N").value);
+  EXPECT_EQ(rate.series.at("draft_N"), scaled.series.at("draft_N"));
+  EXPECT_EQ(rate.observables.at("bonds_broken_fraction").value, scaled.observables.at("bonds_broken_fraction").value);
+  EXPECT_LT(rate.observables.at("bonds_broken_fraction").value, base.observables.at("bonds_broken_fraction").value);
+  // Outside the part's bounds: an error naming our parameter and the part's field, before any run.
+  SimulationRequest bad;
+  bad.simulator = "dem.soil_bin";
+  bad.scenario = {{"fidelity", "reduced"}, {"cache_dir", cache.string()}};
+  bad.parameters = {{"bond_rate_beta", 3.0}};
+  const SimulationResult e = simulator("dem.soil_bin")(bad, 1);
+  EXPECT_FALSE(e.ok);
+  EXPECT_NE(e.error.find("bond_rate_beta (solver effects.rate_bond_strength.beta): must be in [0, 2]"), std::string::npos) << e.error;
 }

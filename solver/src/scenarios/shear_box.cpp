@@ -67,9 +67,10 @@ ShearBoxResult run_shear_box(const ShearBoxSpec& sp) {
   ShearBoxResult res;
   res.specimen_from_cache = spc.from_cache;
   res.balls = s.balls.size();
-  const double c = detail::test_damping(sp, "shear_box", sp.shear_velocity);
+  const EffectSet effects(sp.effects, "shear_box", "shear_box");  // built once, before the loading
+  const double c = effects.dashpot(sp.shear_velocity);
   const ContactModel wall = detail::set_test_contact_law(s, sp, c);
-  detail::add_contact_effects(s, sp, "shear_box");
+  detail::add_contact_effects(s, sp, effects);
 
   // Walls: the lower half (bottom plane + four quads) moves; the upper half and the plate do not
   // (the plate only along z, by its servo).
@@ -121,7 +122,7 @@ ShearBoxResult run_shear_box(const ShearBoxSpec& sp) {
   }
   res.steps = k;
 
-  const BondPart* bonds = detail::start_loading(s, sp, c, res.bonds);
+  const BondPart* bonds = detail::start_loading(s, sp, c, effects, sp.shear_velocity, res.bonds);
 
   // Shear.
   for (std::size_t w : lower) s.walls[w].velocity = Vec3(sp.shear_velocity, 0.0, 0.0);

@@ -73,6 +73,7 @@ SoilBinResult run_soil_bin(const SoilBinSpec& spec) {
     BondModel bm = spec.bond;
     bm.damping = c_dashpot > 0.0 ? DampingMode::Absolute : DampingMode::None;
     bm.cn = bm.cs = c_dashpot;
+    effects.set_bond_model(bm, spec.speed);
     bm.validate(spec.source + ": bonds");
     bonds = &install_bonds(sys, bm);
   }

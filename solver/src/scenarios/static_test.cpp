@@ -56,9 +56,6 @@ SpecimenSpec static_specimen_spec(const StaticTestSpec& sp, const Vec3& hi, doub
   return ss;
 }
 
-double test_damping(const StaticTestSpec& sp, const std::string& kind, double speed) {
-  return EffectSet(sp.effects, kind, kind).dashpot(speed);
-}
 
 ContactModel set_test_contact_law(System& s, const StaticTestSpec& sp, double c) {
   s.contact = ContactModel{};
@@ -76,13 +73,14 @@ ContactModel set_test_contact_law(System& s, const StaticTestSpec& sp, double c)
   return wall;
 }
 
-void add_contact_effects(System& s, const StaticTestSpec& sp, const std::string& kind) {
+void add_contact_effects(System& s, const StaticTestSpec& sp, const EffectSet& effects) {
   EffectSite site;
   site.porosity = sp.porosity;  // the specimen is made at this porosity
-  EffectSet(sp.effects, kind, kind).add_contact_parts(s, site);
+  effects.add_contact_parts(s, site);
 }
 
-BondPart* start_loading(System& s, const StaticTestSpec& sp, double c, std::size_t& bonds_installed) {
+BondPart* start_loading(System& s, const StaticTestSpec& sp, double c, const EffectSet& effects, double speed,
+                        std::size_t& bonds_installed) {
   bonds_installed = 0;
   if (!sp.bonded) {
     s.options.local_damping = 0.0;
@@ -94,6 +92,7 @@ BondPart* start_loading(System& s, const StaticTestSpec& sp, double c, std::size
     bm.damping = DampingMode::Absolute;
     bm.cn = bm.cs = c;
   }
+  effects.set_bond_model(bm, speed);
   BondPart* part = &install_bonds(s, bm);
   bonds_installed = part->installed();
   return part;

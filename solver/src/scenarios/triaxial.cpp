@@ -59,9 +59,10 @@ TriaxialResult run_triaxial(const TriaxialSpec& sp) {
   // otherwise make the bottom platen carry more than the top and the stress state non-uniform.
   s.options.gravity = Vec3::Zero();
   const double strain_v = sp.strain_rate * 0.5 * H;  // speed of each axial wall
-  const double c = detail::test_damping(sp, "triaxial", strain_v);
+  const EffectSet effects(sp.effects, "triaxial", "triaxial");  // built once, before the loading
+  const double c = effects.dashpot(strain_v);
   const ContactModel wall = detail::set_test_contact_law(s, sp, c);
-  detail::add_contact_effects(s, sp, "triaxial");
+  detail::add_contact_effects(s, sp, effects);
 
   // Walls: x0, x1, y0, y1 (lateral), z0, z1 (axial). The container's planes are replaced.
   s.walls.clear();
@@ -106,7 +107,7 @@ TriaxialResult run_triaxial(const TriaxialSpec& sp) {
   }
   res.steps = n;
 
-  const BondPart* bonds = detail::start_loading(s, sp, c, res.bonds);
+  const BondPart* bonds = detail::start_loading(s, sp, c, effects, strain_v, res.bonds);
 
   // Axial loading.
   axial_servo = false;

@@ -6,7 +6,8 @@
 // takes), the scenarios it can act in, optional named presets ("paper"), and a factory. Scenarios
 // read the block generically (read_effect_blocks), then, once during set-up and never in the
 // step loop, ask the built parts for what they change: the dashpot of every contact, wall and
-// bond at the test speed, the tool's contact material, and the ball–ball ContactParts to add. A
+// bond at the loading speed, the bonds' model at that speed, the tool's contact material, and
+// the ball–ball ContactParts to add. A
 // part that is off adds nothing, so it costs nothing in the hot loop.
 //
 // Adding one: a source file in solver/src/effects/ defining `void register_NAME_part()` that
@@ -20,6 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tilth/solver/bond.hpp"
 #include "tilth/solver/contact_model.hpp"
 
 namespace tilth::solver {
@@ -52,6 +54,12 @@ class EffectPart {
   virtual double dashpot(double speed_m_s) const {
     (void)speed_m_s;
     return 0.0;
+  }
+  // Changes the parallel bonds' model at the loading speed, before they are installed (only
+  // called when the scenario is bonded).
+  virtual void set_bond_model(BondModel& bond, double speed_m_s) const {
+    (void)bond;
+    (void)speed_m_s;
   }
   // Changes the tool wall's contact material (only called in scenarios with a tool).
   virtual void set_tool_material(ContactModel& tool) const { (void)tool; }
@@ -99,6 +107,7 @@ class EffectSet {
  public:
   EffectSet(const EffectBlocks& blocks, const std::string& source, const std::string& scenario_kind);
   double dashpot(double speed_m_s) const;  // sum of the parts' dashpots (parallel dashpots add)
+  void set_bond_model(BondModel& bond, double speed_m_s) const;
   void set_tool_material(ContactModel& tool) const;
   void add_contact_parts(System& system, const EffectSite& site) const;
 
