@@ -14,13 +14,15 @@ namespace tilth::solver {
 
 namespace {
 
-struct PartRegistry {
-  std::mutex mutex;
-  std::deque<EffectPartType> types;  // deque: pointers stay valid as parts are added
-};
-PartRegistry& part_registry() {
-  static PartRegistry r;
-  return r;
+// The registered part types (a deque: pointers to them stay valid as parts are added), and the
+// lock every access takes.
+std::deque<EffectPartType>& part_types() {
+  static std::deque<EffectPartType> types;
+  return types;
+}
+std::mutex& part_types_mutex() {
+  static std::mutex m;
+  return m;
 }
 
 std::string num(double v) {
@@ -104,28 +106,25 @@ void register_effect_part(EffectPartType t) {
     if (preset == "off") throw std::invalid_argument(where + ": preset 'off' is reserved (the defaults)");
     for (const auto& [k, v] : values) check_value(t, k, v, where + " preset '" + preset + "'");
   }
-  PartRegistry& r = part_registry();
-  std::lock_guard<std::mutex> lock(r.mutex);
-  for (const auto& other : r.types)
+  std::lock_guard<std::mutex> lock(part_types_mutex());
+  for (const auto& other : part_types())
     if (other.name == t.name) throw std::invalid_argument(where + ": registered twice");
-  r.types.push_back(std::move(t));
+  part_types().push_back(std::move(t));
 }
 
 const EffectPartType* find_effect_part(const std::string& name) {
   register_builtin_effect_parts();
-  PartRegistry& r = part_registry();
-  std::lock_guard<std::mutex> lock(r.mutex);
-  for (const auto& t : r.types)
+  std::lock_guard<std::mutex> lock(part_types_mutex());
+  for (const auto& t : part_types())
     if (t.name == name) return &t;
   return nullptr;
 }
 
 std::vector<const EffectPartType*> effect_part_types() {
   register_builtin_effect_parts();
-  PartRegistry& r = part_registry();
-  std::lock_guard<std::mutex> lock(r.mutex);
+  std::lock_guard<std::mutex> lock(part_types_mutex());
   std::vector<const EffectPartType*> out;
-  for (const auto& t : r.types) out.push_back(&t);
+  for (const auto& t : part_types()) out.push_back(&t);
   return out;
 }
 

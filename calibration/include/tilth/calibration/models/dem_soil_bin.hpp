@@ -7,8 +7,10 @@
 //   "cache_dir" (settled specimens; default $TILTH_SPECIMEN_CACHE or <tmp>/tilth-soil-bin-specimens).
 // parameters (NAMES.md; absent = the fidelity default / effect off): E_c, kappa, mu, porosity,
 //   density, pb_kn, pb_ks, pb_sigma, pb_tau, pb_lambda (any pb_* turns bonds on unless the scenario
-//   says "bonds": {"enabled": false}), damping_c0, damping_c1, rolling_mu_r, capillary_water,
-//   capillary_surface_tension, tool_mu_ratio.
+//   says "bonds": {"enabled": false}), and every registered effect's parameters and constants:
+//   each effect with a solver part that acts in the soil bin becomes its "effects" block
+//   (models/dem_effect_blocks.hpp), absent parameters at the part's neutral value (so the
+//   scenario's default damping line is off unless the request sets it).
 // seed: fixes the packing (common random numbers).
 // observables (value ± standard error): draft_N, vertical_N (steady-state window, 10 batch means;
 //   vertical positive downward), porosity, coordination_number, sliding_fraction (4 measurement
@@ -20,8 +22,8 @@
 //   the sphere observables).
 // Specimen cache: the settled packing depends only on seed, fidelity sizes (bin, radii), porosity,
 //   density, E_c, kappa, mu, tension_cutoff and the thread count. Everything else — bonds (installed
-//   after settling), damping_c0/c1, speed, depth, tool and tool_mu_ratio, rolling_mu_r,
-//   capillary_water (effects act only during the cut) — reuses the cached specimen.
+//   after settling), speed, depth, tool and every effect (effects act only during the cut) —
+//   reuses the cached specimen.
 #include "tilth/calibration/simulation.hpp"
 
 namespace tilth::calibration {

@@ -15,9 +15,11 @@
 //             inertial_number; series: axial_strain, deviator_Pa, volumetric_strain
 //
 // Parameters (NAMES.md; absent = the paper's Table 1 / Table 2 value): E_c, kappa, mu, pb_sigma,
-// pb_tau, pb_lambda, pb_kn, pb_ks, porosity, density, damping_c0, damping_c1. Other effect
-// parameters are accepted only at their neutral value (the static tests do not model them); any
-// other name is an error naming it.
+// pb_tau, pb_lambda, pb_kn, pb_ks, porosity, density, and every registered effect's parameters
+// and constants: an effect whose solver part acts in the test (Effect::solver_part,
+// Effect::dem_scenarios) is passed on as its block (models/dem_effect_blocks.hpp); the others are
+// accepted and change nothing (e.g. the tool's: the static tests have no tool). Any other name is
+// an error naming it.
 //
 // Common random numbers: the request seed fixes the packing. The settled specimen depends only on
 // the geometry, radii, porosity, density and seed — it is generated with the Table's E_c, not the

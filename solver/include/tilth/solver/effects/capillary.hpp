@@ -1,5 +1,5 @@
 #pragma once
-// Effect `capillary` (NAMES.md `capillary_water`, `capillary_surface_tension`): liquid-bridge
+// Effect part `capillary` (block parameters `water`, `surface_tension`, `grain_radius_m`): liquid-bridge
 // cohesion between balls from the volumetric water content.
 //
 // Force law (attractive, along the centre line), the closed-form fit of
@@ -30,8 +30,8 @@
 namespace tilth::solver {
 
 struct CapillaryParams {
-  double water = 0.0;            // capillary_water: volumetric water content [-]
-  double surface_tension = 0.072;  // capillary_surface_tension [N/m] (water at ~20 °C)
+  double water = 0.0;            // volumetric water content [-]
+  double surface_tension = 0.072;  // [N/m] (water at ~20 °C)
   double contact_angle_rad = 0.0;  // θ (0: fully wetting)
   double porosity = 0.4;         // n of the specimen, for the water per ball
   double coordination = 6.0;     // Z, bridges per ball

@@ -16,8 +16,8 @@ namespace tilth::solver {
 class System;
 
 struct DampingLine {
-  double c0 = 0.0;  // damping_c0 [Ns/m]
-  double c1 = 0.0;  // damping_c1 [Ns^2/m]
+  double c0 = 0.0;  // [Ns/m]
+  double c1 = 0.0;  // [Ns^2/m]
   // The paper's law (section 3.9): c(v) = 31.5 - 13.6 v.
   static DampingLine paper() { return {31.5, -13.6}; }
   // c(v) = max(0, c0 + c1 v).

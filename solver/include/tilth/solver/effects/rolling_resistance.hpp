@@ -1,5 +1,5 @@
 #pragma once
-// Effect `rolling_resistance` (NAMES.md `rolling_mu_r`): a rolling-friction torque between touching
+// Effect part `rolling_resistance` (block parameters `mu_r`, `eta_r`): a rolling-friction torque between touching
 // balls, model "type C" (elastic-plastic spring-dashpot) of
 //   J. Ai, J.-F. Chen, J. M. Rotter, J. Y. Ooi, "Assessment of rolling resistance models in discrete
 //   element simulations", Powder Technology 206 (2011) 269-282, section 2.3.
@@ -18,7 +18,7 @@
 namespace tilth::solver {
 
 struct RollingResistanceParams {
-  double mu_r = 0.0;   // rolling_mu_r [-]
+  double mu_r = 0.0;   // rolling-friction coefficient [-]
   double eta_r = 0.3;  // viscous ratio of the rolling dashpot (Ai et al. use 0.3)
 };
 

@@ -10,19 +10,19 @@
 
 namespace tilth::solver {
 
-inline double tool_friction_mu(double mu, double tool_mu_ratio) {
-  if (!(tool_mu_ratio >= 0.0)) throw std::invalid_argument("tool_friction mu_ratio: must be >= 0 (got " + std::to_string(tool_mu_ratio) + ")");
-  return tool_mu_ratio * mu;
+inline double tool_friction_mu(double mu, double ratio) {
+  if (!(ratio >= 0.0)) throw std::invalid_argument("tool_friction mu_ratio: must be >= 0 (got " + std::to_string(ratio) + ")");
+  return ratio * mu;
 }
 
 // The tool's contact material: its own stiffness (the paper's mesh: Kn 1e9, Ks 0.5e9 N/m, limited by
 // SystemOptions::wall_stiffness_cap, see docs/solver.md) and μ_tool.
-inline ContactModel tool_contact_material(double kn, double ks, double mu, double tool_mu_ratio) {
+inline ContactModel tool_contact_material(double kn, double ks, double mu, double ratio) {
   ContactModel m;
   m.stiffness = StiffnessMode::Fixed;
   m.kn = kn;
   m.ks = ks;
-  m.mu = tool_friction_mu(mu, tool_mu_ratio);
+  m.mu = tool_friction_mu(mu, ratio);
   return m;
 }
 
