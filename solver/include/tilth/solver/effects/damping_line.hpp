@@ -16,8 +16,8 @@ namespace tilth::solver {
 class System;
 
 struct DampingLine {
-  double c0 = 0.0;  // damping_c0 [Ns/m]
-  double c1 = 0.0;  // damping_c1 [Ns^2/m]
+  double c0 = 0.0;  // [Ns/m]
+  double c1 = 0.0;  // [Ns^2/m]
   // The paper's law (section 3.9): c(v) = 31.5 - 13.6 v.
   static DampingLine paper() { return {31.5, -13.6}; }
   // c(v) = max(0, c0 + c1 v).
@@ -25,8 +25,6 @@ struct DampingLine {
   bool off_at(double speed_m_s) const { return !(at(speed_m_s) > 0.0); }
 };
 
-// Sets an absolute dashpot c_n = c_s = c on a law (c = 0: DampingMode::None).
-void set_absolute_damping(ContactModel& law, double c);
 // Applies c(v) to the ball–ball law and to the materials of the walls listed (indices into
 // System::walls). Call before System::prepare() (the time step accounts for the dashpot).
 void apply_damping_line(System& sys, const DampingLine& line, double speed_m_s, const std::vector<std::size_t>& walls);
