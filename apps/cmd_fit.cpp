@@ -10,6 +10,7 @@
 #include "tilth/calibration/builtin_simulators.hpp"
 #include "tilth/calibration/executors.hpp"
 #include "tilth/calibration/fit/fit.hpp"
+#include "tilth/calibration/models/scenario_check.hpp"
 #include "tilth/calibration/progress.hpp"
 #include "tilth/calibration/report_writer.hpp"
 
@@ -47,6 +48,7 @@ int run(const FitArgs& a) {
   register_builtin_simulators();
   if (tilth::app::ran_as_mpi_worker()) return 0;
   const Job job = load_job(a.job);  // every input fault, before any simulation
+  if (auto faults = check_job_scenarios(job, a.job); !faults.empty()) throw InputError(std::move(faults));
   std::filesystem::create_directories(a.out);
   // A previous finished fit in DIR is replaced only when this one finishes (atomic rename).
   ExecutorOptions eo = tilth::app::executor_options(a.threads, a.quiet);

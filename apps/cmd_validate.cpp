@@ -5,6 +5,7 @@
 #include "tilth/calibration/builtin_simulators.hpp"
 #include "tilth/calibration/data/dataset.hpp"
 #include "tilth/calibration/fit/job.hpp"
+#include "tilth/calibration/models/scenario_check.hpp"
 
 namespace {
 using namespace tilth::calibration;
@@ -28,6 +29,8 @@ int validate_files(const std::vector<std::string>& files) {
           break;
         case DocumentKind::job:
           faults = validate_job(doc, file);
+          // Then what each simulator checks of its scenarios before any run (tool pose, depth).
+          if (faults.empty()) faults = check_job_scenarios(job_from_json(doc, file), file);
           what = "job";
           break;
         case DocumentKind::unknown:

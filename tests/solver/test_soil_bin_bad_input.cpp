@@ -27,7 +27,7 @@ TEST(SoilBinInput, ErrorsNameTheField) {
   EXPECT_NE(error_of(R"({"speed_m_s": -1})").find("speed_m_s"), std::string::npos);
   EXPECT_NE(error_of(R"({"depth_m": 0.5})").find("depth_m"), std::string::npos);  // bin 0.35 m high
   EXPECT_NE(error_of(R"({"depth_m": 0.5})").find("deeper than the soil"), std::string::npos);
-  EXPECT_NE(error_of(R"({"tool": {"y": 0.05}})").find("tool_y"), std::string::npos);  // tool sticks out
+  EXPECT_NE(error_of(R"({"tool": {"y": 0.05}})").find("tool.y: the tool"), std::string::npos);  // tool sticks out
   EXPECT_NE(error_of(R"({"tool": {"y": 2.0}})").find("tool.y"), std::string::npos);
   EXPECT_NE(error_of(R"({"fidelity": "huge"})").find("fidelity"), std::string::npos);
   EXPECT_NE(error_of(R"({"bin": {"lenght": 1}})").find("bin.lenght: unknown field"), std::string::npos);

@@ -30,6 +30,7 @@ struct ParameterTable {
   std::mutex mutex;
   Table names = {
       {"E_c", "Pa"},          {"kappa", "-"},          {"mu", "-"},
+      {"kn", "N/m"},          {"ks", "N/m"},  // fixed linear springs (dem.soil_bin) instead of E_c
       {"pb_sigma", "Pa"},     {"pb_tau", "Pa"},        {"pb_lambda", "-"},
       {"pb_kn", "Pa/m"},      {"pb_ks", "Pa/m"},       {"porosity", "-"},
       {"density", "kg/m3"},   {"phi_deg", "deg"},      {"delta_deg", "deg"},

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "tilth/calibration/models/scenario_check.hpp"
 #include "tilth/solver/scenarios/soil_bin.hpp"
 #include "tilth/solver/version.hpp"
 
@@ -19,7 +20,7 @@ using nlohmann::json;
 json soil_bin_json(const SimulationRequest& req, int threads) {
   const json& sc = req.scenario;
   json j = json::object();
-  for (const char* k : {"fidelity", "speed_m_s", "depth_m", "bin", "tool", "numerics", "cache_dir"})
+  for (const char* k : {"fidelity", "speed_m_s", "depth_m", "bin", "tool", "packing", "numerics", "cache_dir"})
     if (sc.contains(k)) j[k] = sc.at(k);
   if (!j.contains("cache_dir")) {
     const char* env = std::getenv("TILTH_SPECIMEN_CACHE");
@@ -32,8 +33,11 @@ json soil_bin_json(const SimulationRequest& req, int threads) {
     auto it = P.find(name);
     if (it != P.end()) j[section][field] = it->second;
   };
-  if (sc.contains("soil") && sc.at("soil").contains("sizes")) j["soil"]["sizes"] = sc.at("soil").at("sizes");
-  if (sc.contains("contact") && sc.at("contact").contains("tension_cutoff")) j["contact"]["tension_cutoff"] = sc.at("contact").at("tension_cutoff");
+  // The user's bin: soil and contact fields the scenario fixes; a parameter of the same name wins.
+  if (sc.contains("soil")) j["soil"] = sc.at("soil");
+  if (sc.contains("contact")) j["contact"] = sc.at("contact");
+  put("contact", "kn", "kn");
+  put("contact", "ks", "ks");
   put("contact", "E_c", "E_c");
   put("contact", "kappa", "kappa");
   put("contact", "mu", "mu");
@@ -50,6 +54,8 @@ json soil_bin_json(const SimulationRequest& req, int threads) {
   if (bonds || any_pb) j["bonds"]["enabled"] = bonds;
   if (P.count("damping_c0") || P.count("damping_c1"))
     j["damping"] = {{"c0", P.count("damping_c0") ? P.at("damping_c0") : 0.0}, {"c1", P.count("damping_c1") ? P.at("damping_c1") : 0.0}};
+  else if (sc.contains("damping"))
+    j["damping"] = sc.at("damping");  // fixed by the scenario (e.g. a constant {"c0": c, "c1": 0})
   else
     j["damping"] = "off";  // damping is a fit parameter here: none given, none applied
   put("effects", "rolling_mu_r", "rolling_mu_r");
@@ -60,14 +66,27 @@ json soil_bin_json(const SimulationRequest& req, int threads) {
   return j;
 }
 
+// The label a run's messages start with. Relative paths in the scenario (tool.mesh_file) resolve
+// against the working directory, the same in the check as in the run: the label has no '/'.
+constexpr const char* kLabel = "dem.soil_bin scenario";
+
 }  // namespace
+
+void check_dem_soil_bin_scenario(const SimulationRequest& req, const std::string& source) {
+  try {
+    (void)solver::soil_bin_spec_from_json(soil_bin_json(req, 1), kLabel);  // reads, validates, checks the pose
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what(), prefix = std::string(kLabel) + ": ";
+    throw std::invalid_argument(source + ": " + (what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what));
+  }
+}
 
 SimulationResult run_dem_soil_bin(const SimulationRequest& req, int threads) {
   SimulationResult out;
   out.solver_version = solver::version();
   const auto t0 = std::chrono::steady_clock::now();
   try {
-    const solver::SoilBinSpec spec = solver::soil_bin_spec_from_json(soil_bin_json(req, threads), "dem.soil_bin scenario");
+    const solver::SoilBinSpec spec = solver::soil_bin_spec_from_json(soil_bin_json(req, threads), kLabel);
     const solver::SoilBinResult r = solver::run_soil_bin(spec);
     out.observables["porosity"] = {r.porosity, r.porosity_se};
     out.observables["coordination_number"] = {r.coordination, r.coordination_se};
@@ -98,6 +117,9 @@ SimulationResult run_dem_soil_bin(const SimulationRequest& req, int threads) {
   return out;
 }
 
-void register_dem_soil_bin_simulators() { register_simulator("dem.soil_bin", run_dem_soil_bin); }
+void register_dem_soil_bin_simulators() {
+  register_simulator("dem.soil_bin", run_dem_soil_bin);
+  register_scenario_check("dem.soil_bin", check_dem_soil_bin_scenario);
+}
 
 }  // namespace tilth::calibration

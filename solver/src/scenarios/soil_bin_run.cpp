@@ -40,13 +40,11 @@ void mean_se(const std::vector<double>& v, double& mean, double& se) {
 
 SoilBinResult run_soil_bin(const SoilBinSpec& spec) {
   validate_soil_bin(spec);
+  check_soil_bin_pose(spec);  // the tool's path, start and depth against the bin, before settling
   const TriangleMesh mesh = soil_bin_tool_mesh(spec);
   const Mat3 rot = rotation_from_euler_deg(spec.tool_rotation_deg);
   const MeshBounds body = posed_bounds(mesh, Vec3::Zero(), rot);
   const double ty = std::isnan(spec.tool_y) ? 0.5 * spec.width : spec.tool_y;
-  if (ty + body.lo.y() < 0.0 || ty + body.hi.y() > spec.width)
-    bad(spec, "tool_y", "the tool (y from " + std::to_string(ty + body.lo.y()) + " to " + std::to_string(ty + body.hi.y()) +
-                            " m) lies outside the bin (width " + std::to_string(spec.width) + " m)");
 
   SoilBinResult res;
   detail::Specimen sp;
@@ -64,8 +62,6 @@ SoilBinResult run_soil_bin(const SoilBinSpec& spec) {
   if (!(spec.depth < sp.surface_z))
     bad(spec, "depth_m", "the tool (" + std::to_string(spec.depth) + " m) would be deeper than the settled soil (" +
                              std::to_string(sp.surface_z) + " m)");
-  if (spec.depth - (body.hi.z() - body.lo.z()) > 0.0)
-    bad(spec, "depth_m", "the tool is only " + std::to_string(body.hi.z() - body.lo.z()) + " m tall, less than the depth");
 
   // Bonds on the settled packing (before the tool exists), with the contacts' dashpot c(v).
   BondPart* bonds = nullptr;
@@ -96,7 +92,8 @@ SoilBinResult run_soil_bin(const SoilBinSpec& spec) {
   sys.options.threads = spec.threads;
   sys.options.local_damping = 0.0;
   sys.walls[0].position.x() = -100.0;
-  const double x_front0 = -0.5 * rmax;  // the tool's front clears the soil face at the start
+  // Default: the front clears the soil face by half the largest ball present.
+  const double x_front0 = std::isnan(spec.tool_x_start) ? -0.5 * rmax : spec.tool_x_start;
   Wall tool = Wall::from_mesh("tool", mesh, tool_contact_material(spec.tool_kn, spec.tool_ks, spec.mu, spec.tool_mu_ratio),
                               Vec3(x_front0 - body.hi.x(), ty, zt - body.lo.z()));
   tool.rotation = rot;

@@ -99,6 +99,21 @@ SoilBinSpec soil_bin_spec_from_json(const json& j, const std::string& source) {
     }
     so.finish();
   }
+  if (r.has("packing")) {
+    ObjectReader pk = r.object("packing");
+    const std::string method = pk.string("method", "grow");
+    if (method == "grow")
+      s.packing = SoilBinSpec::Packing::Grow;
+    else if (method == "pour")
+      s.packing = SoilBinSpec::Packing::Pour;
+    else
+      pk.fail("packing.method", "expected \"grow\" or \"pour\" (got \"" + method + "\")");
+    if (pk.has("count")) {
+      if (s.packing != SoilBinSpec::Packing::Pour) pk.fail("packing.count", "only a pour takes a ball count (a grown packing's count follows soil.porosity)");
+      s.pour_count = static_cast<std::size_t>(pk.integer("count", 0, 1));
+    }
+    pk.finish();
+  }
   if (r.has("contact")) {
     ObjectReader c = r.object("contact");
     s.E_c = finite(c, "E_c", s.E_c);
@@ -135,6 +150,7 @@ SoilBinSpec soil_bin_spec_from_json(const json& j, const std::string& source) {
     s.mesh_scale = finite(t, "mesh_scale", s.mesh_scale);
     s.tool_rotation_deg = t.vec3("rotation_deg", s.tool_rotation_deg);
     s.tool_y = finite(t, "y", s.tool_y);
+    s.tool_x_start = finite(t, "x_start", s.tool_x_start);
     s.tool_kn = finite(t, "kn", s.tool_kn);
     s.tool_ks = finite(t, "ks", s.tool_ks);
     s.tool_mu_ratio = finite(t, "mu_ratio", s.tool_mu_ratio);
@@ -186,6 +202,7 @@ SoilBinSpec soil_bin_spec_from_json(const json& j, const std::string& source) {
   }
   r.finish();
   validate_soil_bin(s);
+  check_soil_bin_pose(s);
   return s;
 }
 
@@ -223,6 +240,47 @@ void validate_soil_bin(const SoilBinSpec& s) {
   if (s.bonds) s.bond.validate(s.source + ": bonds");
   if (2.0 * s.sizes.largest() >= std::min({s.length, s.width, s.height}))
     bad("soil.sizes", "balls are too large for the bin");
+  if (s.packing == SoilBinSpec::Packing::Pour) {
+    // Random sequential insertion jams near 38 % solid; past ~35 % it fails after many tries.
+    const double solid = static_cast<double>(detail::soil_bin_ball_count(s)) * detail::mean_ball_volume(s.sizes) / (s.length * s.width * s.height);
+    if (solid > 0.35)
+      bad("packing.count", "the poured balls would fill " + std::to_string(100.0 * solid) +
+                               " % of the bin box they are placed in; expected at most 35 % (raise bin.height or lower the count)");
+  }
+}
+
+double expected_soil_surface(const SoilBinSpec& s) {
+  if (s.packing == SoilBinSpec::Packing::Grow) return s.height;
+  constexpr double kLoosestPorosity = 0.45;
+  const double solid = static_cast<double>(detail::soil_bin_ball_count(s)) * detail::mean_ball_volume(s.sizes);
+  return std::min(s.height, solid / ((1.0 - kLoosestPorosity) * s.length * s.width));
+}
+
+double tool_front_start(const SoilBinSpec& s) { return std::isnan(s.tool_x_start) ? -0.5 * s.sizes.largest() : s.tool_x_start; }
+
+void check_soil_bin_pose(const SoilBinSpec& s) {
+  auto bad = [&](const std::string& f, const std::string& w) { throw std::invalid_argument(s.source + ": " + f + ": " + w); };
+  auto m = [](double v) { return std::to_string(v) + " m"; };
+  const TriangleMesh mesh = soil_bin_tool_mesh(s);
+  const MeshBounds body = posed_bounds(mesh, Vec3::Zero(), rotation_from_euler_deg(s.tool_rotation_deg));
+  const double ty = std::isnan(s.tool_y) ? 0.5 * s.width : s.tool_y;
+  const double y0 = ty + body.lo.y(), y1 = ty + body.hi.y();
+  const std::string span = "the tool (y from " + m(y0) + " to " + m(y1) + ")";
+  if (y1 <= 0.0 || y0 >= s.width)
+    bad("tool.y", span + " misses the bin (y from 0 to " + m(s.width) + "): its path never crosses the soil; expected a y inside the bin");
+  if (y0 < 0.0 || y1 > s.width)
+    bad("tool.y", span + " crosses a side wall of the bin (y from 0 to " + m(s.width) + "); expected the tool's whole width inside it (check tool.y, tool.rotation_deg, tool.mesh_scale)");
+  const double x0 = tool_front_start(s);
+  if (x0 > 0.0)
+    bad("tool.x_start", "the tool's front starts " + m(x0) + " inside the packing (its face is x = 0); expected x_start <= 0");
+  if (x0 < -s.length)
+    bad("tool.x_start", "the tool starts " + m(-x0) + " in front of the soil; expected x_start >= -bin.length (" + m(-s.length) + ")");
+  const double tall = body.hi.z() - body.lo.z();
+  if (s.depth > tall) bad("depth_m", "the tool is only " + m(tall) + " tall, less than the depth " + m(s.depth) + "; expected depth_m <= the tool's height");
+  const double surface = expected_soil_surface(s);
+  if (!(s.depth < surface))
+    bad("depth_m", "the tool's lowest point (" + m(s.depth) + " deep) would lie below the soil, whose surface can settle at most " + m(surface) +
+                       " above the floor; expected depth_m < " + m(surface));
 }
 
 TriangleMesh soil_bin_tool_mesh(const SoilBinSpec& s) {

@@ -1,6 +1,7 @@
 // The soil bin's specimen: random insertion at 60 % of the radii, radius growth in the closed bin to
 // the target porosity (counting the overlaps, as PFC's growth does), then gravity settling with
-// local damping 0.8 (the paper's α, section 3.2) and the lid lifted away. Settled specimens are
+// local damping 0.8 (the paper's α, section 3.2) and the lid lifted away; or ("pour") the balls at
+// full size dropped from random places in the box and settled the same way. Settled specimens are
 // checkpointed in HDF5 under cache_dir, keyed by everything that shapes them (see
 // specimen_key), and reused: a calibration never re-settles the same specimen.
 #include <algorithm>
@@ -74,6 +75,7 @@ double mean_ball_volume(const SizeDistribution& d) {
 }
 
 std::size_t soil_bin_ball_count(const SoilBinSpec& s) {
+  if (s.packing == SoilBinSpec::Packing::Pour && s.pour_count > 0) return s.pour_count;
   const double v = (1.0 - s.porosity) * s.length * s.width * s.height / mean_ball_volume(s.sizes);
   return static_cast<std::size_t>(std::llround(v));
 }
@@ -85,6 +87,7 @@ std::string specimen_key(const SoilBinSpec& s) {
   j["sizes"] = {static_cast<int>(s.sizes.kind), s.sizes.r_min, s.sizes.r_max, s.sizes.radii, s.sizes.mass_fractions};
   j["soil"] = {s.density, s.porosity, s.E_c, s.kappa, s.mu, s.kn, s.ks, s.tension_cutoff};
   j["num"] = {s.seed, s.threads, s.dt_safety, s.settle_time_s};
+  if (s.packing == SoilBinSpec::Packing::Pour) j["pour"] = soil_bin_ball_count(s);  // grown keys unchanged
   return fnv1a_hex(j.dump());
 }
 
@@ -109,6 +112,72 @@ double soil_surface_height(const System& sys, double length, double width) {
   return filled[filled.size() / 2];
 }
 
+namespace {
+
+// The spec's balls, drawn from `sizes`, anywhere in the bin box.
+InsertionRegion bin_region(const SoilBinSpec& s, const SizeDistribution& sizes) {
+  InsertionRegion reg;
+  reg.hi = Vec3(s.length, s.width, s.height);
+  reg.count = soil_bin_ball_count(s);
+  reg.sizes = sizes;
+  reg.density = s.density;
+  reg.seed = s.seed;
+  return reg;
+}
+
+// Inserted at 60 % of the radii in the closed bin, grown to the target porosity, then settled.
+void grow_and_settle(const SoilBinSpec& s, System& sys) {
+  sys.options.threads = s.threads;
+  sys.options.dt_safety = s.dt_safety;
+  sys.options.gravity = Vec3::Zero();
+  sys.options.local_damping = 0.8;
+  // Growth friction ramps from 0 for dense targets (<= 36 %: reached by frictionless
+  // rearrangement rather than by overlaps that would spring open once the lid is lifted) to the
+  // soil's mu for loose targets (>= 42 %: held open by friction instead of collapsing to the
+  // frictionless density); full friction comes on for settling.
+  const ContactModel law = soil_bin_ball_law(s);
+  sys.contact = law;
+  sys.contact.mu = law.mu * std::clamp((s.porosity - 0.36) / 0.06, 0.0, 1.0);
+  sys.add_box(Vec3::Zero(), Vec3(s.length, s.width, s.height), sys.contact, /*open_top=*/false, "bin");
+  insert_random(sys.balls, bin_region(s, scaled(s.sizes, kInsertScale)));
+  double vs = 0.0;
+  for (double r : sys.balls.r) vs += 4.0 / 3.0 * kPi * r * r * r;
+  const double grow = std::cbrt((1.0 - s.porosity) * s.length * s.width * s.height / vs);
+  const std::vector<double> r0 = sys.balls.r;
+  for (int k = 1; k <= kGrowthStages; ++k) {
+    const double f = std::pow(grow, static_cast<double>(k) / kGrowthStages);
+    for (std::size_t i = 0; i < sys.balls.size(); ++i) sys.balls.set_radius(i, r0[i] * f);
+    sys.prepare();  // the step follows the growing masses
+    sys.run(steps_for(kGrowthTime / kGrowthStages, sys.dt()));
+  }
+  sys.run(steps_for(kRelaxTime, sys.dt()));
+  // Gravity on, lid lifted far away: settle.
+  sys.options.gravity = Vec3(0.0, 0.0, -9.81);
+  sys.contact = law;
+  for (auto& w : sys.walls) w.material = law;
+  sys.walls[5].position.z() = s.height + 100.0;
+  sys.prepare();
+  sys.run(steps_for(s.settle_time_s, sys.dt()));
+}
+
+// The balls at their final radii placed at random in the whole bin box (lid on, so none starts
+// above it), then dropped and settled under gravity with local damping: the packing a pour gives.
+void pour_and_settle(const SoilBinSpec& s, System& sys) {
+  sys.options.threads = s.threads;
+  sys.options.dt_safety = s.dt_safety;
+  sys.options.gravity = Vec3(0.0, 0.0, -9.81);
+  sys.options.local_damping = 0.8;
+  const ContactModel law = soil_bin_ball_law(s);
+  sys.contact = law;
+  sys.add_box(Vec3::Zero(), Vec3(s.length, s.width, s.height), law, /*open_top=*/false, "bin");
+  insert_random(sys.balls, bin_region(s, s.sizes));
+  sys.walls[5].position.z() = s.height + 100.0;
+  sys.prepare();
+  sys.run(steps_for(s.settle_time_s, sys.dt()));
+}
+
+}  // namespace
+
 void build_specimen(const SoilBinSpec& s, Specimen& out) {
   const auto t0 = std::chrono::steady_clock::now();
   std::string path;
@@ -122,44 +191,10 @@ void build_specimen(const SoilBinSpec& s, Specimen& out) {
   }
   System& sys = out.sys;
   if (!out.from_cache) {
-    sys.options.threads = s.threads;
-    sys.options.dt_safety = s.dt_safety;
-    sys.options.gravity = Vec3::Zero();
-    sys.options.local_damping = 0.8;
-    // Growth friction ramps from 0 for dense targets (<= 36 %: reached by frictionless
-    // rearrangement rather than by overlaps that would spring open once the lid is lifted) to the
-    // soil's mu for loose targets (>= 42 %: held open by friction instead of collapsing to the
-    // frictionless density); full friction comes on for settling.
-    const ContactModel law = soil_bin_ball_law(s);
-    sys.contact = law;
-    sys.contact.mu = law.mu * std::clamp((s.porosity - 0.36) / 0.06, 0.0, 1.0);
-    sys.add_box(Vec3::Zero(), Vec3(s.length, s.width, s.height), sys.contact, /*open_top=*/false, "bin");
-    InsertionRegion reg;
-    reg.lo = Vec3::Zero();
-    reg.hi = Vec3(s.length, s.width, s.height);
-    reg.count = soil_bin_ball_count(s);
-    reg.sizes = scaled(s.sizes, kInsertScale);
-    reg.density = s.density;
-    reg.seed = s.seed;
-    insert_random(sys.balls, reg);
-    double vs = 0.0;
-    for (double r : sys.balls.r) vs += 4.0 / 3.0 * kPi * r * r * r;
-    const double grow = std::cbrt((1.0 - s.porosity) * s.length * s.width * s.height / vs);
-    const std::vector<double> r0 = sys.balls.r;
-    for (int k = 1; k <= kGrowthStages; ++k) {
-      const double f = std::pow(grow, static_cast<double>(k) / kGrowthStages);
-      for (std::size_t i = 0; i < sys.balls.size(); ++i) sys.balls.set_radius(i, r0[i] * f);
-      sys.prepare();  // the step follows the growing masses
-      sys.run(steps_for(kGrowthTime / kGrowthStages, sys.dt()));
-    }
-    sys.run(steps_for(kRelaxTime, sys.dt()));
-    // Gravity on, lid lifted far away: settle.
-    sys.options.gravity = Vec3(0.0, 0.0, -9.81);
-    sys.contact = law;
-    for (auto& w : sys.walls) w.material = law;
-    sys.walls[5].position.z() = s.height + 100.0;
-    sys.prepare();
-    sys.run(steps_for(s.settle_time_s, sys.dt()));
+    if (s.packing == SoilBinSpec::Packing::Pour)
+      pour_and_settle(s, sys);
+    else
+      grow_and_settle(s, sys);
     sys.options.local_damping = 0.0;
     if (!path.empty()) {
       const std::string tmp = path + ".tmp" + std::to_string(s.seed) + "_" + std::to_string(reinterpret_cast<std::uintptr_t>(&out));

@@ -3,9 +3,11 @@
 //
 // scenario (request.scenario; other keys are ignored): "fidelity" ("reduced" default | "paper"),
 //   "speed_m_s", "depth_m" (covariates), and optionally the soil-bin file sections "bin", "tool",
-//   "numerics", "soil": {"sizes"}, "contact": {"tension_cutoff"}, "bonds": {"enabled"}, and
-//   "cache_dir" (settled specimens; default $TILTH_SPECIMEN_CACHE or <tmp>/tilth-soil-bin-specimens).
-// parameters (NAMES.md; absent = the fidelity default / effect off): E_c, kappa, mu, porosity,
+//   "packing", "numerics", "soil", "contact" (fixed values; a parameter of the same name wins),
+//   "damping" (used when no damping_c0/c1 parameter is given; otherwise "off"), "bonds":
+//   {"enabled"}, and "cache_dir" (settled specimens; default $TILTH_SPECIMEN_CACHE or
+//   <tmp>/tilth-soil-bin-specimens). The user's own bin: docs/solver.md, "Soil bin".
+// parameters (NAMES.md; absent = the fidelity default / effect off): E_c, kn, ks, kappa, mu, porosity,
 //   density, pb_kn, pb_ks, pb_sigma, pb_tau, pb_lambda (any pb_* turns bonds on unless the scenario
 //   says "bonds": {"enabled": false}), damping_c0, damping_c1, rolling_mu_r, capillary_water,
 //   capillary_surface_tension, tool_mu_ratio.
@@ -27,7 +29,10 @@
 namespace tilth::calibration {
 
 SimulationResult run_dem_soil_bin(const SimulationRequest& req, int threads);
-// Registers "dem.soil_bin".
+// The pre-run check (register_scenario_check): the spec a run would build, validated and its tool
+// pose checked against the bin; no DEM step. Throws "<source>: <field>: <what was expected>".
+void check_dem_soil_bin_scenario(const SimulationRequest& req, const std::string& source);
+// Registers "dem.soil_bin" and its scenario check.
 void register_dem_soil_bin_simulators();
 
 }  // namespace tilth::calibration

@@ -42,6 +42,12 @@ struct SoilBinSpec {
   SizeDistribution sizes = SizeDistribution::uniform(0.02448, 0.03183);
   double density = 2950.0;   // ball density [kg/m3] (the paper's 1850 kg/m3 bulk at ~37 % porosity)
   double porosity = 0.3736;  // target initial porosity (radius growth in the closed bin)
+  // Packing: Grow (balls inserted small and grown to `porosity` in the closed bin, then settled) or
+  // Pour (pour_count balls at their final radii placed at random in the bin box, then settled under
+  // gravity: the LIGGGHTS way; the porosity is what the pour gives). pour_count 0: the count that
+  // fills the box at `porosity`.
+  enum class Packing { Grow, Pour } packing = Packing::Grow;
+  std::size_t pour_count = 0;
   // Ball–ball law: deformability (E_c, kappa) unless kn > 0 (then fixed kn, ks).
   double E_c = 0.55e6, kappa = 2.0, mu = 0.6;
   double kn = 0.0, ks = 0.0;
@@ -53,6 +59,9 @@ struct SoilBinSpec {
   double mesh_scale = 1.0;         // multiply file coordinates (e.g. 0.001 for mm)
   Vec3 tool_rotation_deg = Vec3::Zero();  // pose: Euler x, y, z [deg] applied to the body frame
   double tool_y = std::numeric_limits<double>::quiet_NaN();  // lateral position (NaN: bin centre)
+  // Travel position of the tool's front at the start of the cut (the soil face is x = 0; NaN: half
+  // a largest radius in front of it). A front past the face would start the tool inside the packing.
+  double tool_x_start = std::numeric_limits<double>::quiet_NaN();
   double tool_kn = 1e9, tool_ks = 0.5e9;  // the paper's mesh stiffness (capped, docs/solver.md)
   double tool_mu_ratio = 1.0;             // tool_friction effect
   double depth = 0.25;                    // depth_m below the settled surface
@@ -80,6 +89,18 @@ struct SoilBinSpec {
 SoilBinSpec soil_bin_spec_from_json(const nlohmann::json& j, const std::string& source);
 // Checks the spec before anything runs; std::invalid_argument "<source>: <field>: <problem>".
 void validate_soil_bin(const SoilBinSpec& s);
+// Checks the tool's pose against the bin before anything runs (loads the mesh): a tool whose path
+// misses the bin or crosses a side wall (tool.y), a front that starts inside the packing
+// (tool.x_start), a depth below the tool's height or below the expected soil surface (depth_m).
+// Same error form as validate_soil_bin. soil_bin_spec_from_json calls both.
+void check_soil_bin_pose(const SoilBinSpec& s);
+// The highest soil surface a spec's packing can settle to before it runs [m]: the fill height of a
+// grown packing, or a pour's ball volume spread over the bin floor at the loosest random packing
+// (45 % porosity), capped by bin.height. The settled surface of a run is checked again.
+double expected_soil_surface(const SoilBinSpec& s);
+// The tool's front x at the start of the cut before the run (tool_x_start, or half the largest
+// radius of the size distribution in front of the face; a run uses the largest ball present).
+double tool_front_start(const SoilBinSpec& s);
 // The tool mesh of a spec (generator or file, scaled, validated) in its body frame.
 TriangleMesh soil_bin_tool_mesh(const SoilBinSpec& s);
 
