@@ -9,6 +9,8 @@
 #include "tilth/calibration/models/scenario_check.hpp"
 
 using namespace tilth::calibration;
+using namespace tilth::calibration::testing;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -52,7 +54,7 @@ TEST(ScenarioCheck, NamesTheFileAndFieldOfABadPose) {
   const Fault inside = one(faults_of(dir, {{"tool", {{"x_start", 0.1}}}}));
   EXPECT_EQ(inside.file, "job.json");
   EXPECT_EQ(inside.field, "scenario.tool.x_start");
-  EXPECT_NE(inside.message.find("inside the packing; expected x_start <= 0"), std::string::npos) << inside.message;
+  EXPECT_NE(inside.message.find("inside the packing (its face is x = 0); expected x_start <= 0"), std::string::npos) << inside.message;
   // In the data-set entry of the job: a tool across the side wall.
   const Fault wall = one(faults_of(dir, nullptr, {{"tool", {{"y", 0.05}}}}));
   EXPECT_EQ(wall.file, "job.json");

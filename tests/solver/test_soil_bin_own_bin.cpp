@@ -73,8 +73,9 @@ TEST(SoilBinOwnBin, ReadsTheUsersBinToolAndPacking) {
   // A constant damping: the same c at every speed.
   EXPECT_DOUBLE_EQ(s.damping.at(0.5), 5.0);
   EXPECT_DOUBLE_EQ(s.damping.at(4.0), 5.0);
-  // The highest surface a pour can settle to: its solid volume at 45 % porosity over the floor.
-  EXPECT_NEAR(expected_soil_surface(s), 400.0 * mean_volume_20_26() / (0.55 * 0.6 * 0.3), 1e-12);
+  // The highest surface a pour can settle to: its solid volume at 50 % porosity over the floor,
+  // plus a largest diameter.
+  EXPECT_NEAR(expected_soil_surface(s), 400.0 * mean_volume_20_26() / (0.5 * 0.6 * 0.3) + 0.052, 1e-12);
   // Grown packings keep their fill height, and the default start clears the face by r_max / 2.
   const SoilBinSpec g = soil_bin_spec_from_json(nlohmann::json::object(), "bin.json");
   EXPECT_EQ(g.packing, SoilBinSpec::Packing::Grow);
@@ -99,14 +100,13 @@ TEST(SoilBinOwnBin, BadPosesAreNamedBeforeAnyRun) {
   const std::string inside = with("/tool/x_start", 0.05);
   EXPECT_NE(inside.find("bin.json: tool.x_start: the tool's front starts 0.050000 m inside the packing"), std::string::npos) << inside;
   EXPECT_NE(with("/tool/x_start", -5.0).find("bin.json: tool.x_start:"), std::string::npos);
-  // Deeper than the pour can fill (400 balls reach at most 0.1861 m), or than the tool is tall.
-  const std::string deep = with("/depth_m", 0.25);
-  EXPECT_NE(deep.find("bin.json: depth_m: the tool's lowest point (0.250000 m deep) would lie below the soil"), std::string::npos) << deep;
-  EXPECT_NE(with("/depth_m", 0.25, plate_stl("plate_tall", -0.05, 0.05, 0.3)).find("below the soil"), std::string::npos);
+  // Deeper than the pour can fill (400 balls reach at most 0.2567 m), or than the tool is tall.
+  const std::string deep = with("/depth_m", 0.26, plate_stl("plate_tall", -0.05, 0.05, 0.3));
+  EXPECT_NE(deep.find("bin.json: depth_m: the tool's lowest point (0.260000 m deep) would lie below the soil"), std::string::npos) << deep;
+  EXPECT_NE(with("/depth_m", 0.25).find("bin.json: depth_m: the tool is only 0.200000 m tall"), std::string::npos);
   EXPECT_NE(with("/depth_m", 0.12, plate_stl("plate_short", -0.05, 0.05, 0.1)).find("bin.json: depth_m: the tool is only 0.100000 m tall"),
             std::string::npos);
-  EXPECT_EQ(with("/depth_m", 0.18, plate_stl("plate_tall", -0.05, 0.05, 0.3)), "");  // just above the bound
-  EXPECT_NE(with("/depth_m", 0.19, plate_stl("plate_tall", -0.05, 0.05, 0.3)).find("below the soil"), std::string::npos);
+  EXPECT_EQ(with("/depth_m", 0.255, plate_stl("plate_tall", -0.05, 0.05, 0.3)), "");  // just above the bound
   // Packing keys.
   EXPECT_NE(with("/packing/method", "rain").find("bin.json: packing.method: expected \"grow\" or \"pour\""), std::string::npos);
   EXPECT_NE(with("/packing/count", 3000).find("bin.json: packing.count: the poured balls would fill"), std::string::npos);

@@ -251,9 +251,12 @@ void validate_soil_bin(const SoilBinSpec& s) {
 
 double expected_soil_surface(const SoilBinSpec& s) {
   if (s.packing == SoilBinSpec::Packing::Grow) return s.height;
-  constexpr double kLoosestPorosity = 0.45;
+  // A poured, frictional packing settles at 40-47 % porosity (47 % measured in the spheres of the
+  // own_bin example, whose walls loosen it); the surface is the median column top, which stands
+  // up to a ball diameter above the mean fill.
+  constexpr double kLoosestPorosity = 0.5;
   const double solid = static_cast<double>(detail::soil_bin_ball_count(s)) * detail::mean_ball_volume(s.sizes);
-  return std::min(s.height, solid / ((1.0 - kLoosestPorosity) * s.length * s.width));
+  return std::min(s.height, solid / ((1.0 - kLoosestPorosity) * s.length * s.width) + 2.0 * s.sizes.largest());
 }
 
 double tool_front_start(const SoilBinSpec& s) { return std::isnan(s.tool_x_start) ? -0.5 * s.sizes.largest() : s.tool_x_start; }

@@ -20,8 +20,9 @@
 //   series: t_s, tip_x_m, draft_N, vertical_N.
 // A run whose draft never becomes steady returns ok = false with the reason (and still carries
 //   the sphere observables).
-// Specimen cache: the settled packing depends only on seed, fidelity sizes (bin, radii), porosity,
-//   density, E_c, kappa, mu, tension_cutoff and the thread count. Everything else — bonds (installed
+// Specimen cache: the settled packing depends only on seed, fidelity sizes (bin, radii), packing
+//   (and a pour's count), porosity, density, E_c or kn/ks, kappa, mu, tension_cutoff and the thread
+//   count. Everything else — bonds (installed
 //   after settling), damping_c0/c1, speed, depth, tool and tool_mu_ratio, rolling_mu_r,
 //   capillary_water (effects act only during the cut) — reuses the cached specimen.
 #include "tilth/calibration/simulation.hpp"

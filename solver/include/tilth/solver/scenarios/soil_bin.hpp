@@ -95,8 +95,9 @@ void validate_soil_bin(const SoilBinSpec& s);
 // Same error form as validate_soil_bin. soil_bin_spec_from_json calls both.
 void check_soil_bin_pose(const SoilBinSpec& s);
 // The highest soil surface a spec's packing can settle to before it runs [m]: the fill height of a
-// grown packing, or a pour's ball volume spread over the bin floor at the loosest random packing
-// (45 % porosity), capped by bin.height. The settled surface of a run is checked again.
+// grown packing, or a pour's ball volume spread over the bin floor at 50 % porosity (looser than a
+// pour settles) plus a largest ball diameter (the surface is a median column top), capped by
+// bin.height. The settled surface of a run is checked again.
 double expected_soil_surface(const SoilBinSpec& s);
 // The tool's front x at the start of the cut before the run (tool_x_start, or half the largest
 // radius of the size distribution in front of the face; a run uses the largest ball present).
