@@ -46,6 +46,12 @@ TEST(DemSoilBin, ObservablesCommonRandomNumbersAndSpecimenCache) {
   EXPECT_EQ(files_in(cache), 1u);
   const SimulationResult b = sim(request(cache), 1);  // from the cache, bit-identical
   EXPECT_EQ(a.observables.at("draft_N").value, b.observables.at("draft_N").value);
+  // The settled surface is the specimen's (the same after a cut-only change below). The reduced bin
+  // is grown full to 0.35 m; lifting the lid lets the packing swell, by less than a ball diameter
+  // (r_max 31.8 mm), and settling does not sink it below 0.30 m.
+  ASSERT_TRUE(a.observables.count("fill_height_m"));
+  EXPECT_GT(a.observables.at("fill_height_m").value, 0.30);
+  EXPECT_LT(a.observables.at("fill_height_m").value, 0.35 + 2 * 0.0318);
   // Cut-only parameters (damping line, tool friction) reuse the specimen and change the draft.
   SimulationRequest c = request(cache);
   c.parameters["tool_mu_ratio"] = 0.5;
@@ -53,6 +59,7 @@ TEST(DemSoilBin, ObservablesCommonRandomNumbersAndSpecimenCache) {
   ASSERT_TRUE(rc.ok) << rc.error;
   EXPECT_EQ(files_in(cache), 1u);
   EXPECT_NE(rc.observables.at("draft_N").value, a.observables.at("draft_N").value);
+  EXPECT_EQ(rc.observables.at("fill_height_m").value, a.observables.at("fill_height_m").value);
   // Bonds are installed on the cached packing too.
   SimulationRequest d = request(cache);
   d.parameters["pb_sigma"] = 2e4;

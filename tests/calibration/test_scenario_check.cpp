@@ -5,6 +5,7 @@
 
 #include "test_fit_support.hpp"
 #include "tilth/calibration/builtin_simulators.hpp"
+#include "tilth/calibration/models/dem_soil_bin.hpp"
 #include "tilth/calibration/fit/job.hpp"
 #include "tilth/calibration/models/scenario_check.hpp"
 
@@ -71,4 +72,27 @@ TEST(ScenarioCheck, NamesTheFileAndFieldOfABadPose) {
   EXPECT_EQ(deep.file, (dir / "bin.json").string());
   EXPECT_EQ(deep.field, "points[1].covariates.depth_m");
   EXPECT_NE(deep.message.find("deeper than the soil"), std::string::npos) << deep.message;
+}
+
+TEST(ScenarioCheck, TheUsersBinKeysReachTheSoilBin) {
+  // Each key travels from the scenario into the spec a run would build: its bad value is named.
+  auto error_of = [](const nlohmann::json& scenario, const std::map<std::string, double>& params = {}) {
+    SimulationRequest r;
+    r.simulator = "dem.soil_bin";
+    r.scenario = scenario;
+    r.parameters = params;
+    try {
+      check_dem_soil_bin_scenario(r, "bin.json");
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error_of({{"depth_m", 0.2}}), "");
+  EXPECT_NE(error_of({{"packing", {{"method", "pour"}, {"count", 100000}}}}).find("bin.json: packing.count:"), std::string::npos);
+  EXPECT_NE(error_of({{"soil", {{"density", -5.0}}}}).find("bin.json: soil.density:"), std::string::npos);
+  EXPECT_NE(error_of({{"contact", {{"kn", 1e4}, {"ks", -1.0}}}}).find("bin.json: contact.ks:"), std::string::npos);
+  EXPECT_NE(error_of({{"damping", "sometimes"}}).find("bin.json: damping:"), std::string::npos);
+  // A parameter of the same name wins over the scenario's value.
+  EXPECT_EQ(error_of({{"contact", {{"kn", 1e4}, {"ks", -1.0}}}}, {{"ks", 5e3}}), "");
 }

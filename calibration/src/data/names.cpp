@@ -19,7 +19,7 @@ const Table& observable_table() {
                           {"residual_shear_Pa", "Pa"}, {"shear_stress_Pa", "Pa"},    {"peak_deviator_Pa", "Pa"},
                           {"deviator_Pa", "Pa"},       {"young_modulus_Pa", "Pa"},   {"poisson_ratio", "-"},
                           {"bonds_broken_fraction", "-"}, {"porosity", "-"},       {"coordination_number", "-"},
-                          {"sliding_fraction", "-"},
+                          {"sliding_fraction", "-"}, {"fill_height_m", "m"},
                           // Beyond NAMES.md: dem.shear_box's pre-peak stiffness and peak position. The
                           // peak alone barely moves with E_c; the stiffness is what identifies it.
                           {"shear_stiffness_Pa_m", "Pa/m"}, {"peak_displacement_m", "m"}};

@@ -91,6 +91,9 @@ SimulationResult run_dem_soil_bin(const SimulationRequest& req, int threads) {
     out.observables["porosity"] = {r.porosity, r.porosity_se};
     out.observables["coordination_number"] = {r.coordination, r.coordination_se};
     out.observables["sliding_fraction"] = {r.sliding, r.sliding_se};
+    // The settled soil's surface above the floor (median column top) before the cut: what a bulk
+    // density is read from; exact for its specimen.
+    out.observables["fill_height_m"] = {r.surface_z, 0.0};
     if (!std::isnan(r.bonds_broken_fraction)) out.observables["bonds_broken_fraction"] = {r.bonds_broken_fraction, 0.0};
     // Where they broke: in the tool's path or outside it (a bin too small for the failure zone
     // breaks most of the outside bonds too; see docs/solver.md, "Soil bin").

@@ -14,7 +14,8 @@
 // seed: fixes the packing (common random numbers).
 // observables (value ± standard error): draft_N, vertical_N (steady-state window, 10 batch means;
 //   vertical positive downward), porosity, coordination_number, sliding_fraction (4 measurement
-//   spheres when the tool passes them; mean ± sd/2), bonds_broken_fraction (bonds on; exact),
+//   spheres when the tool passes them; mean ± sd/2), fill_height_m (the settled surface above the
+//   floor, median column top, before the cut; exact), bonds_broken_fraction (bonds on; exact),
 //   bonds_broken_in_path_fraction / bonds_broken_outside_path_fraction (the same split by whether
 //   the bond lay in the slab the tool sweeps);
 //   series: t_s, tip_x_m, draft_N, vertical_N.

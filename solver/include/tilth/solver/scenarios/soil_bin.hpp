@@ -94,9 +94,10 @@ void validate_soil_bin(const SoilBinSpec& s);
 // (tool.x_start), a depth below the tool's height or below the expected soil surface (depth_m).
 // Same error form as validate_soil_bin. soil_bin_spec_from_json calls both.
 void check_soil_bin_pose(const SoilBinSpec& s);
-// The highest soil surface a spec's packing can settle to before it runs [m]: the fill height of a
-// grown packing, or a pour's ball volume spread over the bin floor at 50 % porosity (looser than a
-// pour settles) plus a largest ball diameter (the surface is a median column top), capped by
+// The soil surface a tool's depth is checked against before a run [m]: a grown packing's fill
+// height (bin.height; lifting the lid lets it swell by up to a ball diameter), or the highest a
+// pour can settle to: its ball volume over the bin floor at 50 % porosity (looser than a pour
+// settles) plus a largest ball diameter (the surface is a median column top), capped by
 // bin.height. The settled surface of a run is checked again.
 double expected_soil_surface(const SoilBinSpec& s);
 // The tool's front x at the start of the cut before the run (tool_x_start, or half the largest
