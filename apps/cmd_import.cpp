@@ -56,25 +56,25 @@ int run(Args a) {
 }
 
 const tilth::app::Registration reg{
-    {"import", "turn a CSV of measurements into a data set (provenance: measured)", [](CLI::App& sub) {
+    {"import", "Turn a CSV of measurements into a data set (provenance: measured)", [](CLI::App& sub) {
        auto a = std::make_shared<Args>();
-       sub.add_option("csv", a->csv, "CSV file: a header row \"NAME [UNIT],...\", then one row per test")
+       sub.add_option("csv", a->csv, "Read this CSV file: a header row \"NAME [UNIT],...\", then one row per test")
            ->required()
            ->check(CLI::ExistingFile);
-       sub.add_option("--kind", a->options.kind, "data-set kind: soil_bin, shear_box or triaxial")->required();
+       sub.add_option("--kind", a->options.kind, "Make a data set of this kind: soil_bin, shear_box or triaxial")->required();
        sub.add_option("--source", a->options.source,
-                      "where the measurements come from (laboratory, date, operator, instrument): provenance.source")
+                      "Record where the measurements come from (laboratory, date, operator, instrument) as provenance.source")
            ->required();
-       sub.add_option("--out", a->out, "data-set file to write (JSON)")->required();
-       sub.add_option("--name", a->options.name, "data-set name (default: the CSV file stem)");
-       sub.add_option("--description", a->options.description, "data-set description");
-       sub.add_option("--column", a->columns, "NAME=HEADER: the CSV column HEADER holds NAME (repeatable)")
+       sub.add_option("--out", a->out, "Write the data set (JSON) to this file")->required();
+       sub.add_option("--name", a->options.name, "Name the data set (default: the CSV file stem)");
+       sub.add_option("--description", a->options.description, "Describe the data set in this text");
+       sub.add_option("--column", a->columns, "Read NAME from the CSV column HEADER, as NAME=HEADER (repeatable)")
            ->allow_extra_args(false);
-       sub.add_option("--unit", a->units, "NAME=UNIT: NAME's column is in UNIT, converted to SI (repeatable)")
+       sub.add_option("--unit", a->units, "Read NAME's column in UNIT and convert it to SI, as NAME=UNIT (repeatable)")
            ->allow_extra_args(false);
-       sub.add_option("--ignore", a->options.ignore, "HEADER: leave this CSV column out (repeatable)")
+       sub.add_option("--ignore", a->options.ignore, "Leave the CSV column HEADER out (repeatable)")
            ->allow_extra_args(false);
-       sub.add_flag("--quiet", a->quiet, "no message on stderr");
+       sub.add_flag("--quiet", a->quiet, "Print no message on stderr");
        return [a] { return run(*a); };
      }}};
 

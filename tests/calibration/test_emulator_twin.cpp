@@ -34,24 +34,10 @@ nlohmann::json emulator_options(const nlohmann::json& extra = nlohmann::json::ob
   return o;
 }
 
-Job chaotic_twin(const std::string& name, const nlohmann::json& optimiser, std::uint64_t data_seed,
-                 const std::string& store = "") {
+Job chaotic_twin(const std::string& name, const nlohmann::json& optimiser, std::uint64_t data_seed) {
   register_builtin_simulators();
   register_simulator("test.chaotic_draft", chaotic_draft);
-  const auto dir = temp_dir("emulator_twin_" + name);
-  write_json(dir / "bin.json", draft_dataset(kTruth, data_seed, 0.02));
-  write_json(dir / "job.json",
-             {{"simulator", "test.chaotic_draft"},
-              {"datasets", {"bin.json"}},
-              {"parameters",
-               {{"phi_deg", {{"bounds", {15, 45}}, {"start", 42.0}}},
-                {"cohesion_Pa", {{"bounds", {200, 5e4}}, {"scale", "log"}, {"start", 2000.0}}},
-                {"gamma_kg_m3", {{"bounds", {600, 3000}}, {"scale", "log"}, {"start", 850.0}}},
-                {"delta_deg", 20.0}}},
-              {"optimiser", optimiser},
-              {"seed", 7}});
-  (void)store;
-  return load_job((dir / "job.json").string());
+  return load_job(write_twin_job(temp_dir("emulator_twin_" + name), kTruth, optimiser, data_seed, "test.chaotic_draft").string());
 }
 
 bool covers(const FittedParameter& p, double truth) { return p.interval_lo <= truth && truth <= p.interval_hi; }

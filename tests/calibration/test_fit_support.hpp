@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <string>
 
@@ -74,6 +75,25 @@ inline nlohmann::json draft_dataset(const std::map<std::string, double>& truth, 
     }
   return {{"kind", "soil_bin"}, {"provenance", provenance_synthetic(seed, rel, truth)},
           {"units", {{"draft_N", "N"}, {"depth_m", "m"}, {"speed_m_s", "m/s"}}}, {"points", pts}};
+}
+
+// The analytic twin: draft data at `truth` (relative noise 2%, seed data_seed) and a job that fits
+// φ, c and γ from starts 50% off with `simulator` and `optimiser`, δ held at 20°. Returns the job
+// file's path.
+inline fs::path write_twin_job(const fs::path& dir, const std::map<std::string, double>& truth, const nlohmann::json& optimiser,
+                               std::uint64_t data_seed, const std::string& simulator = "analytic.draft") {
+  write_json(dir / "bin.json", draft_dataset(truth, data_seed, 0.02));
+  write_json(dir / "job.json",
+             {{"simulator", simulator},
+              {"datasets", {"bin.json"}},
+              {"parameters",
+               {{"phi_deg", {{"bounds", {15, 45}}, {"start", 42.0}}},
+                {"cohesion_Pa", {{"bounds", {200, 5e4}}, {"scale", "log"}, {"start", 2000.0}}},
+                {"gamma_kg_m3", {{"bounds", {600, 3000}}, {"scale", "log"}, {"start", 850.0}}},
+                {"delta_deg", 20.0}}},
+              {"optimiser", optimiser},
+              {"seed", 7}});
+  return dir / "job.json";
 }
 
 // A simulator wrapper that counts its calls (to prove that bad input runs no simulation).

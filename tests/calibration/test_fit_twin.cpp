@@ -24,20 +24,7 @@ const std::map<std::string, double> kTruth = {{"phi_deg", 28.0}, {"cohesion_Pa",
 
 Job twin_job(const std::string& name, const nlohmann::json& optimiser, std::uint64_t data_seed) {
   register_builtin_simulators();
-  const auto dir = temp_dir("twin_" + name);
-  write_json(dir / "bin.json", draft_dataset(kTruth, data_seed, 0.02));
-  // Starts 50% off the truth.
-  write_json(dir / "job.json",
-             {{"simulator", "analytic.draft"},
-              {"datasets", {"bin.json"}},
-              {"parameters",
-               {{"phi_deg", {{"bounds", {15, 45}}, {"start", 42.0}}},
-                {"cohesion_Pa", {{"bounds", {200, 5e4}}, {"scale", "log"}, {"start", 2000.0}}},
-                {"gamma_kg_m3", {{"bounds", {600, 3000}}, {"scale", "log"}, {"start", 850.0}}},
-                {"delta_deg", 20.0}}},
-              {"optimiser", optimiser},
-              {"seed", 7}});
-  return load_job((dir / "job.json").string());
+  return load_job(write_twin_job(temp_dir("twin_" + name), kTruth, optimiser, data_seed).string());
 }
 
 void expect_recovered(const FitResult& r, const std::string& label) {

@@ -123,8 +123,8 @@ TEST(ReportWriter, RendersTablesAndEmbeddedPlotsFromAFit) {
   const std::string md = slurp(files.markdown), html = slurp(files.html);
 
   // Parameter table with values, intervals and status, in both documents.
-  EXPECT_NE(md.find("| parameter | unit | value | std. error | 95% interval | bounds | scale | status |"), std::string::npos);
-  EXPECT_NE(md.find("| phi_deg | deg | 34.2 | 0.8 | [32.6, 35.8] | [20, 45] | linear | fitted |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| parameter | unit | value | std. error | 95% interval | data-only ± (95%) | bounds | scale | status |"), std::string::npos);
+  EXPECT_NE(md.find("| phi_deg | deg | 34.2 | 0.8 | [32.6, 35.8] | — | [20, 45] | linear | fitted |"), std::string::npos) << md;
   EXPECT_NE(md.find("| gamma_kg_m3 |"), std::string::npos);
   EXPECT_NE(html.find("<td>cohesion_Pa</td>"), std::string::npos);
   EXPECT_NE(md.find("Correlation matrix"), std::string::npos);
@@ -262,7 +262,7 @@ TEST(ReportWriter, MissingAndMalformedBlocksAreSkipped) {
                                    {"status", "fitted"}}}},
                   {"chi2", 1.0}};
   const auto files = write_reports(dir.string(), summary);
-  EXPECT_NE(slurp(files.markdown).find("| mu | - | 0.5 | 0.02 | [0.46, 0.54] | — | — | fitted |"), std::string::npos)
+  EXPECT_NE(slurp(files.markdown).find("| mu | - | 0.5 | 0.02 | [0.46, 0.54] | — | — | — | fitted |"), std::string::npos)
       << slurp(files.markdown);
 }
 

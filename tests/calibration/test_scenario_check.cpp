@@ -92,7 +92,8 @@ TEST(ScenarioCheck, TheUsersBinKeysReachTheSoilBin) {
   EXPECT_NE(error_of({{"packing", {{"method", "pour"}, {"count", 100000}}}}).find("bin.json: packing.count:"), std::string::npos);
   EXPECT_NE(error_of({{"soil", {{"density", -5.0}}}}).find("bin.json: soil.density:"), std::string::npos);
   EXPECT_NE(error_of({{"contact", {{"kn", 1e4}, {"ks", -1.0}}}}).find("bin.json: contact.ks:"), std::string::npos);
-  EXPECT_NE(error_of({{"damping", "sometimes"}}).find("bin.json: damping:"), std::string::npos);
+  EXPECT_NE(error_of({{"effects", {{"damping_line", "sometimes"}}}}).find("bin.json: effects.damping_line"), std::string::npos)
+      << error_of({{"effects", {{"damping_line", "sometimes"}}}});
   // A parameter of the same name wins over the scenario's value.
   EXPECT_EQ(error_of({{"contact", {{"kn", 1e4}, {"ks", -1.0}}}}, {{"ks", 5e3}}), "");
 }

@@ -70,9 +70,10 @@ TEST(SoilBinOwnBin, ReadsTheUsersBinToolAndPacking) {
   EXPECT_EQ(s.tool_kind, SoilBinSpec::ToolKind::Mesh);
   EXPECT_DOUBLE_EQ(s.tool_x_start, -0.03);
   EXPECT_DOUBLE_EQ(tool_front_start(s), -0.03);
-  // A constant damping: the same c at every speed.
-  EXPECT_DOUBLE_EQ(s.damping.at(0.5), 5.0);
-  EXPECT_DOUBLE_EQ(s.damping.at(4.0), 5.0);
+  // A constant damping: the damping line's block with c1 = 0, the same c at every speed.
+  ASSERT_TRUE(s.effects.count("damping_line"));
+  EXPECT_DOUBLE_EQ(s.effects.at("damping_line").at("c0"), 5.0);
+  EXPECT_DOUBLE_EQ(s.effects.at("damping_line").at("c1"), 0.0);
   // The highest surface a pour can settle to: its solid volume at 50 % porosity over the floor,
   // plus a largest diameter.
   EXPECT_NEAR(expected_soil_surface(s), 400.0 * mean_volume_20_26() / (0.5 * 0.6 * 0.3) + 0.052, 1e-12);

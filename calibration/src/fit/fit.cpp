@@ -565,6 +565,25 @@ FitResult run_fit(const Job& job, Executor& executor, const FitOptions& options)
   Tally tally;
   bool converged = true;
   std::vector<std::string> methods;
+  // A fit stage's record at `current`: its values (noted as free), objective and evaluations; its
+  // outcome joins the fit's message and convergence.
+  auto record_stage = [&](const Stage& stage, const ParameterSpace& ss, const OptimiserOutcome& out, int evaluations) {
+    StageResult sr;
+    sr.name = stage.name;
+    sr.type = "fit";
+    sr.datasets = stage.datasets;
+    sr.free = ss.free_names();
+    for (const auto& n : sr.free) {
+      sr.values[n] = current.at(n);
+      note_free(n);
+    }
+    sr.objective = out.objective;
+    sr.evaluations = evaluations;
+    converged = converged && out.converged;
+    if (!res.message.empty()) res.message += "; ";
+    res.message += stage.name + ": " + out.message;
+    return sr;
+  };
   // The last stage, when the emulator fitted it over all data: the final evaluation is its own.
   std::unique_ptr<EmulatorStage> last_emulator;
   std::unique_ptr<StageObjective> last_emulator_objective;
@@ -586,21 +605,7 @@ FitResult run_fit(const Job& job, Executor& executor, const FitOptions& options)
       const std::string field = job.stages.empty() ? "optimiser" : "stages[" + std::to_string(&stage - stages.data()) + "].optimiser";
       EmulatorStage es = run_emulator_stage(*obj, job, field, stage.optimiser);
       current = ss.expand(es.outcome.u);
-      StageResult sr;
-      sr.name = stage.name;
-      sr.type = "fit";
-      sr.datasets = stage.datasets;
-      sr.free = ss.free_names();
-      for (const auto& n : sr.free) {
-        sr.values[n] = current.at(n);
-        note_free(n);
-      }
-      sr.objective = es.outcome.objective;
-      sr.evaluations = obj->evaluations();
-      converged = converged && es.outcome.converged;
-      if (!res.message.empty()) res.message += "; ";
-      res.message += stage.name + ": " + es.outcome.message;
-      res.stages.push_back(sr);
+      res.stages.push_back(record_stage(stage, ss, es.outcome, obj->evaluations()));
       for (const auto& f : es.findings) res.findings.push_back(stage.name + ": " + f);
       if (&stage == &stages.back() && sel.empty()) {
         last_emulator = std::make_unique<EmulatorStage>(std::move(es));
@@ -615,22 +620,9 @@ FitResult run_fit(const Job& job, Executor& executor, const FitOptions& options)
     hook_progress(obj, options, stage.name, default_max_evaluations(stage.optimiser, ss.n_free()));
     const auto out = optimise(obj, ss.to_unit(current), stage.optimiser, job.seed, job.loss);
     current = ss.expand(out.u);
-    StageResult sr;
-    sr.name = stage.name;
-    sr.type = "fit";
-    sr.datasets = stage.datasets;
-    sr.free = ss.free_names();
-    for (const auto& n : sr.free) {
-      sr.values[n] = current.at(n);
-      note_free(n);
-    }
+    StageResult sr = record_stage(stage, ss, out, obj.evaluations());
     if (stages.size() > 1) sr.se = stage_errors(obj, out.u, out.objective, job, stage.optimiser);
-    sr.objective = out.objective;
-    sr.evaluations = obj.evaluations();
     tally.absorb(obj);
-    converged = converged && out.converged;
-    if (!res.message.empty()) res.message += "; ";
-    res.message += stage.name + ": " + out.message;
     res.stages.push_back(sr);
   }
   res.optimiser = methods.size() == 1 ? methods.front() : nlohmann::json(methods).dump();
