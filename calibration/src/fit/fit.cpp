@@ -58,6 +58,14 @@ struct Tally {
       history.push_back(h);
     }
   }
+  // The fit's history, requests and failure records: everything absorbed so far.
+  void copy_to(FitResult& res) const {
+    res.history = history;
+    res.requests = requests;
+    res.failed_simulations = failed;
+    res.failures = failures;
+    res.failures_omitted = failures_omitted;
+  }
 };
 
 void hook_progress(StageObjective& obj, const FitOptions& options, const std::string& stage, int budget) {
@@ -470,11 +478,7 @@ void final_evaluation(const Job& job, const ParameterMap& current, const std::ve
   fill_points(job, centre.predictions, centre.residuals, scatter, res);
   set_data_only_half_widths(job, fs, current, cols, J_residuals, centre.predictions, res);
   tally.absorb(fobj);
-  res.history = tally.history;
-  res.requests = tally.requests;
-  res.failed_simulations = tally.failed;
-  res.failures = tally.failures;
-  res.failures_omitted = tally.failures_omitted;
+  tally.copy_to(res);
 }
 
 // The final evaluation of a job whose last stage was fitted on its emulator over every free
@@ -525,11 +529,7 @@ void emulator_final_evaluation(const Job& job, const ParameterMap& current, cons
   set_data_only_half_widths(fs, current, cols, like.data_only_jacobian(u), res);
   res.emulator[stage] = es.report;
   tally.absorb(obj);
-  res.history = tally.history;
-  res.requests = tally.requests;
-  res.failed_simulations = tally.failed;
-  res.failures = tally.failures;
-  res.failures_omitted = tally.failures_omitted;
+  tally.copy_to(res);
 }
 
 // A result's identity: which job, seed and loss it belongs to.
