@@ -106,6 +106,10 @@ void register_effect_part(EffectPartType t) {
     if (preset == "off") throw std::invalid_argument(where + ": preset 'off' is reserved (the defaults)");
     for (const auto& [k, v] : values) check_value(t, k, v, where + " preset '" + preset + "'");
   }
+  for (const auto& [kind, preset] : t.scenario_defaults)
+    if (!t.can_act_in(kind) || !t.presets.count(preset))
+      throw std::invalid_argument(where + ": scenario_defaults: '" + kind + "' must be a kind it acts in and '" + preset +
+                                  "' one of its presets");
   std::lock_guard<std::mutex> lock(part_types_mutex());
   for (const auto& other : part_types())
     if (other.name == t.name) throw std::invalid_argument(where + ": registered twice");
@@ -133,6 +137,17 @@ std::vector<std::string> effect_parts_acting_in(const std::string& scenario_kind
   for (const auto* t : effect_part_types())
     if (t->can_act_in(scenario_kind)) out.push_back(t->name);
   return out;
+}
+
+EffectBlocks default_effect_blocks(const std::string& scenario_kind) {
+  EffectBlocks blocks;
+  for (const auto* t : effect_part_types()) {
+    const auto it = t->scenario_defaults.find(scenario_kind);
+    if (it == t->scenario_defaults.end()) continue;
+    const EffectValues& preset = t->presets.at(it->second);
+    blocks[t->name] = std::map<std::string, double>(preset.begin(), preset.end());
+  }
+  return blocks;
 }
 
 EffectBlocks read_effect_blocks(const nlohmann::json& effects, const std::string& source, const std::string& kind,

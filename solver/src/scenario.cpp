@@ -136,6 +136,9 @@ Scenario parse_scenario(const json& j, const std::string& source) {
   o.wall_stiffness_cap = r.non_negative("wall_stiffness_cap", o.wall_stiffness_cap);
   sc.vtk_every = r.integer("vtk_every", 0, 0);
   sc.contact = parse_material(r.object("contact"));
+  if (r.has("effects")) sc.effects = read_effect_blocks(r.raw("effects"), source, "generic");
+  sc.porosity = r.positive("porosity", sc.porosity);
+  if (sc.porosity >= 1.0) r.fail("porosity", "must lie in (0, 1)");
 
   if (r.has("walls")) {
     const json& arr = r.array("walls");
@@ -248,6 +251,9 @@ System build_system(const Scenario& sc, int threads_override) {
   for (const auto& ws : sc.walls)
     if (ws.stage.empty()) s.add_wall(ws.wall);
   for (const auto& reg : sc.inserts) insert_random(s.balls, reg);
+  EffectSite site;
+  site.porosity = sc.porosity;
+  EffectSet(sc.effects, sc.source, "generic").add_contact_parts(s, site);
   try {
     s.prepare();
   } catch (const std::invalid_argument& e) {

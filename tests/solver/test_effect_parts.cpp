@@ -4,7 +4,10 @@
 
 #include <string>
 
+#include "small_scenario.hpp"
 #include "tilth/solver/effect_parts.hpp"
+#include "tilth/solver/scenario.hpp"
+#include "tilth/solver/scenarios/soil_bin.hpp"
 #include "tilth/solver/scenarios/static_scenario.hpp"
 #include "tilth/solver/system.hpp"
 
@@ -99,4 +102,43 @@ TEST(EffectParts, StaticScenarioFilesTakeTheSameBlock) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("box.json: effects.tool_friction: cannot act in a shear_box scenario"), std::string::npos) << e.what();
   }
+}
+
+TEST(EffectParts, GenericScenariosTakeTheBallBallParts) {
+  json j = small_soilbin_json(1);
+  j["effects"] = {{"rolling_resistance", {{"mu_r", 0.2}}}, {"capillary", {{"water", 0.05}}}};
+  j["porosity"] = 0.38;
+  const Scenario sc = parse_scenario(j, "generic.json");
+  EXPECT_DOUBLE_EQ(effect_value(sc.effects, "rolling_resistance", "mu_r"), 0.2);
+  EXPECT_DOUBLE_EQ(sc.porosity, 0.38);
+  const System on = build_system(sc);
+  ASSERT_EQ(on.parts().size(), 2u);
+  EXPECT_EQ(on.parts()[0]->name(), "rolling_resistance");
+  EXPECT_EQ(on.parts()[1]->name(), "capillary");
+  EXPECT_TRUE(build_system(parse_scenario(small_soilbin_json(1), "plain.json")).parts().empty());
+  // A generic scenario has no loading speed and no tool: those parts are refused by name.
+  for (const char* part : {"damping_line", "tool_friction"}) {
+    json bad = small_soilbin_json(1);
+    bad["effects"] = {{part, json::object()}};
+    try {
+      parse_scenario(bad, "generic.json");
+      ADD_FAILURE() << part << " must be refused in a generic scenario";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("generic.json: effects.") + part +
+                                           ": cannot act in a generic scenario"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("parts that act here: rolling_resistance, capillary"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(EffectParts, ScenarioDefaultsComeFromTheParts) {
+  // The paper's soil bin starts damped by its line (the damping part's soil-bin default); the
+  // static tests and generic scenarios start with no part on.
+  const EffectBlocks bin = default_effect_blocks("soil_bin");
+  ASSERT_EQ(bin.size(), 1u);
+  EXPECT_DOUBLE_EQ(effect_value(bin, "damping_line", "c0"), 31.5);
+  EXPECT_DOUBLE_EQ(effect_value(bin, "damping_line", "c1"), -13.6);
+  EXPECT_TRUE(default_effect_blocks("shear_box").empty());
+  EXPECT_TRUE(default_effect_blocks("generic").empty());
+  EXPECT_EQ(SoilBinSpec{}.effects, bin);
 }

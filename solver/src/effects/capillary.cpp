@@ -110,7 +110,7 @@ void register_capillary_part() {
   t.parameters = {{"water", "-", 0.0, 0.45, 0.0, "volumetric water content (water volume per bulk volume)"},
                   {"surface_tension", "N/m", 1e-4, 1.0, 0.072, "surface tension of the liquid (water at ~20 C: 0.072)"},
                   {"grain_radius_m", "m", 0.0, 0.1, 2.5e-4, "radius of the real grains behind a ball (0: the balls are the grains)"}};
-  t.acts_in = {"soil_bin", "shear_box", "triaxial"};
+  t.acts_in = {"soil_bin", "shear_box", "triaxial", "generic"};
   t.make = [](const EffectValues& v) {
     CapillaryParams p;
     p.water = v.at("water");

@@ -46,6 +46,8 @@ void register_damping_line_part() {
   t.acts_in = {"soil_bin", "shear_box", "triaxial"};
   const DampingLine paper = DampingLine::paper();
   t.presets = {{"paper", {{"c0", paper.c0}, {"c1", paper.c1}}}};
+  // The paper's soil bin is damped by its line unless a file says "damping_line": "off".
+  t.scenario_defaults = {{"soil_bin", "paper"}};
   t.make = [](const EffectValues& v) { return std::make_unique<DampingLinePart>(DampingLine{v.at("c0"), v.at("c1")}); };
   register_effect_part(std::move(t));
 }

@@ -92,7 +92,7 @@ void register_rolling_resistance_part() {
   t.description = "rolling-friction torque between touching balls (Ai et al. 2011, type C)";
   t.parameters = {{"mu_r", "-", 0.0, 1.0, 0.0, "rolling-friction coefficient (torque arm as a fraction of R*)"},
                   {"eta_r", "-", 0.0, 1.0, 0.3, "viscous ratio of the rolling dashpot (Ai et al. use 0.3)"}};
-  t.acts_in = {"soil_bin", "shear_box", "triaxial"};
+  t.acts_in = {"soil_bin", "shear_box", "triaxial", "generic"};
   t.make = [](const EffectValues& v) {
     return std::make_unique<RollingResistanceEffect>(RollingResistanceParams{v.at("mu_r"), v.at("eta_r")});
   };

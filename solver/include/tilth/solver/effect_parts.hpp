@@ -42,7 +42,7 @@ struct EffectPartParameter {
 
 // What a scenario knows when it asks a part for its contact parts.
 struct EffectSite {
-  double porosity = 0.4;  // of the specimen as it is loaded
+  double porosity = 0.4;  // of the specimen as it is loaded (a generic scenario's "porosity")
 };
 
 // A part built from its block. Every hook has a neutral default (the part changes nothing there).
@@ -76,8 +76,11 @@ struct EffectPartType {
   std::string name;
   std::string description;
   std::vector<EffectPartParameter> parameters;
-  std::vector<std::string> acts_in;  // scenario kinds: "soil_bin", "shear_box", "triaxial"
+  std::vector<std::string> acts_in;  // scenario kinds: "soil_bin", "shear_box", "triaxial", "generic"
   std::map<std::string, EffectValues> presets;  // a block may be a preset's name (or "off")
+  // Scenario kind -> preset that a scenario of that kind starts with when its file names no
+  // block for this part (the paper's soil bin is damped by its line); "off" in a file removes it.
+  std::map<std::string, std::string> scenario_defaults;
   std::function<std::unique_ptr<EffectPart>(const EffectValues&)> make;
 
   bool can_act_in(const std::string& scenario_kind) const;
@@ -91,6 +94,8 @@ void register_builtin_effect_parts();
 const EffectPartType* find_effect_part(const std::string& name);  // nullptr if absent
 std::vector<const EffectPartType*> effect_part_types();            // registration order
 std::vector<std::string> effect_parts_acting_in(const std::string& scenario_kind);
+// The blocks a scenario of `scenario_kind` starts with: every part's scenario_defaults preset there.
+EffectBlocks default_effect_blocks(const std::string& scenario_kind);
 
 // Reads a scenario's "effects" object. Each entry is a parameter object, a preset name, or "off"
 // (the part's defaults, i.e. the effect removed). Entries replace the same part's block in

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tilth/solver/effect_parts.hpp"
 #include "tilth/solver/insertion.hpp"
 #include "tilth/solver/system.hpp"
 
@@ -39,6 +40,11 @@ struct Scenario {
   std::vector<InsertionRegion> inserts;
   std::vector<StageSpec> stages;
   std::int64_t vtk_every = 0;
+  // Effect parts that act in a generic scenario ("effects", kind "generic": the ball–ball parts;
+  // a generic scenario has no loading speed, bonds or tool). `porosity` is the specimen's, for
+  // parts that need it (a capillary bridge's volume follows the pore water).
+  EffectBlocks effects;
+  double porosity = 0.4;
 };
 
 // Throws std::invalid_argument "<source>: <field>: <problem>".

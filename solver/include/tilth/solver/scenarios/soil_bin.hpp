@@ -69,9 +69,9 @@ struct SoilBinSpec {
   // cached packing serves every bond parameter set. Bonds share the contacts' dashpot c(v).
   bool bonds = false;
   BondModel bond = paper_soil_bin_bonds();  // pb_kn, pb_ks (per area), pb_sigma, pb_tau, pb_lambda
-  // Effect parts by name (effect_parts.hpp), read from "effects". The paper's soil bin is damped
-  // by its c(v) = max(0, 31.5 - 13.6 v) unless a file says "effects": {"damping_line": "off"}.
-  EffectBlocks effects = {{"damping_line", {{"c0", 31.5}, {"c1", -13.6}}}};
+  // Effect parts by name (effect_parts.hpp), read from "effects", starting from the parts' soil-bin
+  // defaults (the paper's damping line; a file's "off" removes a part).
+  EffectBlocks effects = default_effect_blocks("soil_bin");
   // Numerics and durations.
   std::uint64_t seed = 1;
   int threads = 1;
