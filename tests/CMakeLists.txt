@@ -7,7 +7,8 @@ include(GoogleTest)
 # `ctest -LE slow` runs the quick suite and `ctest -L slow` only these.
 set(TILTH_SLOW_TESTS apps_test_dem_twin_shear_box calibration_test_reproduce_reduced_dem
     calibration_test_diag_planted_capillary_dem calibration_test_diag_planted_rolling_dem
-    calibration_test_diag_planted_tool_friction_dem calibration_test_diag_planted_null_dem)
+    calibration_test_diag_planted_tool_friction_dem calibration_test_diag_planted_null_dem
+    calibration_test_diag_planted_fifth_effect_dem)
 # Quick executables whose tests share one expensive run (a static `shared()`): one ctest entry
 # each, so the run is made once rather than once per discovered test (the stand-in reproduction
 # took ~7 s in each of its 12 processes).
@@ -42,6 +43,13 @@ endfunction()
 
 tilth_test_folder(solver tilth_solver)
 tilth_test_folder(calibration tilth_calibration)
+# The tutorial's fifth effect (docs/effects.md): its solver part and calibration effect, the two
+# files a user writes, built once for the tests that register it.
+add_library(tilth_fifth_effect STATIC calibration/fifth_effect/rate_bond_strength_part.cpp
+                                      calibration/fifth_effect/rate_bond_strength_effect.cpp)
+target_link_libraries(tilth_fifth_effect PUBLIC tilth_calibration)
+target_link_libraries(calibration_test_effects_tutorial PRIVATE tilth_fifth_effect)
+target_link_libraries(calibration_test_diag_planted_fifth_effect_dem PRIVATE tilth_fifth_effect)
 # App tests run the built `tilth` binary.
 tilth_test_folder(apps tilth_calibration)
 # Costs in core-seconds as measured (docs/measurements.md): ctest -j2 starts the reproduction, the

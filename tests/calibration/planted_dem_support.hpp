@@ -28,25 +28,29 @@ struct PlantedRun {
   tilth::calibration::AddEffectResult added;  // `--add EFFECT`
 };
 
-// `job` relative to experiments_data/planted/jobs; `scratch` names the scratch directory.
-inline PlantedRun run_planted(const std::string& job, const std::string& effect, const std::string& scratch) {
+// The CLI's three steps on the job file `job_path`, with a run store in `dir`.
+inline PlantedRun run_planted_job(const std::string& job_path, const std::string& effect, const std::filesystem::path& dir) {
   using namespace tilth::calibration;
-  diagtest::register_all();
-  const auto dir = diagtest::temp_dir(scratch);
   ExecutorOptions o;
   o.threads = 2;
   o.quiet = true;
   o.store_path = (dir / "store").string();
   auto exec = make_executor(o);
   PlantedRun r;
-  r.f = diagtest::fit_job(
-      (std::filesystem::path(TILTH_SOURCE_DIR) / "experiments_data/planted/jobs" / job).string(), *exec);
+  r.f = diagtest::fit_job(job_path, *exec);
   r.d = diagnose(r.f.job, r.f.fit, *exec);
   std::cout << diagnosis_summary_text(r.d);
   for (const auto& s : r.d.findings) std::cout << "  " << s << "\n";
   r.added = add_effect(r.f.job, r.f.fit, effect, *exec);
   std::cout << before_after_markdown(r.added);
   return r;
+}
+
+// `job` relative to experiments_data/planted/jobs; `scratch` names the scratch directory.
+inline PlantedRun run_planted(const std::string& job, const std::string& effect, const std::string& scratch) {
+  diagtest::register_all();
+  return run_planted_job((std::filesystem::path(TILTH_SOURCE_DIR) / "experiments_data/planted/jobs" / job).string(), effect,
+                         diagtest::temp_dir(scratch));
 }
 
 inline void expect_baseline_misses_and_effect_ranks_first(const PlantedRun& r, const std::string& effect) {

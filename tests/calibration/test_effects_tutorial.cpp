@@ -1,13 +1,16 @@
 // The tutorial "Adding a fifth effect" (docs/effects.md), built and checked: a loading-rate-dependent
-// bond strength, written as the tutorial's two files (the solver part, the calibration effect)
-// and registered with their two calls; found by the unchanged diagnosis on data generated with
-// it, and acting in the DEM through the simulators' generic pass-through.
+// bond strength, written as the tutorial's two files (fifth_effect/rate_bond_strength_part.cpp,
+// the solver part; fifth_effect/rate_bond_strength_effect.cpp, the calibration effect) and
+// registered with their two calls; found by the unchanged diagnosis on analytic data generated
+// with it, and acting in the DEM through the simulators' generic pass-through. Its planted DEM
+// diagnosis is test_diag_planted_fifth_effect_dem.cpp.
 #include <cmath>
 #include <filesystem>
 #include <memory>
 
 #include <gtest/gtest.h>
 
+#include "fifth_effect/fifth_effect.hpp"
 #include "scratch_dir.hpp"
 #include "test_diag_support.hpp"
 #include "tilth/calibration/builtin_simulators.hpp"
@@ -16,89 +19,10 @@
 #include "tilth/calibration/effects/effect.hpp"
 #include "tilth/solver/effect_parts.hpp"
 
-// ---- tutorial code (docs/effects.md, "Adding a fifth effect") -------------------------------
-// File 1, solver/src/effects/rate_bond_strength.cpp: the solver part.
-namespace tilth::solver {
-
-namespace {
-// Scales the bonds' tensile and shear strengths by 1 + beta ln(1 + v / v_ref) at the loading
-// speed v, before they are installed: nothing changes in the step loop.
-class RateBondStrength final : public EffectPart {
- public:
-  RateBondStrength(double beta, double v_ref) : beta_(beta), v_ref_(v_ref) {}
-  void set_bond_model(BondModel& bond, double speed_m_s) const override {
-    const double gain = 1.0 + beta_ * std::log1p(speed_m_s / v_ref_);
-    bond.sigma_c *= gain;
-    bond.tau_c *= gain;
-  }
-
- private:
-  double beta_, v_ref_;
-};
-}  // namespace
-
-void register_rate_bond_strength_part() {
-  EffectPartType t;
-  t.name = "rate_bond_strength";
-  t.description = "parallel-bond strengths x (1 + beta ln(1 + v / v_ref)), v the loading speed";
-  t.parameters = {{"beta", "-", 0.0, 2.0, 0.0, "strength gain per e-fold of loading rate"},
-                  {"v_ref_m_s", "m/s", 1e-3, 10.0, 1.0, "reference loading speed"}};
-  t.acts_in = {"soil_bin", "shear_box", "triaxial"};
-  t.make = [](const EffectValues& v) { return std::make_unique<RateBondStrength>(v.at("beta"), v.at("v_ref_m_s")); };
-  register_effect_part(std::move(t));
-}
-
-}  // namespace tilth::solver
-
-// File 2, calibration/src/effects/rate_bond_strength.cpp: the calibration effect.
-namespace tilth::calibration {
-
-// Bonds (and the cohesion they give the soil) are stronger when loaded faster: logarithmic rate
-// strengthening, σ̄(ε̇) = σ̄ (1 + β ln(1 + ε̇/ε̇_ref)), as in rate-and-state friction (Dieterich 1979)
-// and rate-dependent cemented sands. In the soil bin the loading rate scales with tool speed.
-void register_rate_bond_strength_effect() {
-  Effect e;
-  e.name = "rate_bond_strength";
-  e.description = "parallel-bond strengths grow with loading rate: x (1 + beta ln(1 + v / 1 m/s))";
-  e.citation = "Dieterich (1979), J. Geophys. Res. 84:2161 (logarithmic rate strengthening)";
-  EffectParameter beta;
-  beta.name = "bond_rate_beta";
-  beta.unit = "-";
-  beta.lower = 0.0;
-  beta.upper = 1.0;
-  beta.neutral = 0.0;  // β = 0: rate-independent bonds, the model without the effect
-  beta.fd_step = 0.02;
-  beta.meaning = "strength gain per e-fold of loading rate";
-  e.parameters = {beta};
-  e.covariates = {"speed_m_s", "depth_m"};
-  // Analytic surrogate (fast tests only): the soil's cohesion follows the bond strength.
-  e.analytic_surrogate = [](SurrogateContext& ctx) {
-    const double b = effect_parameter(ctx.request, "bond_rate_beta");
-    ctx.base["cohesion_Pa"] *= 1.0 + b * std::log1p(ctx.speed_m_s / 1.0);
-  };
-  // In the DEM: the solver part of file 1, our bond_rate_beta setting its beta.
-  e.solver_part = "rate_bond_strength";
-  e.solver_parameters = {{"bond_rate_beta", "beta"}};
-  register_effect(std::move(e));
-}
-
-}  // namespace tilth::calibration
-// ---- end of tutorial code ---------------------------------------------------------------------
-
 using namespace tilth::calibration;
 
-namespace {
-// The two registration lines (solver/src/effects/builtin_parts.cpp and
-// calibration/src/effects/builtin.cpp), here once per test process.
-void register_tutorial_effect() {
-  diagtest::register_all();
-  if (!tilth::solver::find_effect_part("rate_bond_strength")) tilth::solver::register_rate_bond_strength_part();
-  if (!has_effect("rate_bond_strength")) register_rate_bond_strength_effect();
-}
-}  // namespace
-
 TEST(EffectsTutorial, FifthEffectIsRegisteredListedAndRankedFirst) {
-  register_tutorial_effect();
+  register_fifth_effect();
   ASSERT_TRUE(has_effect("rate_bond_strength"));
   EXPECT_EQ(effect_names().size(), 5u);
   EXPECT_EQ(find_effect("rate_bond_strength").parameter("bond_rate_beta").resolved_step_rule(), StepRule::Forward);
@@ -135,7 +59,7 @@ TEST(EffectsTutorial, FifthEffectIsRegisteredListedAndRankedFirst) {
 // beta at speed v is exactly the baseline with pb_sigma and pb_tau multiplied by
 // 1 + beta ln(1 + v / 1 m/s), bit for bit; and stronger bonds break less.
 TEST(EffectsTutorial, FifthEffectActsInTheDemThroughTheGenericPassThrough) {
-  register_tutorial_effect();
+  register_fifth_effect();
   register_builtin_simulators();
   const auto cache = tilth::testing_support::scratch_dir("tutorial_dem");
   const double v = 2.1, beta = 0.5;

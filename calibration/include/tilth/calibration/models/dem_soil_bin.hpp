@@ -4,7 +4,7 @@
 // scenario (request.scenario; other keys are ignored): "fidelity" ("reduced" default | "paper"),
 //   "speed_m_s", "depth_m" (covariates), and optionally the soil-bin file sections "bin", "tool",
 //   "packing", "numerics", "soil", "contact" (fixed values; a parameter of the same name wins),
-//   "damping" (used when no damping_c0/c1 parameter is given; otherwise "off"), "bonds":
+//   "effects" (fixed effect blocks; a request that sets an effect's parameters wins), "bonds":
 //   {"enabled"}, and "cache_dir" (settled specimens; default $TILTH_SPECIMEN_CACHE or
 //   <tmp>/tilth-soil-bin-specimens). The user's own bin: docs/solver.md, "Soil bin".
 // parameters (NAMES.md; absent = the fidelity default / effect off): E_c, kn, ks, kappa, mu, porosity,

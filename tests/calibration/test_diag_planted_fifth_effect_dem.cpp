@@ -1,0 +1,116 @@
+// The tutorial's fifth effect (docs/effects.md, "Adding a fifth effect": a loading-rate-dependent
+// bond strength, fifth_effect/*.cpp) planted in the reduced DEM and found there by the unchanged
+// diagnosis (label slow). This file is also the script that plants it: the data sets are made by
+// `synthesize` (what `tilth synthesize` runs) from the specs below, with the fifth effect
+// registered, into the test's scratch directory; nothing is committed.
+//
+// Planted: the paper's final values WITHOUT damping and WITH rate-strengthening bonds,
+// bond_rate_beta 0.4 (bond strengths x 1.24 at 0.8 m/s, x 1.60 at 3.5 m/s). The soil bin: the
+// reduced 228 mm sweep at 0.25 m, draft and vertical force at six speeds from 0.8 to 3.5 m/s (at
+// 4.1 m/s the strengthened bonds' draft on this specimen reaches no steady state); beside it the reduced
+// shear box at four normal stresses (peak, residual, pre-peak stiffness), where the shear velocity
+// is too slow for the effect to act, so it holds E_c. Both on the fits' specimen (seed 7, common
+// random numbers) with 2% noise, so what separates model and data is the effect and the noise.
+// The job: the undamped baseline with E_c free, as `tilth fit JOB && tilth diagnose DIR &&
+// tilth diagnose DIR --add rate_bond_strength` run it (planted_dem_support.hpp).
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "fifth_effect/fifth_effect.hpp"
+#include "planted_dem_support.hpp"
+#include "tilth/calibration/reproduce/synthesize.hpp"
+
+namespace {
+
+using nlohmann::json;
+constexpr double kPlantedBeta = 0.6;
+
+// The paper's final values without damping, with the fifth effect at kPlantedBeta.
+const char* kParameters = R"J({"E_c": 550000, "kappa": 2, "mu": 0.6, "pb_sigma": 20000, "pb_tau": 10000,
+                               "pb_kn": 5000000, "pb_ks": 2500000, "damping_c0": 31.5, "damping_c1": -13.6,
+                               "bond_rate_beta": 0.6})J";
+
+json soil_bin_spec() {
+  json spec = json::parse(R"J({
+    "format": "tilth.synthesis_spec/1",
+    "name": "planted_rate_bond_strength_soil_bin",
+    "description": "Synthetic reduced soil bin with rate-strengthening bonds (bond_rate_beta 0.6), the tutorial's fifth effect, for its planted DEM test. NOT a measurement.",
+    "kind": "soil_bin", "simulator": "dem.soil_bin",
+    "scenario": {"fidelity": "reduced", "depth_m": 0.25},
+    "noise": {"relative": 0.02}, "seed": 5171, "model_seeds": [301, 302, 303, 304]})J");
+  spec["parameters"] = json::parse(kParameters);
+  spec["points"] = json::array();
+  for (double v : {0.8, 1.1, 1.5, 2.1, 2.8, 3.5}) {
+    json point = json::parse(R"J({"observables": ["draft_N", "vertical_N"]})J");
+    point["covariates"]["speed_m_s"] = v;
+    spec["points"].push_back(point);
+  }
+  return spec;
+}
+
+json shear_box_spec() {
+  json spec = json::parse(R"J({
+    "format": "tilth.synthesis_spec/1",
+    "name": "planted_rate_bond_strength_shear_box",
+    "description": "Synthetic reduced shear box beside planted_rate_bond_strength_soil_bin (same parameters). NOT a measurement.",
+    "kind": "shear_box", "simulator": "dem.shear_box",
+    "scenario": {"fidelity": "reduced"},
+    "noise": {"relative": 0.02}, "seed": 5172, "model_seeds": [301, 302, 303, 304]})J");
+  spec["parameters"] = json::parse(kParameters);
+  spec["points"] = json::array();
+  for (double s : {10e3, 20e3, 30e3, 40e3}) {
+    json point = json::parse(R"J({"observables": ["peak_shear_Pa", "residual_shear_Pa", "shear_stiffness_Pa_m"]})J");
+    point["covariates"]["normal_stress_Pa"] = s;
+    spec["points"].push_back(point);
+  }
+  return spec;
+}
+
+json baseline_job() {
+  return json::parse(R"J({
+    "name": "the paper's damped model beside data planted with rate-strengthening bonds (the tutorial's fifth effect)",
+    "datasets": [
+      {"file": "soil_bin.json", "id": "soil_bin", "simulator": "dem.soil_bin", "replicates": 2},
+      {"file": "shear_box.json", "id": "shear_box", "simulator": "dem.shear_box", "replicates": 2}],
+    "parameters": {
+      "E_c": {"bounds": [200000, 4000000], "scale": "log", "start": 550000},
+      "kappa": 2, "mu": 0.6, "pb_kn": 5000000, "pb_ks": 2500000, "pb_sigma": 20000, "pb_tau": 10000,
+      "damping_c0": 31.5, "damping_c1": -13.6},
+    "optimiser": {"method": "lm", "max_evaluations": 10, "diff_step": 0.05},
+    "seed": 7})J");
+}
+
+void write(const std::filesystem::path& file, const json& j) { std::ofstream(file) << j.dump(2) << "\n"; }
+
+const planteddem::PlantedRun& shared() {
+  static const planteddem::PlantedRun run = [] {
+    using namespace tilth::calibration;
+    register_fifth_effect();
+    const auto dir = diagtest::temp_dir("planted_fifth_effect_dem");
+    {
+      auto exec = diagtest::executor();
+      write(dir / "soil_bin.json", synthesize(soil_bin_spec(), "soil_bin_spec.json", "test", *exec).dataset);
+      write(dir / "shear_box.json", synthesize(shear_box_spec(), "shear_box_spec.json", "test", *exec).dataset);
+    }
+    write(dir / "job.json", baseline_job());
+    return planteddem::run_planted_job((dir / "job.json").string(), "rate_bond_strength", dir);
+  }();
+  return run;
+}
+
+}  // namespace
+
+TEST(PlantedFifthEffectDem, BaselineMissesAndTheFifthEffectRanksFirst) {
+  planteddem::expect_baseline_misses_and_effect_ranks_first(shared(), "rate_bond_strength");
+}
+
+TEST(PlantedFifthEffectDem, AddFallsToTheNoiseWithThePlantedValueInside) {
+  const auto& r = shared();
+  planteddem::expect_add_falls_to_the_noise_with_the_predicted_drop(r, "rate_bond_strength");
+  ASSERT_EQ(r.added.effect_parameters.size(), 1u);
+  const auto& beta = r.added.effect_parameters[0];
+  EXPECT_TRUE(beta.identified);
+  EXPECT_LE(beta.interval_lo, kPlantedBeta) << beta.value;
+  EXPECT_GE(beta.interval_hi, kPlantedBeta) << beta.value;
+}
