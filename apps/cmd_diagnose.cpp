@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -13,6 +14,7 @@
 #include "tilth/calibration/builtin_simulators.hpp"
 #include "tilth/calibration/diagnosis/add_effect.hpp"
 #include "tilth/calibration/diagnosis/diagnosis.hpp"
+#include "tilth/calibration/diagnosis/held_parameters.hpp"
 #include "tilth/calibration/effects/analytic_surrogate.hpp"
 #include "tilth/calibration/effects/effect.hpp"
 #include "tilth/calibration/executors.hpp"
@@ -43,17 +45,22 @@ void write_report(const std::string& dir, bool quiet) {
 // each one whose order against it is not settled (Diagnosis::refit_to_settle), so one command ends
 // on the refit that fits best. The diagnosis is rerun for that (from the run store, unless
 // --no-store) and written with the directory's report, as `tilth diagnose DIR` would.
+// `full` receives the diagnosis when it is run.
 std::vector<std::string> effects_to_add(const DiagnoseArgs& a, const FitDirectory& fd, Executor& exec,
-                                        const DiagnosisOptions& opt) {
+                                        const DiagnosisOptions& opt, std::optional<Diagnosis>& full) {
   if (std::find(a.add.begin(), a.add.end(), "best") == a.add.end()) return a.add;
-  const Diagnosis d = diagnose(fd.job, fd.fit, exec, opt);
+  full = diagnose(fd.job, fd.fit, exec, opt);
+  const Diagnosis& d = *full;
   write_diagnosis(a.dir, d);
   if (d.refit_to_settle.empty()) {
     if (!a.no_report) write_report(a.dir, a.quiet);  // the report shows the diagnosis just written
     throw std::runtime_error(fmt::format(
-        "--add best: no {}effect is significant in the diagnosis of '{}' (Bonferroni p < {}), so there is nothing "
+        "--add best: no {} is significant in the diagnosis of '{}' (Bonferroni p < {}), so there is nothing "
         "to add; see {}, or name an effect (--add EFFECT) to refit with it anyway",
-        a.effects.empty() ? "registered " : "tested ", a.dir, d.options.alpha,
+        !a.effects.empty()                          ? "tested effect"
+        : held_parameter_candidates(fd.job, fd.fit).empty() ? "registered effect"
+                                                    : "registered effect or held parameter",
+        a.dir, d.options.alpha,
         (std::filesystem::path(a.dir) / "diagnosis.md").string()));
   }
   std::cout << "--add best: " << d.refit_to_settle.front() << " (the diagnosis's first)";
@@ -74,10 +81,17 @@ int run(const DiagnoseArgs& a) {
   register_effect_simulators();
   register_builtin_effects();
   if (tilth::app::ran_as_mpi_worker()) return 0;
+  // An unknown effect fails before anything else is read; a held parameter (held:NAME) is the
+  // job's, checked once the fit directory is read.
   for (const auto& e : a.add)
-    if (e != "best") find_effect(e);  // unknown effect: fail before reading anything else
-  for (const auto& e : a.effects) find_effect(e);
+    if (e != "best" && !is_held_candidate(e)) find_effect(e);
+  for (const auto& e : a.effects)
+    if (!is_held_candidate(e)) find_effect(e);
   const FitDirectory fd = read_fit_directory(a.dir);  // no finished fit → clear error
+  for (const auto& e : a.add)
+    if (is_held_candidate(e)) resolve_candidate(fd.job, fd.fit, e);
+  for (const auto& e : a.effects)
+    if (is_held_candidate(e)) resolve_candidate(fd.job, fd.fit, e);
   ExecutorOptions eo = tilth::app::executor_options(a.threads, a.quiet);
   if (!a.no_store) {
     // The fit's own runs answer repeated requests: DIR/store, or the store that holds them
@@ -99,10 +113,17 @@ int run(const DiagnoseArgs& a) {
     // directory's (DIR/before_after.json).
     std::vector<AddEffectResult> results;
     std::vector<std::string> seen;
-    for (const auto& effect : effects_to_add(a, fd, *exec, opt)) {
+    std::optional<Diagnosis> full;
+    for (const auto& effect : effects_to_add(a, fd, *exec, opt, full)) {
       if (std::find(seen.begin(), seen.end(), effect) != seen.end()) continue;  // named twice: one refit
       seen.push_back(effect);
       results.push_back(add_effect(fd.job, fd.fit, effect, *exec, opt));
+      // A refit stretched to its limit names the diagnosis's significant runner-up; the diagnosis
+      // is run for that when --add best has not run it (its runs come from the store).
+      if (!results.back().stretched.empty()) {
+        if (!full) full = diagnose(fd.job, fd.fit, *exec, opt);
+        note_alternative(results.back(), *full);
+      }
       const std::string sub = write_add_effect(a.dir, results.back(), fd.fit);
       std::cout << before_after_markdown(results.back());
       std::cout << "wrote " << sub << "\n";
@@ -119,16 +140,19 @@ int run(const DiagnoseArgs& a) {
 }
 
 tilth::app::Registration reg{
-    {"diagnose", "Rank the registered effects the fitted model may be missing; with --add EFFECT, refit with it",
+    {"diagnose", "Rank the registered effects (and held parameters) the fitted model may be missing; with --add EFFECT, refit with it",
      [](CLI::App& sub) {
        auto a = std::make_shared<DiagnoseArgs>();
        sub.add_option("DIR", a->dir, "Diagnose the fit in this output directory of `tilth fit` (holds fit.json and job.json)")->required();
        sub.add_option("--add", a->add,
-                      "Refit with this effect's parameters freed and compare before/after; repeat it (--add A --add B) "
-                      "to refit each and compare what the refits reach; 'best' = the diagnosis's first significant "
-                      "effect and every one whose order against it is not settled")
+                      "Refit with this effect's parameters freed and compare before/after; held:NAME frees a "
+                      "parameter the job holds with a stated range; repeat it (--add A --add B) to refit each and "
+                      "compare what the refits reach; 'best' = the diagnosis's first significant candidate and every "
+                      "one whose order against it is not settled")
            ->allow_extra_args(false);
-       sub.add_option("--effects", a->effects, "Test only these registered effects (default: all)");
+       sub.add_option("--effects", a->effects,
+                      "Test only these candidates: registered effects and held:NAME (default: all effects and every "
+                      "parameter the job holds with a stated range)");
        sub.add_option("--threads", a->threads, "Run this many threads in the local pool (0 = all cores)");
        sub.add_option("--store", a->store, "Keep the runs in this run-store directory (default DIR/store; 'none' = no store)");
        sub.add_flag("--no-store", a->no_store, "Neither use nor extend DIR/store (no cache)");

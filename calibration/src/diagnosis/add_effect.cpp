@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "tilth/calibration/diagnosis/held_parameters.hpp"
 #include "tilth/calibration/diagnosis/refit_start.hpp"
 #include "tilth/calibration/diagnosis/secant_prediction.hpp"
 #include "tilth/calibration/effects/effect.hpp"
@@ -40,7 +41,8 @@ nlohmann::json parameter_json(const FittedParameter& p) {
 AddEffectResult add_effect(const Job& job, const FitResult& fit, const std::string& effect_name, Executor& executor,
                            const DiagnosisOptions& options) {
   register_builtin_effects();
-  const Effect& effect = find_effect(effect_name);  // unknown → std::invalid_argument
+  // Unknown, or a parameter not held with a range → std::invalid_argument (held_parameters.hpp).
+  const Effect effect = resolve_candidate(job, fit, effect_name);
   std::vector<std::string> already;
   for (const auto& p : effect.parameters)
     if (std::find(fit.free_parameters.begin(), fit.free_parameters.end(), p.name) != fit.free_parameters.end())
@@ -91,6 +93,8 @@ AddEffectResult add_effect(const Job& job, const FitResult& fit, const std::stri
     s.start = c.status == "in_model" && it != theta.end() ? it->second : c.parameters[j].start;
     s.start = std::clamp(s.start, p.lower, p.upper);
     s.fixed = false;
+    // A held parameter keeps what the job says of it beyond its range (its prior).
+    if (is_held_candidate(effect_name) && job.parameters.has(p.name)) s.prior = job.parameters.spec(p.name).prior;
     specs.push_back(s);
   }
   out.job = job;
@@ -125,7 +129,6 @@ AddEffectResult add_effect(const Job& job, const FitResult& fit, const std::stri
 }
 
 void adopt_refit(AddEffectResult& out, Job job, FitResult refit, const FitResult& fit, const DiagnosisOptions& options) {
-  const Effect& effect = find_effect(out.effect);
   const std::string& effect_name = out.effect;
   out.job = std::move(job);
   out.fit = std::move(refit);
@@ -138,7 +141,10 @@ void adopt_refit(AddEffectResult& out, Job job, FitResult refit, const FitResult
   out.drop_ratio = out.predicted_drop > 0.0 ? out.actual_drop / out.predicted_drop : 0.0;
   out.drop_ratio_secant = out.predicted_drop_secant > 0.0 ? out.actual_drop / out.predicted_drop_secant : std::nan("");
   out.effect_parameters.clear();
-  for (const auto& p : effect.parameters) out.effect_parameters.push_back(out.fit.parameter(p.name));
+  // The candidate's parameters are the effect's, in its order (diagnose builds them so).
+  for (const auto& p : out.candidate.parameters) out.effect_parameters.push_back(out.fit.parameter(p.name));
+  out.stretched = stretched_parameters(out.candidate.parameters, out.fit);
+  out.alternative.clear();
   {
     ScoreTestOptions so;
     so.sigma2 = out.sigma_known ? 1.0 : std::max(after_rows.r.squaredNorm() / after_rows.r.size(), 1e-300);
@@ -182,6 +188,7 @@ void adopt_refit(AddEffectResult& out, Job job, FitResult refit, const FitResult
   for (const auto& p : out.effect_parameters)
     out.findings.push_back(fmt::format("{} = {:.4g} {} (95% interval [{:.4g}, {:.4g}]{})", p.name, p.value, p.unit,
                                        p.interval_lo, p.interval_hi, p.identified ? "" : ", not identified"));
+  if (!out.stretched.empty()) out.findings.push_back(stretched_sentence(out.stretched));
   for (const auto& w : out.fit.identifiability.widened_steps)
     out.findings.push_back("refit: " + describe_widened_step(w) + ", where its interval comes from");
   int shown = 0;
@@ -200,6 +207,18 @@ void adopt_refit(AddEffectResult& out, Job job, FitResult refit, const FitResult
   }
 }
 
+void note_alternative(AddEffectResult& r, const Diagnosis& diagnosis) {
+  if (r.stretched.empty() || !r.alternative.empty()) return;
+  const Candidate* runner_up = significant_runner_up(diagnosis, r.effect);
+  if (!runner_up) return;
+  r.alternative = runner_up->effect;
+  // The plain sentence adopt_refit wrote gives way to the one naming the alternative.
+  const std::string plain = stretched_sentence(r.stretched);
+  const std::string with = alternative_sentence(r.stretched, *runner_up);
+  const auto it = std::find(r.findings.begin(), r.findings.end(), plain);
+  if (it != r.findings.end()) *it = with;
+  else r.findings.push_back(with);
+}
 
 nlohmann::json before_after_json(const AddEffectResult& r, const FitResult& before) {
   nlohmann::json j;
@@ -242,7 +261,16 @@ nlohmann::json before_after_json(const AddEffectResult& r, const FitResult& befo
   j["score_test"] = {{"LM", num(r.candidate.test.LM)}, {"p_value", num(r.candidate.test.p_value)},
                      {"nu", num(r.candidate.test.nu)}};
   j["effect_parameters"] = nlohmann::json::array();
-  for (const auto& p : r.effect_parameters) j["effect_parameters"].push_back(parameter_json(p));
+  for (const auto& p : r.effect_parameters) {
+    nlohmann::json e = parameter_json(p);
+    e["stretched_to_limit"] = std::any_of(r.stretched.begin(), r.stretched.end(),
+                                          [&](const StretchedParameter& s) { return s.name == p.name; });
+    j["effect_parameters"].push_back(e);
+  }
+  j["stretched_to_limit"] = nlohmann::json::array();
+  for (const auto& s : r.stretched)
+    j["stretched_to_limit"].push_back({{"name", s.name}, {"bound", s.bound}, {"value", num(s.value)}, {"limit", num(s.limit)}});
+  j["alternative"] = r.alternative.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.alternative);
   j["parameters"] = nlohmann::json::array();
   for (std::size_t i = 0; i < r.before_parameters.size(); ++i)
     j["parameters"].push_back({{"name", r.before_parameters[i].name},
@@ -279,6 +307,13 @@ AddedComparison compare_added_effects(const std::vector<AddEffectResult>& result
     if (wa != wb) return wb;  // a failed refit is never best
     return c.delta_bic[a] < c.delta_bic[b];
   });
+  std::vector<bool> stretched, failed;
+  for (const auto& r : results) {
+    stretched.push_back(!r.stretched.empty());
+    failed.push_back(r.refit_worse_than_baseline());
+  }
+  const std::size_t lowest = c.order.empty() ? 0 : c.order.front();
+  const bool moved = prefer_unstretched(c.order, c.delta_bic, stretched, failed) < results.size();
   c.markdown = "| effect | parameters | weighted SS after (tested rows) | RMS after | actual drop | predicted drop | "
                "ΔBIC of the refit | |\n|---|---|---|---|---|---|---|---|\n";
   for (std::size_t k = 0; k < c.order.size(); ++k) {
@@ -291,9 +326,20 @@ AddedComparison compare_added_effects(const std::vector<AddEffectResult>& result
                               r.rows_ss_after, r.rows_rms_after(), r.actual_drop, r.predicted_drop,
                               c.delta_bic[c.order[k]],
                               r.refit_worse_than_baseline() ? "refit failed (worse than the baseline)"
-                                                            : (k == 0 ? "best" : ""));
+                              : k == 0                        ? "best"
+                              : r.stretched.empty()           ? ""
+                                                              : "stretched to its limit");
   }
-  if (c.order.size() >= 2) {
+  if (moved) {
+    const AddEffectResult& best = results[c.order[0]];
+    const AddEffectResult& low = results[lowest];
+    c.finding = fmt::format(
+        "refitted, {} has the lower ΔBIC ({:.4g} against {:.4g} with {}), but {}; the two are within {} of each "
+        "other (a near tie), so {} is kept: its refit does not end on a bound (weighted SS on the tested rows {:.4g}, "
+        "RMS {:.3g})",
+        low.effect, c.delta_bic[lowest], c.delta_bic[c.order[0]], best.effect, stretched_sentence(low.stretched),
+        kNearTieBic, best.effect, best.rows_ss_after, best.rows_rms_after());
+  } else if (c.order.size() >= 2) {
     const AddEffectResult& best = results[c.order[0]];
     const AddEffectResult& next = results[c.order[1]];
     c.finding = fmt::format(
@@ -338,8 +384,11 @@ std::string before_after_markdown(const AddEffectResult& r) {
   s += "| parameter | one-step start | fitted | 95% interval |\n|---|---|---|---|\n";
   for (std::size_t i = 0; i < r.effect_parameters.size(); ++i) {
     const auto& p = r.effect_parameters[i];
-    s += fmt::format("| {} [{}] | {:.4g} | {:.4g} | [{:.4g}, {:.4g}]{} |\n", p.name, p.unit, r.candidate.parameters[i].start,
-                     p.value, p.interval_lo, p.interval_hi, p.identified ? "" : " (not identified)");
+    const bool on_bound = std::any_of(r.stretched.begin(), r.stretched.end(),
+                                      [&](const StretchedParameter& x) { return x.name == p.name; });
+    s += fmt::format("| {} [{}] | {:.4g} | {:.4g} | [{:.4g}, {:.4g}]{}{} |\n", p.name, p.unit, r.candidate.parameters[i].start,
+                     p.value, p.interval_lo, p.interval_hi, p.identified ? "" : " (not identified)",
+                     on_bound ? " (stretched to its limit)" : "");
   }
   s += "\n| re-tuned parameter | before | after | 95% interval after |\n|---|---|---|---|\n";
   for (std::size_t i = 0; i < r.before_parameters.size(); ++i)
@@ -354,8 +403,14 @@ std::string before_after_markdown(const AddEffectResult& r) {
   return s;
 }
 
+std::string add_directory_name(const std::string& effect) {
+  std::string name = "add_" + effect;
+  std::replace(name.begin(), name.end(), ':', '_');
+  return name;
+}
+
 std::string write_add_effect(const std::string& dir, const AddEffectResult& r, const FitResult& before) {
-  const std::string sub = (std::filesystem::path(dir) / ("add_" + r.effect)).string();
+  const std::string sub = (std::filesystem::path(dir) / add_directory_name(r.effect)).string();
   std::filesystem::create_directories(sub);
   write_fit_directory(sub, r.job, r.fit);
   const std::string text = before_after_json(r, before).dump(2) + "\n";

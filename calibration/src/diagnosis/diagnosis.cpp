@@ -10,6 +10,7 @@
 
 #include "tilth/calibration/diagnosis/distributions.hpp"
 #include "tilth/calibration/diagnosis/encompassing.hpp"
+#include "tilth/calibration/diagnosis/held_parameters.hpp"
 #include "tilth/calibration/diagnosis/signature.hpp"
 #include "tilth/calibration/diagnosis/trial_step.hpp"
 #include "tilth/calibration/effects/effect.hpp"
@@ -97,16 +98,19 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
   }
 
   // Candidates and the perturbed parameter sets they need.
-  std::vector<std::string> names = opt.effects.empty() ? effect_names() : opt.effects;
-  for (const auto& n : names) find_effect(n);  // unknown name → std::invalid_argument
+  // The registered effects and the job's held parameters (held_parameters.hpp), each described
+  // as an Effect; sources[ci] is candidate ci's until the candidates are sorted.
+  const std::vector<std::string> names = opt.effects.empty() ? default_candidate_names(job, fit) : opt.effects;
+  std::vector<Effect> sources;
+  for (const auto& n : names) sources.push_back(resolve_candidate(job, fit, n));  // unknown → std::invalid_argument
   const ParameterMap theta = fit.values();
   const std::set<std::string> free(fit.free_parameters.begin(), fit.free_parameters.end());
   std::vector<ParameterMap> maps;
   std::vector<SensitivityRun> runs;  // .prediction set once the batch is back
-  for (const auto& name : names) {
-    const Effect& e = find_effect(name);
+  for (const Effect& e : sources) {
     Candidate c;
     c.effect = e.name;
+    c.held_parameter = is_held_candidate(e.name);
     c.description = e.description;
     c.citation = e.citation;
     c.covariates = e.covariates;
@@ -159,7 +163,7 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
   // their scatter is independent of the residuals. A deterministic model gives the same numbers.
   bool one_sided = false;
   for (const auto& rk : runs) {
-    const Effect& e = find_effect(d.candidates[rk.candidate].effect);
+    const Effect& e = sources[rk.candidate];
     one_sided = one_sided || e.parameters[rk.parameter].resolved_step_rule() != StepRule::Central;
   }
   if (one_sided) maps.push_back(theta);
@@ -208,7 +212,7 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
     for (std::size_t ci = 0; ci < d.candidates.size(); ++ci) {
       Candidate& c = d.candidates[ci];
       if (c.status == "in_model") continue;
-      const Effect& e = find_effect(c.effect);
+      const Effect& e = sources[ci];
       const Signature s = measure_signature(e, ci, runs, reference, fit, tested);
       if (2 * s.without.size() > tested.size()) continue;  // untested below
       const auto second_run = [&](std::size_t j, int sign, double step) {
@@ -259,7 +263,7 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
       c.reason = "sensitivity runs failed: " + batch_error;
       continue;
     }
-    const Effect& e = find_effect(c.effect);
+    const Effect& e = sources[ci];
     const Signature s = measure_signature(e, ci, runs, reference, fit, tested);
     for (std::size_t j = 0; j < c.parameters.size(); ++j) {
       c.parameters[j].step = s.steps[j];
@@ -354,7 +358,8 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
   if (best) {
     F.push_back(fmt::format("{} explains the misfit best: predicted drop in weighted SS {:.4g} (LM = {:.4g}, p = {}, "
                             "Bonferroni p = {}), one-step estimate {}; refit with `tilth diagnose DIR --add {}`",
-                            best->effect, best->test.predicted_drop, best->test.LM, p_text(best->test.p_value),
+                            best->held_parameter ? best->effect + " (" + best->description + ")" : best->effect,
+                            best->test.predicted_drop, best->test.LM, p_text(best->test.p_value),
                             p_text(best->p_bonferroni), one_step_text(*best, best->test.restricted), best->effect));
     for (std::size_t i = 1; i < d.candidates.size(); ++i)
       if (d.candidates[i].significant) {
@@ -400,7 +405,11 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
                               best->effect, others));
     }
   } else {
-    F.push_back(fmt::format("no registered effect is significant at Bonferroni p < {} ({} tested)", opt.alpha,
+    const bool any_held = std::any_of(d.candidates.begin(), d.candidates.end(), [](const Candidate& c) {
+      return c.held_parameter && (c.status == "ranked" || c.status == "confounded");
+    });
+    F.push_back(fmt::format("no {} is significant at Bonferroni p < {} ({} tested)",
+                            any_held ? "registered effect or held parameter" : "registered effect", opt.alpha,
                             d.family_size));
   }
   for (const auto& c : d.candidates)

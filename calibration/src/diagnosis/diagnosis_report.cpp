@@ -1,4 +1,5 @@
 // diagnosis.json, diagnosis.md and the ranking printed by `tilth diagnose`.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -46,6 +47,11 @@ nlohmann::json test_json(const ScoreTest& t) {
           {"delta_bic", num(t.delta_bic)},
           {"restricted", restricted_json(t)},
           {"chi_bar_weights", t.chi_bar_weights}};
+}
+
+// The candidate's name as the tables show it: a held parameter with its marker.
+std::string candidate_label(const Candidate& c) {
+  return c.held_parameter ? c.effect + " (" + c.description + ")" : c.effect;
 }
 
 }  // namespace
@@ -99,7 +105,8 @@ nlohmann::json diagnosis_to_json(const Diagnosis& d) {
               {"sigma2", num(d.sigma2)},
               {"sigma_known", d.sigma_known}};
   j["rules"] = {{"alpha", d.options.alpha},
-                {"multiple_testing", "Bonferroni over the registered candidates tested; generic tests a separate family"},
+                {"multiple_testing", "Bonferroni over every candidate tested (registered effects and held parameters); generic "
+                                     "tests a separate family"},
                 {"family_size", d.family_size},
                 {"nu_threshold", d.options.nu_threshold},
                 {"ranking", "predicted delta BIC = -LM + q ln n (most negative first); two or more significant "
@@ -125,6 +132,12 @@ nlohmann::json diagnosis_to_json(const Diagnosis& d) {
                          {"p_bonferroni", num(c.p_bonferroni)},                {"evaluations", c.evaluations},
                          {"description", c.description}, {"citation", c.citation}, {"covariates", c.covariates},
                          {"parameters", ps},         {"mimicked_by", c.mimicked_by}};
+    cj["kind"] = c.held_parameter ? "held_parameter" : "effect";
+    if (c.held_parameter && !c.parameters.empty())
+      cj["held"] = {{"parameter", c.parameters.front().name},
+                    {"value", num(c.parameters.front().neutral)},
+                    {"range", {num(c.parameters.front().lower), num(c.parameters.front().upper)}},
+                    {"marker", c.description}};
     if (!c.encompasses.empty())
       cj["encompasses"] = {{"effect", c.encompasses},
                            {"p_beyond_it", num(c.p_encompassing[0])},
@@ -190,6 +203,8 @@ std::string diagnosis_summary_text(const Diagnosis& d) {
     else
       s += fmt::format("{:<4} {:<20} {:<12} {}\n", "-", c.effect, c.status, c.reason);
   }
+  for (const auto& c : d.candidates)
+    if (c.held_parameter) s += fmt::format("     {}: {}\n", c.effect, c.description);
   for (const auto& f : d.findings) s += "- " + f + "\n";
   return s;
 }
@@ -209,6 +224,9 @@ std::string diagnosis_markdown(const Diagnosis& d) {
                    "better of the secant's predicted and the realised delta BIC (trial: a run at the linearised step; the "
                    "secant: the score test with the signature put through that run).\n\n",
                    d.options.alpha, d.family_size, d.options.nu_threshold);
+  if (std::any_of(d.candidates.begin(), d.candidates.end(), [](const Candidate& c) { return c.held_parameter; }))
+    s += "Candidates named held:NAME are parameters the job holds fixed with a stated range, tested like the "
+         "registered effects and in the same family (`--add held:NAME` frees one in its range).\n\n";
   s += "| rank | effect | status | LM | p | Bonferroni p | F | p(F) | predicted drop | nu | delta AIC | delta BIC | trial SS "
        "(delta BIC) | one-step |\n"
        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
@@ -219,11 +237,11 @@ std::string diagnosis_markdown(const Diagnosis& d) {
       const std::string trial =
           c.trial.run ? fmt::format("{:.4g} ({:.4g})", c.trial.weighted_ss, c.trial.delta_bic) : std::string("-");
       s += fmt::format("| {} | {} | {} | {:.4g} | {} | {} | {:.4g} | {} | {:.4g} | {:.3g} | {:.4g} | {:.4g} | {} | {} |\n",
-                       c.rank ? std::to_string(c.rank) : "-", c.effect, c.status, c.test.LM, fmt_p(c.test.p_value),
-                       fmt_p(c.p_bonferroni), c.test.F, fmt_p(c.test.p_value_F), c.test.predicted_drop, c.test.nu,
+                       c.rank ? std::to_string(c.rank) : "-", candidate_label(c), c.status, c.test.LM,
+                       fmt_p(c.test.p_value), fmt_p(c.p_bonferroni), c.test.F, fmt_p(c.test.p_value_F), c.test.predicted_drop, c.test.nu,
                        c.test.delta_aic, c.test.delta_bic, trial, os);
     } else {
-      s += fmt::format("| - | {} | {} | {} |  |  |  |  |  |  |  |  |  |  |\n", c.effect, c.status, c.reason);
+      s += fmt::format("| - | {} | {} | {} |  |  |  |  |  |  |  |  |  |  |\n", candidate_label(c), c.status, c.reason);
     }
   }
   if (!d.generic.empty()) {

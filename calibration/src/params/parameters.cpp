@@ -208,7 +208,13 @@ ParameterSpace parse_parameters(const nlohmann::json& j, const std::string& file
         fault(at + "." + value_key, "expected a finite number, got " + v.at(value_key).dump());
       } else {
         s.start = v.at(value_key).get<double>();
-        if (have_bounds && (s.start < s.lower || s.start > s.upper))
+        // A held parameter's bounds are the range it is plausible in (the diagnosis tests it there,
+        // held_parameters.hpp): the range is what is wrong when it leaves out the held value.
+        if (have_bounds && s.fixed && (s.start < s.lower || s.start > s.upper))
+          fault(at + ".bounds", "the range [" + v.at("bounds")[0].dump() + ", " + v.at("bounds")[1].dump() +
+                                    "] does not contain the held value " + v.at(value_key).dump() +
+                                    "; a fixed parameter's bounds must contain its value");
+        else if (have_bounds && (s.start < s.lower || s.start > s.upper))
           fault(at + "." + value_key, "start " + v.at(value_key).dump() + " is outside its bounds [" +
                                           v.at("bounds")[0].dump() + ", " + v.at("bounds")[1].dump() + "]");
       }

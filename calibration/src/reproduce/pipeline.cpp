@@ -248,6 +248,7 @@ Reproduction run_reproduction(const ReproducePlan& plan, Executor& executor, con
         added, r.baseline, dopt,
         [&](const Job& j) { return fit_stage(j, exec, (out / "dynamic" / restart_dir).string(), options, "refit restart"); },
         [&](const std::string& s) { say(options, s); });
+    note_alternative(added, r.diagnosis);  // a refit stretched to its limit names the runner-up
     refits.push_back(std::move(added));
   }
   if (!refits.empty()) {

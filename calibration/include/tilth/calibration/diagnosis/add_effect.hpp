@@ -18,6 +18,7 @@
 
 #include "tilth/calibration/diagnosis/diagnosis.hpp"
 #include "tilth/calibration/diagnosis/refit_start.hpp"
+#include "tilth/calibration/diagnosis/stretched.hpp"
 
 namespace tilth::calibration {
 
@@ -59,6 +60,10 @@ struct AddEffectResult {
   Candidate candidate;                                // score test and one-step start
   RefitStart start;                                   // where the refit started, and why
   std::vector<FittedParameter> effect_parameters;     // after the refit, with intervals
+  // The freed parameters that ended on a bound of their range (stretched.hpp), and, when the
+  // caller named one (note_alternative), the diagnosis's significant runner-up to try instead.
+  std::vector<StretchedParameter> stretched;
+  std::string alternative;
   std::vector<FittedParameter> before_parameters;     // the original free parameters before...
   std::vector<FittedParameter> after_parameters;      // ...and after the refit
   Job job;                                            // the refit job
@@ -69,8 +74,11 @@ struct AddEffectResult {
   std::vector<std::string> findings;
 };
 
-// Throws std::invalid_argument for an unknown effect or one whose parameters are already free in
-// the fit, std::runtime_error when its sensitivity runs fail (with the reason).
+// `effect` is a registered effect or a held-parameter candidate "held:<parameter>"
+// (held_parameters.hpp: its one parameter freed in the job's stated range, from the one-step
+// estimate clamped into it, the job's prior kept). Throws std::invalid_argument for an unknown
+// effect, one whose parameters are already free in the fit, or a parameter that is not held with a
+// range; std::runtime_error when its sensitivity runs fail (with the reason).
 AddEffectResult add_effect(const Job& job, const FitResult& fit, const std::string& effect, Executor& executor,
                            const DiagnosisOptions& options = {});
 
@@ -82,6 +90,10 @@ AddEffectResult add_effect(const Job& job, const FitResult& fit, const std::stri
 void adopt_refit(AddEffectResult& r, Job job, FitResult refit, const FitResult& baseline,
                  const DiagnosisOptions& options = {});
 
+// When the refit is stretched to its limit and `diagnosis` (the full one of the baseline) has a
+// significant runner-up, names it as the alternative (AddEffectResult::alternative, a finding).
+void note_alternative(AddEffectResult& r, const Diagnosis& diagnosis);
+
 // Several effects each added and refitted from the same baseline, compared on what the refits
 // actually reached rather than on the score test's local prediction: the score test linearises at
 // the neutral value, and an effect that saturates (a capillary bridge force hardly depends on the
@@ -89,7 +101,8 @@ void adopt_refit(AddEffectResult& r, Job job, FitResult refit, const FitResult& 
 // signature promised. BIC of each refit on the diagnosis's tested rows, relative to the baseline:
 // SS_after − SS_before + q ln n with σ known, n ln(SS_after/SS_before) + q ln n when σ is only
 // relative; q the effect's parameter count. A refit that ended worse than the baseline is listed
-// but never best.
+// but never best; a refit stretched to its limit gives first place to one that is not, when the
+// two are a near tie (stretched.hpp, kNearTieBic), and the finding says so.
 struct AddedComparison {
   std::vector<std::size_t> order;  // indices into the results, best first
   std::vector<double> delta_bic;   // per result (input order)
@@ -102,11 +115,14 @@ AddedComparison compare_added_effects(const std::vector<AddEffectResult>& result
 // (report_writer.hpp): effect, labels, before/after = the two fit.json objects, predicted_drop,
 // actual_drop; plus error_before/error_after {n, weighted_ss, rms_whitened_residual,
 // chi2_p_value}, drop {predicted, actual, ratio, rows_weighted_ss_before/after, rows_n, rows_n_after, rows_rms_before/after}, refit_worse_than_baseline, one_step,
-// score_test, effect_parameters [{name, unit, value, start, se, interval, identified, at_bound}],
+// score_test, effect_parameters [{name, unit, value, start, se, interval, identified, at_bound,
+// stretched_to_limit}], stretched_to_limit [{name, bound, value, limit}], alternative,
 // parameters [{name, before, after}], points [per-point predictions before and after],
 // generic_tests_after, findings, simulations.
 nlohmann::json before_after_json(const AddEffectResult& r, const FitResult& before);
 std::string before_after_markdown(const AddEffectResult& r);
+// "add_<effect>", the ':' of a held-parameter candidate as '_' (add_held_porosity).
+std::string add_directory_name(const std::string& effect);
 // DIR/add_<effect>/ (job.json, fit.json, report.json of the refit),
 // DIR/add_<effect>/before_after.{json,md}, and a copy DIR/before_after.json (merged into the
 // directory's report by write_reports_from_directory). Returns the sub-directory.

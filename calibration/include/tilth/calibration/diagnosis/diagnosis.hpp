@@ -5,8 +5,8 @@
 //   Diagnosis dg = diagnose(d.job, d.fit, executor);           // one parallel batch (two when a step is re-measured)
 //   write_diagnosis(dir, dg);                                  // DIR/diagnosis.json, .md
 //
-// For every registered effect that is off in the fit (its parameters absent, or fixed at neutral)
-// the sensitivities Z_k = ∂f/∂γ at (θ̂, neutral) come from finite differences of the job's model:
+// For every registered effect that is off in the fit (its parameters absent, or fixed at neutral),
+// and every parameter the job holds with a stated range (held_parameters.hpp), the sensitivities Z_k = ∂f/∂γ at (θ̂, neutral) come from finite differences of the job's model:
 // central where neutral is interior to the bounds, one-sided into the box where it sits on a bound
 // or the effect declares a kink there (EffectParameter::step_rule). The perturbed runs of ALL
 // candidates go to the executor in ONE batch with the job's seed (common random numbers); the
@@ -15,8 +15,8 @@
 // more at a longer step, in a second batch (signature.hpp). Then the score test ranks them.
 //
 // Decision rules, fixed a priori (never tuned on test data):
-//  - significance: Bonferroni-adjusted p < alpha (= 0.01), the family being every registered
-//    candidate tested; raw p is reported too. Generic covariate tests form a second family.
+//  - significance: Bonferroni-adjusted p < alpha (= 0.01), the family being every candidate
+//    tested (registered effects and held parameters, held_parameters.hpp); raw p is reported too. Generic covariate tests form a second family.
 //  - confounded: ν < nu_threshold (= 0.01): re-tuning mimics ≥ 99% of the effect's signature;
 //    such a candidate is reported, not ranked.
 //  - ranking: by predicted ΔBIC (−LM + q ln n), most negative first; then a significant candidate
@@ -49,7 +49,9 @@ struct DiagnosisOptions {
   double alpha = 0.01;
   double nu_threshold = 0.01;
   AggregationOptions aggregation;
-  std::vector<std::string> effects;  // restrict to these (empty = every registered effect)
+  // Restrict to these: registered effects and "held:<parameter>" names (empty = every registered
+  // effect and every held-parameter candidate of the job).
+  std::vector<std::string> effects;
   bool generic_tests = true;
   // Measure a one-sided difference that is within its noise once more at a longer step
   // (signature.hpp). Off: every difference at the effect's registered step (for comparison).
@@ -76,7 +78,10 @@ struct CandidateParameter {
 // (a sensitivity run failed: reason), "in_model" (parameters already free, or fixed away from
 // neutral: the effect is on).
 struct Candidate {
+  // effect: the registered effect's name, or "held:<parameter>" for a parameter the job holds
+  // with a stated range (held_parameters.hpp; description then says where it is held).
   std::string effect, description, citation, status, reason;
+  bool held_parameter = false;
   std::vector<std::string> covariates;
   std::vector<CandidateParameter> parameters;
   ScoreTest test;
