@@ -191,14 +191,16 @@ void adopt_refit(AddEffectResult& out, Job job, FitResult refit, const FitResult
   if (!out.stretched.empty()) out.findings.push_back(stretched_sentence(out.stretched));
   for (const auto& w : out.fit.identifiability.widened_steps)
     out.findings.push_back("refit: " + describe_widened_step(w) + ", where its interval comes from");
+  // A held parameter is freed, not switched on.
+  const std::string with = "with " + effect_name + (out.candidate.held_parameter ? " freed" : " on");
   int shown = 0;
   for (const auto& g : out.generic_after) {
     if (!g.significant || !g.best_for_covariate || shown >= 3) continue;
     ++shown;
-    out.findings.push_back(fmt::format("with {} on, still: {} (p = {:.3g}, Bonferroni p = {:.3g}): something else is missing",
-                                       effect_name, g.sentence, g.test.p_value, g.p_bonferroni));
+    out.findings.push_back(fmt::format("{}, still: {} (p = {:.3g}, Bonferroni p = {:.3g}): something else is missing",
+                                       with, g.sentence, g.test.p_value, g.p_bonferroni));
   }
-  if (shown == 0) out.findings.push_back("with " + effect_name + " on, no generic covariate test is significant");
+  if (shown == 0) out.findings.push_back(with + ", no generic covariate test is significant");
   out.before_parameters.clear();
   out.after_parameters.clear();
   for (const auto& n : fit.free_parameters) {

@@ -86,15 +86,17 @@ Effect resolve_candidate(const Job& job, const FitResult& fit, const std::string
   register_builtin_effects();
   if (!is_held_candidate(name)) return find_effect(name);  // unknown → std::invalid_argument
   const std::string parameter = held_parameter_name(name);
+  // The job file and field, as every input error names them.
+  const std::string at = fmt::format("{}{}parameters.{}", job.path, job.path.empty() ? "" : ": ", parameter);
   if (!job.parameters.has(parameter))
-    throw std::invalid_argument(fmt::format("'{}': the job has no parameter '{}'; its held-parameter candidates: {}",
-                                            name, parameter, held_list(job, fit)));
+    throw std::invalid_argument(fmt::format("{}: '{}' names no parameter of the job; its held-parameter candidates: {}",
+                                            at, name, held_list(job, fit)));
   const ParameterSpec& spec = job.parameters.spec(parameter);
   const std::string why = why_not_held(spec, fit);
   if (!why.empty())
-    throw std::invalid_argument(fmt::format("'{}' is not a held-parameter candidate: {}; the job's held-parameter "
+    throw std::invalid_argument(fmt::format("{}: '{}' is not a held-parameter candidate: {}; the job's held-parameter "
                                             "candidates: {}",
-                                            name, why, held_list(job, fit)));
+                                            at, name, why, held_list(job, fit)));
   return held_candidate(spec, fit);
 }
 
