@@ -4,7 +4,8 @@
 // diagnosis.json put held:gamma_kg_m3 first with its marker; `--add best` refits it into
 // DIR/add_held_gamma_kg_m3/ with an RMS whitened residual ≤ 1.5. Bad input: a held value outside
 // its stated range (exit 2 naming the job file and parameters.NAME.bounds) and --add held:NAME of
-// a parameter held without a range (exit 2 naming the field).
+// a parameter held without a range (exit 2 naming the field). A refit stretched to its bound names
+// the runner-up.
 #include <gtest/gtest.h>
 
 #include "../calibration/test_diag_held_support.hpp"
@@ -82,4 +83,28 @@ TEST(DiagnoseHeldCli, HeldValueOutsideItsRangeAndAddOfABareNumberAreErrors) {
       << r.out;
   EXPECT_NE(r.out.find("held:gamma_kg_m3"), std::string::npos) << r.out;  // the candidates it has
   EXPECT_FALSE(fs::exists(ok / "before_after.json"));
+}
+
+// `--add EFFECT` whose refit ends on a bound: the CLI runs the diagnosis (the runner-up is its)
+// and before_after.json names held:delta_deg as the alternative. On the analytic surrogate the
+// tool friction scales tan δ, so a soil-tool angle held at 20° against the data's 3° asks for
+// tool_mu_ratio ≈ 0.14, below its bound 0.2.
+TEST(DiagnoseHeldCli, StretchedRefitNamesTheRunnerUp) {
+  diagtest::register_all();
+  const fs::path dir = diagtest::temp_dir("cli_held_stretched");
+  auto truth = diagtest::soil();
+  truth["delta_deg"] = 3.0;
+  const std::string data = diagtest::write_draft_data(dir, truth, 462);
+  const std::string job = diagtest::write_job_holding(dir, data, {"cohesion_Pa"}, {{"delta_deg", {20.0, 0.0, 35.0}}});
+  const fs::path out = dir / "fit";
+  CliRun r = run("fit " + job + " --out " + out.string() + " --threads 2 --store none --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = run("diagnose " + out.string() + " --add tool_friction --threads 2 --no-store --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("tool_mu_ratio ended on its lower bound 0.2: stretched to its limit; the runner-up held:delta_deg"),
+            std::string::npos)
+      << r.out;
+  const auto ba = read_json(out / "add_tool_friction" / "before_after.json");
+  EXPECT_EQ(ba.at("stretched_to_limit").at(0).at("name"), "tool_mu_ratio");
+  EXPECT_EQ(ba.at("alternative"), "held:delta_deg");
 }
