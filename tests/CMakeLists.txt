@@ -60,6 +60,7 @@ set_tests_properties(calibration_test_diag_planted_tool_friction_dem PROPERTIES 
 set_tests_properties(calibration_test_diag_planted_rolling_dem PROPERTIES COST 110)
 set_tests_properties(calibration_test_diag_planted_null_dem PROPERTIES COST 60)
 set_tests_properties(calibration_test_diag_planted_capillary_dem PROPERTIES COST 110)
+set_tests_properties(calibration_test_diag_planted_fifth_effect_dem PROPERTIES COST 530)
 file(GLOB app_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
 foreach(src ${app_tests})
   get_filename_component(stem ${src} NAME_WE)

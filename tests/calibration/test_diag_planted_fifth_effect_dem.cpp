@@ -4,15 +4,24 @@
 // `synthesize` (what `tilth synthesize` runs) from the specs below, with the fifth effect
 // registered, into the test's scratch directory; nothing is committed.
 //
-// Planted: the paper's final values WITHOUT damping and WITH rate-strengthening bonds,
-// bond_rate_beta 0.4 (bond strengths x 1.24 at 0.8 m/s, x 1.60 at 3.5 m/s). The soil bin: the
-// reduced 228 mm sweep at 0.25 m, draft and vertical force at six speeds from 0.8 to 3.5 m/s (at
-// 4.1 m/s the strengthened bonds' draft on this specimen reaches no steady state); beside it the reduced
-// shear box at four normal stresses (peak, residual, pre-peak stiffness), where the shear velocity
-// is too slow for the effect to act, so it holds E_c. Both on the fits' specimen (seed 7, common
-// random numbers) with 2% noise, so what separates model and data is the effect and the noise.
-// The job: the undamped baseline with E_c free, as `tilth fit JOB && tilth diagnose DIR &&
-// tilth diagnose DIR --add rate_bond_strength` run it (planted_dem_support.hpp).
+// Planted: the paper's final values WITH its damping line and WITH rate-strengthening bonds,
+// bond_rate_beta 0.6 (bond strengths x 1.35 at 0.8 m/s, x 1.90 at 3.5 m/s): the user's next step
+// after the paper's story. The model holds the damping line (it is on, so not a candidate);
+// undamped, its c0 + c1 v mimics a rate law on draft data and ranks first.
+// The soil bin: the reduced 228 mm sweep at 0.25 m, draft and vertical force at six speeds from
+// 0.8 to 3.5 m/s (at 4.1 m/s the strengthened bonds' draft reaches no steady state on some
+// specimens); beside it the reduced shear box at four normal stresses (peak, residual, pre-peak
+// stiffness), where the 0.1 m/s shear velocity strengthens the bonds by 6% only, so it holds E_c.
+// Each data value is the mean of four specimens (seeds 301-304, none of them the fits'), 2% noise,
+// σ stating their scatter beside it; the model averages two specimens (seeds 7, 8), as the
+// tool-friction test does. The job: the paper's damped model with E_c free, run as
+// `tilth fit JOB && tilth diagnose DIR && tilth diagnose DIR --add rate_bond_strength`
+// (planted_dem_support.hpp).
+//
+// Measured (this test, 2 threads, 24 Dec 2026, ~530 core-seconds): RMS 2.05 (χ² p 9e-12); the
+// fifth effect first, Bonferroni p 3.0e-9 (its step 0.1 measured again at 0.5), rolling
+// resistance second (0.04); `--add`: RMS 0.94, drop 79.7 against the predicted 73.9 (ratio 1.08),
+// beta 0.566 [0.461, 0.671].
 #include <gtest/gtest.h>
 
 #include <fstream>
