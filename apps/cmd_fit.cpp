@@ -49,6 +49,7 @@ int run(const FitArgs& a) {
   if (tilth::app::ran_as_mpi_worker()) return 0;
   const Job job = load_job(a.job);  // every input fault, before any simulation
   if (auto faults = check_job_scenarios(job, a.job); !faults.empty()) throw InputError(std::move(faults));
+  check_emulator_budgets(job);  // a design or budget too small: refused before DIR or its store exists
   std::filesystem::create_directories(a.out);
   // A previous finished fit in DIR is replaced only when this one finishes (atomic rename).
   ExecutorOptions eo = tilth::app::executor_options(a.threads, a.quiet);

@@ -4,6 +4,7 @@
 #include "command.hpp"
 #include "tilth/calibration/builtin_simulators.hpp"
 #include "tilth/calibration/data/dataset.hpp"
+#include "tilth/calibration/fit/fit.hpp"
 #include "tilth/calibration/fit/job.hpp"
 #include "tilth/calibration/models/scenario_check.hpp"
 
@@ -30,7 +31,23 @@ int validate_files(const std::vector<std::string>& files) {
         case DocumentKind::job:
           faults = validate_job(doc, file);
           // Then what each simulator checks of its scenarios before any run (tool pose, depth).
-          if (faults.empty()) faults = check_job_scenarios(job_from_json(doc, file), file);
+          if (faults.empty()) {
+            const Job job = job_from_json(doc, file);
+            faults = check_job_scenarios(job, file);
+            // And what `tilth fit` refuses before its first run: an emulator design or budget too
+            // small for the stage's free parameters.
+            try {
+              check_emulator_budgets(job);
+            } catch (const std::invalid_argument& e) {
+              // "job 'PATH': FIELD: what" → the fault at FIELD of this file.
+              std::string m = e.what();
+              const std::string prefix = "job '" + job.path + "': ";
+              if (m.rfind(prefix, 0) == 0) m = m.substr(prefix.size());
+              const auto colon = m.find(": ");
+              if (colon == std::string::npos) faults.push_back({file, "", m});
+              else faults.push_back({file, m.substr(0, colon), m.substr(colon + 2)});
+            }
+          }
           what = "job";
           break;
         case DocumentKind::unknown:

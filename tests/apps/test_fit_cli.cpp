@@ -113,3 +113,20 @@ TEST(FitCli, FitsTheExampleJobAndWritesTheFitDirectory) {
   EXPECT_TRUE(fs::path(job["datasets"][0]["file"].get<std::string>()).is_absolute());
   EXPECT_EQ(run("validate " + (dir / "out" / "job.json").string()).code, 0);
 }
+
+// An emulator budget that cannot buy the design: `tilth validate` names the field, and `tilth fit`
+// refuses it before it creates the output directory or its run store.
+TEST(FitCli, EmulatorBudgetTooSmallIsAFaultOfValidateAndFit) {
+  const auto dir = scratch("emulator_budget");
+  fs::copy(examples() / "soil_bin_analytic.json", dir / "soil_bin_analytic.json");
+  auto j = read_json(examples() / "job_draft.json");
+  j["optimiser"] = {{"method", "emulator"}, {"budget_runs", 10}};
+  write(dir / "job.json", j);
+  const auto v = run("validate " + (dir / "job.json").string());
+  EXPECT_EQ(v.code, 1) << v.out;
+  EXPECT_NE(v.out.find((dir / "job.json").string() + ": optimiser.budget_runs: 10 DEM runs buy"), std::string::npos) << v.out;
+  const auto f = run("fit " + (dir / "job.json").string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(f.code, 2) << f.out;
+  EXPECT_NE(f.out.find("optimiser.budget_runs"), std::string::npos) << f.out;
+  EXPECT_FALSE(fs::exists(dir / "out")) << "nothing is created for a refused job";
+}

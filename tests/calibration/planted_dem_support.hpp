@@ -93,4 +93,13 @@ inline void expect_add_falls_to_the_noise_with_the_predicted_drop(const PlantedR
   EXPECT_LT(a.drop_ratio_secant, 2.0);
 }
 
+// The refit's one effect parameter: identified, and the planted value inside its 95% interval.
+inline void expect_planted_inside(const PlantedRun& r, double planted) {
+  ASSERT_EQ(r.added.effect_parameters.size(), 1u);
+  const auto& p = r.added.effect_parameters[0];
+  EXPECT_TRUE(p.identified) << p.name;
+  EXPECT_LE(p.interval_lo, planted) << p.name << " = " << p.value;
+  EXPECT_GE(p.interval_hi, planted) << p.name << " = " << p.value;
+}
+
 }  // namespace planteddem

@@ -35,45 +35,43 @@ namespace {
 using nlohmann::json;
 constexpr double kPlantedBeta = 0.6;
 
-// The paper's final values without damping, with the fifth effect at kPlantedBeta.
+// The paper's final values with its damping line, with the fifth effect at kPlantedBeta.
 const char* kParameters = R"J({"E_c": 550000, "kappa": 2, "mu": 0.6, "pb_sigma": 20000, "pb_tau": 10000,
                                "pb_kn": 5000000, "pb_ks": 2500000, "damping_c0": 31.5, "damping_c1": -13.6,
                                "bond_rate_beta": 0.6})J";
 
-json soil_bin_spec() {
-  json spec = json::parse(R"J({
-    "format": "tilth.synthesis_spec/1",
-    "name": "planted_rate_bond_strength_soil_bin",
-    "description": "Synthetic reduced soil bin with rate-strengthening bonds (bond_rate_beta 0.6), the tutorial's fifth effect, for its planted DEM test. NOT a measurement.",
-    "kind": "soil_bin", "simulator": "dem.soil_bin",
-    "scenario": {"fidelity": "reduced", "depth_m": 0.25},
-    "noise": {"relative": 0.02}, "seed": 5171, "model_seeds": [301, 302, 303, 304]})J");
-  spec["parameters"] = json::parse(kParameters);
-  spec["points"] = json::array();
-  for (double v : {0.8, 1.1, 1.5, 2.1, 2.8, 3.5}) {
-    json point = json::parse(R"J({"observables": ["draft_N", "vertical_N"]})J");
-    point["covariates"]["speed_m_s"] = v;
+// A synthesis spec on the four data specimens with 2% noise: one point per covariate value, each
+// with the observables given.
+json planted_spec(const std::string& kind, const json& scenario, const std::string& covariate,
+                  const std::vector<double>& values, const json& observables, int noise_seed) {
+  json spec = {{"format", "tilth.synthesis_spec/1"},
+               {"name", "planted_rate_bond_strength_" + kind},
+               {"description", "Synthetic reduced " + kind + " with rate-strengthening bonds (bond_rate_beta 0.6), the "
+                               "tutorial's fifth effect, for its planted DEM test. NOT a measurement."},
+               {"kind", kind},
+               {"simulator", "dem." + kind},
+               {"scenario", scenario},
+               {"parameters", json::parse(kParameters)},
+               {"noise", {{"relative", 0.02}}},
+               {"seed", noise_seed},
+               {"model_seeds", json::array({301, 302, 303, 304})},
+               {"points", json::array()}};
+  for (double v : values) {
+    json point = {{"observables", observables}};
+    point["covariates"][covariate] = v;
     spec["points"].push_back(point);
   }
   return spec;
 }
 
+json soil_bin_spec() {
+  return planted_spec("soil_bin", {{"fidelity", "reduced"}, {"depth_m", 0.25}}, "speed_m_s", {0.8, 1.1, 1.5, 2.1, 2.8, 3.5},
+                      json::array({"draft_N", "vertical_N"}), 5171);
+}
+
 json shear_box_spec() {
-  json spec = json::parse(R"J({
-    "format": "tilth.synthesis_spec/1",
-    "name": "planted_rate_bond_strength_shear_box",
-    "description": "Synthetic reduced shear box beside planted_rate_bond_strength_soil_bin (same parameters). NOT a measurement.",
-    "kind": "shear_box", "simulator": "dem.shear_box",
-    "scenario": {"fidelity": "reduced"},
-    "noise": {"relative": 0.02}, "seed": 5172, "model_seeds": [301, 302, 303, 304]})J");
-  spec["parameters"] = json::parse(kParameters);
-  spec["points"] = json::array();
-  for (double s : {10e3, 20e3, 30e3, 40e3}) {
-    json point = json::parse(R"J({"observables": ["peak_shear_Pa", "residual_shear_Pa", "shear_stiffness_Pa_m"]})J");
-    point["covariates"]["normal_stress_Pa"] = s;
-    spec["points"].push_back(point);
-  }
-  return spec;
+  return planted_spec("shear_box", {{"fidelity", "reduced"}}, "normal_stress_Pa", {10e3, 20e3, 30e3, 40e3},
+                      json::array({"peak_shear_Pa", "residual_shear_Pa", "shear_stiffness_Pa_m"}), 5172);
 }
 
 json baseline_job() {
@@ -117,9 +115,5 @@ TEST(PlantedFifthEffectDem, BaselineMissesAndTheFifthEffectRanksFirst) {
 TEST(PlantedFifthEffectDem, AddFallsToTheNoiseWithThePlantedValueInside) {
   const auto& r = shared();
   planteddem::expect_add_falls_to_the_noise_with_the_predicted_drop(r, "rate_bond_strength");
-  ASSERT_EQ(r.added.effect_parameters.size(), 1u);
-  const auto& beta = r.added.effect_parameters[0];
-  EXPECT_TRUE(beta.identified);
-  EXPECT_LE(beta.interval_lo, kPlantedBeta) << beta.value;
-  EXPECT_GE(beta.interval_hi, kPlantedBeta) << beta.value;
+  planteddem::expect_planted_inside(r, kPlantedBeta);
 }

@@ -53,12 +53,8 @@ TEST(PlantedToolFrictionDem, AddToolFrictionFallsToTheNoiseWithTheDropTheDiagnos
   planteddem::expect_add_falls_to_the_noise_with_the_predicted_drop(r, "tool_friction");
   // A smoother tool, the planted ratio 0.25 inside the refit's 95% interval, which the widened
   // final difference gives.
-  ASSERT_EQ(r.added.effect_parameters.size(), 1u);
-  const auto& ratio = r.added.effect_parameters[0];
-  EXPECT_TRUE(ratio.identified);
-  EXPECT_LT(ratio.value, 1.0);
-  EXPECT_LE(ratio.interval_lo, 0.25) << ratio.value;
-  EXPECT_GE(ratio.interval_hi, 0.25) << ratio.value;
+  planteddem::expect_planted_inside(r, 0.25);
+  EXPECT_LT(r.added.effect_parameters.at(0).value, 1.0);
   bool widened = false;
   for (const auto& w : r.added.fit.identifiability.widened_steps) widened = widened || w.parameter == "tool_mu_ratio";
   EXPECT_TRUE(widened) << "the ratio's column at the job's step is the two-specimen scatter's";

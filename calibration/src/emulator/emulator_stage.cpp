@@ -206,32 +206,42 @@ EmulatorLikelihood stage_likelihood(const EmulatorStage& stage) {
   return EmulatorLikelihood(stage.emulators, stage.y, stage.sigma, stage.priors);
 }
 
+EmulatorBudget emulator_budget(const OptimiserOptions& o, std::size_t p, std::size_t per_set, const std::string& where) {
+  if (p == 0) throw std::invalid_argument(where + ": the emulator needs at least one free parameter");
+  EmulatorBudget b;
+  const std::size_t min_sets = p + 3;
+  b.design = emulator_design_points(o, p);
+  b.wave = emulator_wave_points(o, p);
+  if (b.design < min_sets)
+    throw std::invalid_argument(where + ".design_points: " + std::to_string(b.design) + " runs cannot emulate " +
+                                std::to_string(p) + " free parameters; expected at least " + std::to_string(min_sets));
+  b.confirm_sets = o.specimens == "common" ? 1 : static_cast<std::size_t>(o.confirm_sets);
+  b.max_sets = emulator_max_sets(o, p);
+  per_set = std::max<std::size_t>(1, per_set);
+  if (o.budget_runs > 0) {
+    const std::size_t affordable = static_cast<std::size_t>(o.budget_runs) / per_set;
+    if (affordable < b.design + b.confirm_sets)
+      throw std::invalid_argument(where + ".budget_runs: " + std::to_string(o.budget_runs) + " DEM runs buy " +
+                                  std::to_string(affordable) + " parameter sets of " + std::to_string(per_set) +
+                                  " runs; the design and its confirmation need " + std::to_string(b.design + b.confirm_sets) +
+                                  " (lower design_points or raise the budget)");
+    b.max_sets = std::min(b.max_sets, affordable - b.confirm_sets);
+  }
+  if (b.max_sets < b.design)
+    throw std::invalid_argument(where + ".max_evaluations: " + std::to_string(b.max_sets) +
+                                " parameter sets are fewer than the design's " + std::to_string(b.design));
+  return b;
+}
+
 EmulatorStage run_emulator_stage(StageObjective& obj, const Job& job, const std::string& field, const OptimiserOptions& o) {
   const std::size_t p = obj.n_free();
   const std::string where = "job '" + job.path + "': " + field;
-  if (p == 0) throw std::invalid_argument(where + ": the emulator needs at least one free parameter");
-  const std::size_t min_sets = p + 3;
-  const std::size_t n0 = emulator_design_points(o, p);
-  const std::size_t wave = emulator_wave_points(o, p);
-  if (n0 < min_sets)
-    throw std::invalid_argument(where + ".design_points: " + std::to_string(n0) + " runs cannot emulate " + std::to_string(p) +
-                                " free parameters; expected at least " + std::to_string(min_sets));
   // DEM runs one parameter set costs: its requests (replicates x distinct covariates).
-  const std::size_t per_set = std::max<std::size_t>(1, plan_requests(job, obj.physical(std::vector<double>(p, 0.5)), obj.selection()).requests.size());
-  const std::size_t confirm_sets = o.specimens == "common" ? 1 : static_cast<std::size_t>(o.confirm_sets);
-  std::size_t max_sets = emulator_max_sets(o, p);
-  if (o.budget_runs > 0) {
-    const std::size_t affordable = static_cast<std::size_t>(o.budget_runs) / per_set;
-    if (affordable < n0 + confirm_sets)
-      throw std::invalid_argument(where + ".budget_runs: " + std::to_string(o.budget_runs) + " DEM runs buy " +
-                                  std::to_string(affordable) + " parameter sets of " + std::to_string(per_set) +
-                                  " runs; the design and its confirmation need " + std::to_string(n0 + confirm_sets) +
-                                  " (lower design_points or raise the budget)");
-    max_sets = std::min(max_sets, affordable - confirm_sets);
-  }
-  if (max_sets < n0)
-    throw std::invalid_argument(where + ".max_evaluations: " + std::to_string(max_sets) +
-                                " parameter sets are fewer than the design's " + std::to_string(n0));
+  const std::size_t per_set =
+      p == 0 ? 1 : plan_requests(job, obj.physical(std::vector<double>(p, 0.5)), obj.selection()).requests.size();
+  const EmulatorBudget budget = emulator_budget(o, p, per_set, where);
+  const std::size_t n0 = budget.design, wave = budget.wave, confirm_sets = budget.confirm_sets;
+  const std::size_t max_sets = budget.max_sets;
 
   std::uint64_t block = 1;
   for (const auto& jd : job.datasets) block = std::max<std::uint64_t>(block, static_cast<std::uint64_t>(jd.replicates));

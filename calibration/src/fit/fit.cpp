@@ -544,11 +544,10 @@ FitResult result_for(const Job& job) {
 
 }  // namespace
 
-FitResult run_fit(const Job& job, Executor& executor, const FitOptions& options) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const std::size_t sims0 = executor.simulations_run();
-  FitResult res = result_for(job);
+namespace {
 
+// The job's stages; a job without any is one fit stage over all data and free parameters.
+std::vector<Stage> fit_stages(const Job& job) {
   std::vector<Stage> stages = job.stages;
   if (stages.empty()) {
     Stage s;
@@ -557,6 +556,37 @@ FitResult run_fit(const Job& job, Executor& executor, const FitOptions& options)
     s.optimiser = job.optimiser;
     stages.push_back(s);
   }
+  return stages;
+}
+
+std::string stage_field(const Job& job, std::size_t k) {
+  return job.stages.empty() ? "optimiser" : "stages[" + std::to_string(k) + "].optimiser";
+}
+
+}  // namespace
+
+void check_emulator_budgets(const Job& job) {
+  const std::vector<Stage> stages = fit_stages(job);
+  const ParameterMap start = job.parameters.start_values();
+  for (std::size_t k = 0; k < stages.size(); ++k) {
+    const Stage& stage = stages[k];
+    if (stage.type == StageType::per_point_then_line || stage.optimiser.method != "emulator") continue;
+    const ParameterSpace ss = stage_space(job.parameters, stage.free, start);
+    const DataSelection sel = stage.datasets.empty() ? DataSelection{} : select_datasets(job, stage.datasets);
+    const std::size_t p = ss.n_free();
+    const std::size_t per_set = p == 0 ? 1 : plan_requests(job, ss.expand(std::vector<double>(p, 0.5)), sel).requests.size();
+    emulator_budget(stage.optimiser, p, per_set, "job '" + job.path + "': " + stage_field(job, k));
+  }
+}
+
+FitResult run_fit(const Job& job, Executor& executor, const FitOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::size_t sims0 = executor.simulations_run();
+  // Every emulator stage's design and budget, before the first stage runs.
+  check_emulator_budgets(job);
+  FitResult res = result_for(job);
+
+  const std::vector<Stage> stages = fit_stages(job);
   ParameterMap current = job.parameters.start_values();
   std::vector<std::string> ever_free;
   auto note_free = [&](const std::string& n) {
@@ -602,7 +632,7 @@ FitResult run_fit(const Job& job, Executor& executor, const FitOptions& options)
     if (stage.optimiser.method == "emulator") {
       auto obj = std::make_unique<StageObjective>(job, ss, sel, executor, stage.name);
       hook_progress(*obj, options, stage.name, default_max_evaluations(stage.optimiser, ss.n_free()));
-      const std::string field = job.stages.empty() ? "optimiser" : "stages[" + std::to_string(&stage - stages.data()) + "].optimiser";
+      const std::string field = stage_field(job, static_cast<std::size_t>(&stage - stages.data()));
       EmulatorStage es = run_emulator_stage(*obj, job, field, stage.optimiser);
       current = ss.expand(es.outcome.u);
       res.stages.push_back(record_stage(stage, ss, es.outcome, obj->evaluations()));

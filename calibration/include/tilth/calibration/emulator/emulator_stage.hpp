@@ -43,6 +43,15 @@ std::size_t emulator_design_points(const OptimiserOptions& o, std::size_t p);
 std::size_t emulator_wave_points(const OptimiserOptions& o, std::size_t p);
 std::size_t emulator_max_sets(const OptimiserOptions& o, std::size_t p);
 
+// What an emulator stage with p free parameters may spend, each parameter set costing `per_set`
+// DEM runs: the first design and the most parameter sets (design, waves; the confirmation apart).
+struct EmulatorBudget {
+  std::size_t design = 0, wave = 0, max_sets = 0, confirm_sets = 0;
+};
+// Throws std::invalid_argument naming `where` (job and field) when the design is too small for p,
+// `budget_runs` cannot buy the design and its confirmation, or max_evaluations is below the design.
+EmulatorBudget emulator_budget(const OptimiserOptions& o, std::size_t p, std::size_t per_set, const std::string& where);
+
 struct EmulatorConfirmation {
   std::vector<Prediction> dem;          // per point: the mean of confirm_sets prediction sets
   std::vector<GpPrediction> emulator;   // per point at the mode

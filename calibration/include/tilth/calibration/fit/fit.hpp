@@ -23,7 +23,13 @@ struct FitOptions {
   std::function<void(const FitProgress&)> progress;
 };
 
+// Runs every stage in order. Throws std::invalid_argument naming the job and field before any
+// run when an emulator stage's design or budget cannot hold its free parameters.
 FitResult run_fit(const Job& job, Executor& executor, const FitOptions& options = {});
+
+// The emulator stages' designs against their budgets (check_emulator_budgets throws as run_fit
+// does); `tilth validate` reports the same faults.
+void check_emulator_budgets(const Job& job);
 
 // The fit result at the job's start values without optimising: predictions, residuals, χ² and
 // the Jacobian over its free parameters. For a joint view of data sets fitted in separate stages
