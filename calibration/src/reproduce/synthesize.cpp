@@ -162,13 +162,18 @@ Spec parse_spec(const nlohmann::json& j, const std::string& file) {
         }
     }
   }
-  if (!j.contains("seed") || !j.at("seed").is_number_unsigned()) fault("seed", "missing; expected an integer >= 0");
+  // A non-negative integer: parsed from a file it is unsigned, built in code it may be signed.
+  auto non_negative_integer = [](const nlohmann::json& v) {
+    return v.is_number_unsigned() || (v.is_number_integer() && v.get<std::int64_t>() >= 0);
+  };
+  if (!j.contains("seed")) fault("seed", "missing; expected an integer >= 0");
+  else if (!non_negative_integer(j.at("seed"))) fault("seed", "expected an integer >= 0, got " + j.at("seed").dump());
   else s.seed = j.at("seed").get<std::uint64_t>();
   if (j.contains("model_seeds")) {
     if (!j.at("model_seeds").is_array() || j.at("model_seeds").empty()) fault("model_seeds", "expected a non-empty array of integers");
     else
       for (const auto& v : j.at("model_seeds")) {
-        if (!v.is_number_unsigned()) fault("model_seeds", "expected integers >= 0, got " + v.dump());
+        if (!non_negative_integer(v)) fault("model_seeds", "expected integers >= 0, got " + v.dump());
         else s.model_seeds.push_back(v.get<std::uint64_t>());
       }
   } else {

@@ -162,7 +162,12 @@ void BondPart::add_forces(System& system, ForceSink& sink) {
   const BondModel& m = model_;
   const std::int64_t nb = static_cast<std::int64_t>(bonded_.size());
   const int threads = system.threads();
-  std::vector<std::size_t> broke(static_cast<std::size_t>(threads), 0);
+  // Positions k in bonded_ whose bond broke this step, per thread: each thread's static chunk is
+  // ascending, so the lists in thread order are the ascending positions to drop. Dropping them by
+  // position keeps the compaction on bonded_ alone; testing every bond's state slot instead reads
+  // one scattered cache line per bond, which cost more than the bond forces.
+  broke_at_.resize(static_cast<std::size_t>(threads));
+  for (auto& b : broke_at_) b.clear();
   const int ev = even_, od = odd_;
 #pragma omp parallel num_threads(threads)
   {
@@ -208,7 +213,7 @@ void BondPart::add_forces(System& system, ForceSink& sink) {
         e[bond_slot::kFn] = 0.0;
         for (int q = 0; q < bond_slot::kOddWidth; ++q) o[q] = 0.0;
         P.flags[p] &= static_cast<std::uint8_t>(~(pair_flag::kPersistent | pair_flag::kPartState));
-        ++broke[static_cast<std::size_t>(tid)];
+        broke_at_[static_cast<std::size_t>(tid)].push_back(static_cast<std::size_t>(k));
         continue;
       }
       M = Mt * n + Mb;
@@ -231,12 +236,18 @@ void BondPart::add_forces(System& system, ForceSink& sink) {
     }
   }
   std::size_t total = 0;
-  for (auto c : broke) total += c;
+  for (const auto& b : broke_at_) total += b.size();
   if (total > 0) {
     broken_ += total;
-    bonded_.erase(std::remove_if(bonded_.begin(), bonded_.end(),
-                                 [&](std::uint32_t p) { return P.extra_of(p)[ev + bond_slot::kActive] == 0.0; }),
-                  bonded_.end());
+    // Stable removal of the recorded positions (ascending across the threads' lists).
+    std::size_t write = 0, read = 0;
+    for (const auto& b : broke_at_)
+      for (const std::size_t k : b) {
+        while (read < k) bonded_[write++] = bonded_[read++];
+        ++read;  // the broken one
+      }
+    while (read < bonded_.size()) bonded_[write++] = bonded_[read++];
+    bonded_.resize(write);
   }
 }
 

@@ -94,6 +94,7 @@ class BondPart : public ContactPart {
   BondModel model_;
   int even_ = -1, odd_ = -1;
   std::vector<std::uint32_t> bonded_;  // pair indices with an intact bond (refreshed on rebuild)
+  std::vector<std::vector<std::size_t>> broke_at_;  // per thread: positions in bonded_ broken this step
   std::int64_t list_rebuilds_ = -1;
   std::size_t list_size_ = 0;
   std::size_t installed_ = 0, broken_ = 0;
