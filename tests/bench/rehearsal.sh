@@ -106,8 +106,8 @@ write_case() {
       noise: {relative: 0.03}, seed: $noise_seed, model_seeds: $seeds, min_replicates: 3}' >"$dir/specs/shear_box.json"
   jq -n --arg c "$c" --argjson seed "$(integer 1 9999 "$c:job_seed")" '{
       name: ("undamped baseline, rehearsal case " + $c),
-      datasets: [{file: "data/soil_bin.json", id: "soil_bin", simulator: "dem.soil_bin", replicates: 2, min_replicates: 1},
-                 {file: "data/shear_box.json", id: "shear_box", simulator: "dem.shear_box", replicates: 2, min_replicates: 1}],
+      datasets: [{file: "data/soil_bin.json", id: "soil_bin", simulator: "dem.soil_bin", replicates: 2},
+                 {file: "data/shear_box.json", id: "shear_box", simulator: "dem.shear_box", replicates: 2}],
       parameters: {E_c: {bounds: [200000, 4000000], scale: "log", start: 550000}, kappa: 2, mu: 0.6,
                    pb_kn: 5000000, pb_ks: 2500000, pb_sigma: 20000, pb_tau: 10000,
                    porosity: {value: 0.3736, fixed: true, bounds: [0.33, 0.42]}},

@@ -33,7 +33,7 @@ class System;
 using EffectBlocks = std::map<std::string, std::map<std::string, double>>;
 
 struct EffectPartParameter {
-  std::string name;   // as written in the block, e.g. "mu_r"
+  std::string name;   // as written in the part's block
   std::string unit;   // SI
   double lower = 0.0, upper = 0.0;  // the values the law is valid for (inclusive)
   double neutral = 0.0;             // the value a block that leaves it out takes

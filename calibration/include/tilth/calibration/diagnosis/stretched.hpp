@@ -33,7 +33,7 @@ struct StretchedParameter {
 std::vector<StretchedParameter> stretched_parameters(const std::vector<CandidateParameter>& parameters,
                                                      const FitResult& refit);
 
-// "tool_mu_ratio ended on its lower bound 0.1: stretched to its limit".
+// "NAME ended on its lower bound LIMIT: stretched to its limit".
 std::string stretched_sentence(const std::vector<StretchedParameter>& s);
 
 // The diagnosis's first significant ranked candidate other than `added`, or nullptr.

@@ -35,7 +35,7 @@ enum class StepRule {
 };
 
 struct EffectParameter {
-  std::string name;         // exactly as NAMES.md, e.g. "damping_c0"
+  std::string name;         // exactly as NAMES.md: the effect's prefix and the parameter
   std::string unit;         // SI, e.g. "Ns/m"
   double lower = 0.0;       // bounds a refit may explore
   double upper = 1.0;
@@ -123,7 +123,7 @@ const Effect* effect_owning(const std::string& parameter_name);
 // For simulators: the value of an effect parameter in a request, or its neutral value when absent
 // (absent = effect off). Throws std::invalid_argument if no registered effect has that parameter.
 double effect_parameter(const std::map<std::string, double>& params, const std::string& name);
-// Constants (e.g. capillary_surface_tension): the request's value or the effect's default.
+// Constants (an effect's fixed values, never fitted): the request's value or the effect's default.
 double effect_constant(const std::map<std::string, double>& params, const std::string& effect,
                        const std::string& name);
 // True when any of the effect's parameters is present and differs from neutral.

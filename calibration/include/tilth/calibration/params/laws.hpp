@@ -1,11 +1,10 @@
 #pragma once
 // Laws over covariates: a per-point parameter computed from free parameters and a point's
-// covariates, e.g. the paper's damping line c(v) = max(0, c0 + c1 v):
-//   {"type": "clamped_line", "output": "damping_c", "intercept": "damping_c0",
-//    "slope": "damping_c1", "covariate": "speed_m_s"}
-// The law's output is added to the request's parameters for that point; the inputs are passed
-// through too (so a simulator that evaluates the law itself, as the DEM does for damping_line,
-// still sees c0 and c1), unless "drop_inputs": true.
+// covariates, e.g. a line y(v) = max(0, a + b v) clamped at zero:
+//   {"type": "clamped_line", "output": "y", "intercept": "a", "slope": "b", "covariate": "speed_m_s"}
+// (the paper's damping stage writes its damping line this way: docs/job-file.md). The law's
+// output is added to the request's parameters for that point; the inputs are passed through too
+// (so a simulator that evaluates the law itself still sees a and b), unless "drop_inputs": true.
 #include <string>
 #include <vector>
 
