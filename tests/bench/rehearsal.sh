@@ -68,7 +68,8 @@ planted() {
     rolling_resistance_weak) echo "{\"rolling_mu_r\": $(uniform 0.03 0.05 "$c")} rolling_resistance" ;;
     capillary_strong) echo "{\"capillary_water\": $(uniform 0.05 0.10 "$c")} capillary" ;;
     capillary_weak) echo "{\"capillary_water\": $(uniform 0.02 0.035 "$c")} capillary" ;;
-    tool_friction_strong) echo "{\"tool_mu_ratio\": $(uniform 0.2 0.35 "$c")} tool_friction" ;;
+    # Strong: well inside the effect's range [0.2, 2.5], so a refit need not end on its bound.
+    tool_friction_strong) echo "{\"tool_mu_ratio\": $(uniform 0.25 0.4 "$c")} tool_friction" ;;
     tool_friction_weak) echo "{\"tool_mu_ratio\": $(uniform 0.5 0.65 "$c")} tool_friction" ;;
     porosity_off) echo "{\"porosity\": $(uniform 0.39 0.41 "$c")} held:porosity" ;;
     null_*) echo "{} none" ;;
