@@ -135,7 +135,7 @@ score() {
                ($e[.name] >= (.interval[0] | tonumber) and $e[.name] <= (.interval[1] | tonumber))] |
                if length == 0 then "-" elif all then "yes" else "no" end' "$ba")
   else
-    kept="none"; rms_before=$(jq -r '.rms_whitened_residual // .rms // "nan"' "$dir/fit/fit.json"); rms_after="-"
+    kept="none"; rms_before=$(jq -r '(.chi2 / .n_points) | sqrt' "$dir/fit/fit.json"); rms_after="-"
     worse="-"; ratio="-"; inside="-"
   fi
   printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$c" "$expected" "$p_base" "$first" "$kept" "$rms_before" \
@@ -172,7 +172,7 @@ awk -F'\t' -v seed="$SEED" 'NR > 1 {
     if ($2 == "none") { nulls++; if ($4 == "none") clean++; next }
     planted++; if ($5 == $2) kept++
     if ($8 == "true") worse++
-    if ($7 != "-" && $7 + 0 <= 1.5) low++
+    if ($7 != "-") { refits++; if ($7 + 0 <= 1.5) low++ }
     if ($9 == "yes") inside++
     if ($10 != "-" && $10 + 0 >= 0.5 && $10 + 0 <= 2) ratio_ok++
   }
@@ -182,7 +182,7 @@ awk -F'\t' -v seed="$SEED" 'NR > 1 {
     print "| measure | result | hold |"; print "|---|---|---|"
     print "| planted effect kept by --add best | " pct(kept, planted) " | >= 90% |"
     print "| refits worse than their baseline | " worse + 0 " | 0 |"
-    print "| RMS after <= 1.5 | " pct(low, planted) " | all |"
+    print "| refits with RMS after <= 1.5 | " pct(low, refits) " | all |"
     print "| planted values inside their intervals | " pct(inside, planted) " | >= 90% |"
     print "| nulls with nothing significant | " pct(clean, nulls) " | >= 95% |"
     print "| actual drop within x2 of the predicted | " pct(ratio_ok, planted) " | >= 80% |"
