@@ -28,6 +28,7 @@ struct DiagnoseArgs {
   std::string dir, store;
   std::vector<std::string> add;
   std::vector<std::string> effects;
+  std::string method = "auto";
   int threads = 0;
   bool no_store = false, no_report = false, quiet = false;
 };
@@ -102,6 +103,7 @@ int run(const DiagnoseArgs& a) {
   auto exec = make_executor(eo);
   DiagnosisOptions opt;
   opt.effects = a.effects;
+  opt.method = a.method;
   if (a.add.empty()) {
     const Diagnosis d = diagnose(fd.job, fd.fit, *exec, opt);
     write_diagnosis(a.dir, d);
@@ -153,6 +155,11 @@ tilth::app::Registration reg{
        sub.add_option("--effects", a->effects,
                       "Test only these candidates: registered effects and held:NAME (default: all effects and every "
                       "parameter the job holds with a stated range)");
+       sub.add_option("--method", a->method,
+                      "How candidates are tested: 'designs' (each one's joint fit on the emulator path and a "
+                      "likelihood-ratio test), 'score' (finite-difference sensitivities and the score test), or "
+                      "'auto' (designs when the job fits on the emulator path)")
+           ->check(CLI::IsMember({"auto", "designs", "score"}));
        sub.add_option("--threads", a->threads, "Run this many threads in the local pool (0 = all cores)");
        sub.add_option("--store", a->store, "Keep the runs in this run-store directory (default DIR/store; 'none' = no store)");
        sub.add_flag("--no-store", a->no_store, "Neither use nor extend DIR/store (no cache)");

@@ -9,6 +9,8 @@
 #include <fmt/format.h>
 
 #include "tilth/calibration/diagnosis/held_parameters.hpp"
+#include "tilth/calibration/diagnosis/design_test.hpp"
+#include "tilth/calibration/diagnosis/joint_job.hpp"
 #include "tilth/calibration/diagnosis/refit_start.hpp"
 #include "tilth/calibration/diagnosis/secant_prediction.hpp"
 #include "tilth/calibration/effects/effect.hpp"
@@ -68,59 +70,41 @@ AddEffectResult add_effect(const Job& job, const FitResult& fit, const std::stri
 
   // The refit job: one joint stage, everything that was free plus the effect's parameters.
   const ParameterMap theta = fit.values();
-  const std::set<std::string> was_free(fit.free_parameters.begin(), fit.free_parameters.end());
-  std::set<std::string> effect_names_set;
-  for (const auto& p : effect.parameters) effect_names_set.insert(p.name);
-  std::vector<ParameterSpec> specs;
-  for (ParameterSpec s : job.parameters.specs()) {
-    if (effect_names_set.count(s.name)) continue;
-    const auto it = theta.find(s.name);
-    if (!s.tie) {
-      if (it != theta.end()) s.start = std::clamp(it->second, s.lower, s.upper);
-      s.fixed = !was_free.count(s.name);
-    }
-    specs.push_back(s);
-  }
+  std::vector<double> effect_starts;
   for (std::size_t j = 0; j < effect.parameters.size(); ++j) {
-    const EffectParameter& p = effect.parameters[j];
-    ParameterSpec s;
-    s.name = p.name;
-    s.unit = p.unit;
-    s.lower = p.lower;
-    s.upper = p.upper;
-    s.scale = p.scale == "log" ? Scale::log : Scale::linear;
-    const auto it = theta.find(p.name);
-    s.start = c.status == "in_model" && it != theta.end() ? it->second : c.parameters[j].start;
-    s.start = std::clamp(s.start, p.lower, p.upper);
-    s.fixed = false;
-    // A held parameter keeps what the job says of it beyond its range (its prior).
-    if (is_held_candidate(effect_name) && job.parameters.has(p.name)) s.prior = job.parameters.spec(p.name).prior;
-    specs.push_back(s);
+    const auto it = theta.find(effect.parameters[j].name);
+    effect_starts.push_back(c.status == "in_model" && it != theta.end() ? it->second : c.parameters[j].start);
   }
-  out.job = job;
-  out.job.parameters = ParameterSpace(specs);
-  out.job.stages.clear();
-  out.job.name = job.name + " + " + effect_name;
-  out.job.raw["name"] = out.job.name;
-  out.start = choose_refit_start(out.job, fit, dg, c, executor);  // refit_start.hpp: why
-  if (out.start.chosen != "one_step") {
-    for (auto& s : specs)
-      if (s.free()) s.start = out.start.values.at(s.name);
-    out.job.parameters = ParameterSpace(specs);
-  }
-
+  out.job = joint_job(job, fit, effect, effect_starts);
   out.rows_ss_before = dg.rss;
   out.rows_n = dg.n_rows;
   out.sigma_known = dg.sigma_known;
   out.predicted_drop = c.test.predicted_drop;
-  const SecantPrediction secant = secant_prediction(dg, c, fit, out.start.one_step_predictions);
-  out.predicted_drop_secant = secant.available ? secant.predicted_drop : std::nan("");
-  out.secant_note = !secant.available ? secant.reason
-                    : secant.rows_kept > 0
-                        ? fmt::format("{} of the {} tested rows kept the small step's signature: the one-step run "
-                                      "failed there (first: {})",
-                                      secant.rows_kept, dg.rows.r.size(), secant.first_failure)
-                        : std::string();
+  if (dg.method == "designs") {
+    // The refit IS the design test's emulator fit (design_test.hpp): the same joint job on the same
+    // design, so the run store serves its runs and the confirmation is the DEM's word on it. No
+    // start is chosen (the design spans the box) and no straight line is extrapolated.
+    out.job.optimiser = design_test_optimiser(job);
+    out.start.values = out.job.parameters.start_values();
+    out.start.chosen = "design";
+    out.secant_note = "tested through designs: the predicted drop is the emulator fit's, not a straight line's";
+  } else {
+    std::vector<ParameterSpec> specs = out.job.parameters.specs();
+    out.start = choose_refit_start(out.job, fit, dg, c, executor);  // refit_start.hpp: why
+    if (out.start.chosen != "one_step") {
+      for (auto& s : specs)
+        if (s.free()) s.start = out.start.values.at(s.name);
+      out.job.parameters = ParameterSpace(specs);
+    }
+    const SecantPrediction secant = secant_prediction(dg, c, fit, out.start.one_step_predictions);
+    out.predicted_drop_secant = secant.available ? secant.predicted_drop : std::nan("");
+    out.secant_note = !secant.available ? secant.reason
+                      : secant.rows_kept > 0
+                          ? fmt::format("{} of the {} tested rows kept the small step's signature: the one-step run "
+                                        "failed there (first: {})",
+                                        secant.rows_kept, dg.rows.r.size(), secant.first_failure)
+                          : std::string();
+  }
   Job refit_job = out.job;
   FitResult refit = run_fit(refit_job, executor);
   out.simulations = executor.simulations_run() - sims0;

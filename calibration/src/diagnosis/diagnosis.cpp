@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "tilth/calibration/diagnosis/design_test.hpp"
 #include "tilth/calibration/diagnosis/distributions.hpp"
 #include "tilth/calibration/diagnosis/encompassing.hpp"
 #include "tilth/calibration/diagnosis/held_parameters.hpp"
@@ -156,154 +157,164 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
     d.candidates.push_back(std::move(c));
   }
 
-  // A one-sided difference needs the model at θ itself. Not the fit's own prediction: on a chaotic
-  // simulator (the DEM) that prediction's scatter e is in the residual r = y − f as −e and in the
-  // difference (f(θ+h) − f)/h as −e/h, so every effect would look correlated with the misfit.
-  // The sensitivity runs, θ included, use the next block of seeds (after the fit's replicates):
-  // their scatter is independent of the residuals. A deterministic model gives the same numbers.
-  bool one_sided = false;
-  for (const auto& rk : runs) {
-    const Effect& e = sources[rk.candidate];
-    one_sided = one_sided || e.parameters[rk.parameter].resolved_step_rule() != StepRule::Central;
-  }
-  if (one_sided) maps.push_back(theta);
-  Job sensitivity_job = job;
-  int replicates = 1;
-  for (const auto& ds : job.datasets) replicates = std::max(replicates, ds.replicates);
-  sensitivity_job.seed = job.seed + static_cast<std::uint64_t>(replicates);
-  d.sensitivity_seed = sensitivity_job.seed;
-
-  // ONE batch for every candidate.
-  const std::size_t sims_before = executor.simulations_run();
-  std::vector<Predictions> preds;
+  // How the candidates are tested: sensitivities and the score test, or designs of runs.
+  d.method = opt.method == "auto" ? (job_uses_emulator(job) ? "designs" : "score") : opt.method;
+  if (d.method != "score" && d.method != "designs")
+    throw std::invalid_argument("diagnosis: method '" + opt.method + "' is not one of auto, score, designs");
+  const bool by_designs = d.method == "designs";
   std::string batch_error;
-  const auto run_batch = [&](const std::vector<ParameterMap>& batch, std::vector<Predictions>& out) {
-    out = evaluate_batch(sensitivity_job, batch, executor);
-    for (const auto& p : out) {
-      d.requests += p.requests;
-      if (p.points.size() != fit.points.size())
-        throw std::runtime_error(
-            fmt::format("the model gave {} predictions, the fit has {} points", p.points.size(), fit.points.size()));
+  if (by_designs) {
+    test_candidates_by_designs(d, sources, job, fit, executor);
+  } else {
+    // A one-sided difference needs the model at θ itself. Not the fit's own prediction: on a chaotic
+    // simulator (the DEM) that prediction's scatter e is in the residual r = y − f as −e and in the
+    // difference (f(θ+h) − f)/h as −e/h, so every effect would look correlated with the misfit.
+    // The sensitivity runs, θ included, use the next block of seeds (after the fit's replicates):
+    // their scatter is independent of the residuals. A deterministic model gives the same numbers.
+    bool one_sided = false;
+    for (const auto& rk : runs) {
+      const Effect& e = sources[rk.candidate];
+      one_sided = one_sided || e.parameters[rk.parameter].resolved_step_rule() != StepRule::Central;
     }
-  };
-  if (!maps.empty()) {
-    try {
-      run_batch(maps, preds);
-    } catch (const std::exception& ex) {
-      batch_error = ex.what();
-    }
-  }
-  const Predictions* reference = nullptr;
-  if (one_sided && batch_error.empty() && !preds.empty()) {
-    reference = &preds.back();
-    for (std::size_t i : tested)
-      if (!reference->points[i].ok)
-        d.reference_fallbacks.push_back(
-            fmt::format("{} ({}): {}", fit.points[i].label, fit.points[i].dataset, reference->points[i].error));
-  }
-  if (batch_error.empty())
-    for (std::size_t k = 0; k < runs.size(); ++k) runs[k].prediction = &preds[k];
+    if (one_sided) maps.push_back(theta);
+    Job sensitivity_job = job;
+    int replicates = 1;
+    for (const auto& ds : job.datasets) replicates = std::max(replicates, ds.replicates);
+    sensitivity_job.seed = job.seed + static_cast<std::uint64_t>(replicates);
+    d.sensitivity_seed = sensitivity_job.seed;
 
-  // A one-sided difference that does not rise above its noise is measured once more at a longer
-  // step (signature.hpp: the rule, and why), all such columns in a second batch.
-  std::vector<ParameterMap> maps2;
-  std::vector<SensitivityRun> runs2;
-  if (batch_error.empty()) {
+    // ONE batch for every candidate.
+    const std::size_t sims_before = executor.simulations_run();
+    std::vector<Predictions> preds;
+    const auto run_batch = [&](const std::vector<ParameterMap>& batch, std::vector<Predictions>& out) {
+      out = evaluate_batch(sensitivity_job, batch, executor);
+      for (const auto& p : out) {
+        d.requests += p.requests;
+        if (p.points.size() != fit.points.size())
+          throw std::runtime_error(
+              fmt::format("the model gave {} predictions, the fit has {} points", p.points.size(), fit.points.size()));
+      }
+    };
+    if (!maps.empty()) {
+      try {
+        run_batch(maps, preds);
+      } catch (const std::exception& ex) {
+        batch_error = ex.what();
+      }
+    }
+    const Predictions* reference = nullptr;
+    if (one_sided && batch_error.empty() && !preds.empty()) {
+      reference = &preds.back();
+      for (std::size_t i : tested)
+        if (!reference->points[i].ok)
+          d.reference_fallbacks.push_back(
+              fmt::format("{} ({}): {}", fit.points[i].label, fit.points[i].dataset, reference->points[i].error));
+    }
+    if (batch_error.empty())
+      for (std::size_t k = 0; k < runs.size(); ++k) runs[k].prediction = &preds[k];
+
+    // A one-sided difference that does not rise above its noise is measured once more at a longer
+    // step (signature.hpp: the rule, and why), all such columns in a second batch.
+    std::vector<ParameterMap> maps2;
+    std::vector<SensitivityRun> runs2;
+    if (batch_error.empty()) {
+      for (std::size_t ci = 0; ci < d.candidates.size(); ++ci) {
+        Candidate& c = d.candidates[ci];
+        if (c.status == "in_model") continue;
+        const Effect& e = sources[ci];
+        const Signature s = measure_signature(e, ci, runs, reference, fit, tested);
+        if (2 * s.without.size() > tested.size()) continue;  // untested below
+        const auto second_run = [&](std::size_t j, int sign, double step) {
+          ParameterMap m = theta;
+          for (const auto& q : e.parameters) m[q.name] = q.neutral;
+          m[e.parameters[j].name] = e.parameters[j].neutral + sign * step;
+          maps2.push_back(std::move(m));
+          runs2.push_back({ci, j, sign, step, nullptr});
+          ++c.evaluations;
+        };
+        std::set<std::size_t> second;
+        for (const WeakColumn& w : opt.enlarge_weak_steps ? weak_columns(e, s, rows) : std::vector<WeakColumn>{}) {
+          second_run(w.parameter, s.sides[w.parameter], w.enlarged_step);
+          c.parameters[w.parameter].first_signal_to_noise = w.signal_to_noise;
+          second.insert(w.parameter);
+        }
+        // A backward-first column whose estimate asks for the other side is measured there too.
+        for (std::size_t j : other_side_columns(e, s, rows, M, so))
+          if (!second.count(j)) {
+            second_run(j, +1, e.parameters[j].step());
+            c.parameters[j].other_side_measured = true;
+          }
+      }
+    }
+    std::vector<Predictions> preds2;
+    std::string batch2_error;
+    if (!maps2.empty()) {
+      try {
+        run_batch(maps2, preds2);
+        for (std::size_t k = 0; k < runs2.size(); ++k) {
+          runs2[k].prediction = &preds2[k];
+          runs.push_back(runs2[k]);
+        }
+      } catch (const std::exception& ex) {
+        batch2_error = ex.what();
+        d.step_enlargement_error = batch2_error;
+        for (auto& c : d.candidates)
+          for (auto& p : c.parameters) p.other_side_measured = false;  // the first runs stand
+      }
+    }
+    d.simulations = executor.simulations_run() - sims_before;
+
     for (std::size_t ci = 0; ci < d.candidates.size(); ++ci) {
       Candidate& c = d.candidates[ci];
       if (c.status == "in_model") continue;
+      if (!batch_error.empty()) {
+        c.status = "untested";
+        c.reason = "sensitivity runs failed: " + batch_error;
+        continue;
+      }
       const Effect& e = sources[ci];
       const Signature s = measure_signature(e, ci, runs, reference, fit, tested);
-      if (2 * s.without.size() > tested.size()) continue;  // untested below
-      const auto second_run = [&](std::size_t j, int sign, double step) {
-        ParameterMap m = theta;
-        for (const auto& q : e.parameters) m[q.name] = q.neutral;
-        m[e.parameters[j].name] = e.parameters[j].neutral + sign * step;
-        maps2.push_back(std::move(m));
-        runs2.push_back({ci, j, sign, step, nullptr});
-        ++c.evaluations;
-      };
-      std::set<std::size_t> second;
-      for (const WeakColumn& w : opt.enlarge_weak_steps ? weak_columns(e, s, rows) : std::vector<WeakColumn>{}) {
-        second_run(w.parameter, s.sides[w.parameter], w.enlarged_step);
-        c.parameters[w.parameter].first_signal_to_noise = w.signal_to_noise;
-        second.insert(w.parameter);
+      for (std::size_t j = 0; j < c.parameters.size(); ++j) {
+        c.parameters[j].step = s.steps[j];
+        c.parameters[j].step_rule = s.sides[j] == 0 ? "central" : s.sides[j] > 0 ? "forward" : "backward";
       }
-      // A backward-first column whose estimate asks for the other side is measured there too.
-      for (std::size_t j : other_side_columns(e, s, rows, M, so))
-        if (!second.count(j)) {
-          second_run(j, +1, e.parameters[j].step());
-          c.parameters[j].other_side_measured = true;
-        }
-    }
-  }
-  std::vector<Predictions> preds2;
-  std::string batch2_error;
-  if (!maps2.empty()) {
-    try {
-      run_batch(maps2, preds2);
-      for (std::size_t k = 0; k < runs2.size(); ++k) {
-        runs2[k].prediction = &preds2[k];
-        runs.push_back(runs2[k]);
+      // A DEM cut now and then finds no steady state. One such run leaves its point without a
+      // sensitivity (its row of Z is 0: no evidence either way), not the whole candidate untested;
+      // with more than half of the points lost the candidate is untested.
+      if (2 * s.without.size() > tested.size()) {
+        c.status = "untested";
+        c.reason = s.first_failure + fmt::format(" ({} of {} points without a sensitivity)", s.without.size(), tested.size());
+        continue;
       }
-    } catch (const std::exception& ex) {
-      batch2_error = ex.what();
-      d.step_enlargement_error = batch2_error;
-      for (auto& c : d.candidates)
-        for (auto& p : c.parameters) p.other_side_measured = false;  // the first runs stand
+      if (!s.without.empty())
+        c.reason = fmt::format("{} of {} points without a sensitivity, tested on the rest; first: {}", s.without.size(),
+                               tested.size(), s.first_failure);
+      c.Z = rows.whiten(s.D);
+      if (!c.Z.allFinite()) {
+        c.status = "untested";
+        c.reason = "the sensitivity runs gave non-finite predictions";
+        continue;
+      }
+      if (c.Z.squaredNorm() == 0.0) {
+        c.status = "no_signature";
+        c.reason = "switching the effect on does not change any prediction at the fitted parameters";
+        continue;
+      }
+      if (s.any_noise) c.Z_noise = rows.whiten_noise(s.noise);
+      c.restriction = admissible_region(e, s, rows);
+      c.test = score_test(rows.r, M, c.Z, so, c.Z_noise, c.restriction);
+      c.status = c.test.confounded ? "confounded" : "ranked";
+      c.mimicked_by = absorbing_parameters(rows.J, c.Z, fit.free_parameters);
+      for (std::size_t j = 0; j < c.parameters.size(); ++j) {
+        CandidateParameter& cp = c.parameters[j];
+        // one_step: the estimate as the straight line gives it; start: the admissible one (the
+        // restricted test's, inside the bounds) where --add and the trial step begin.
+        const Eigen::Index jj = static_cast<Eigen::Index>(j);
+        cp.one_step = cp.neutral + (c.test.restricted ? c.test.gamma_unrestricted(jj) : c.test.gamma_one_step(jj));
+        cp.start = std::clamp(cp.neutral + c.test.gamma_one_step(jj), cp.lower, cp.upper);
+      }
     }
-  }
-  d.simulations = executor.simulations_run() - sims_before;
 
-  for (std::size_t ci = 0; ci < d.candidates.size(); ++ci) {
-    Candidate& c = d.candidates[ci];
-    if (c.status == "in_model") continue;
-    if (!batch_error.empty()) {
-      c.status = "untested";
-      c.reason = "sensitivity runs failed: " + batch_error;
-      continue;
-    }
-    const Effect& e = sources[ci];
-    const Signature s = measure_signature(e, ci, runs, reference, fit, tested);
-    for (std::size_t j = 0; j < c.parameters.size(); ++j) {
-      c.parameters[j].step = s.steps[j];
-      c.parameters[j].step_rule = s.sides[j] == 0 ? "central" : s.sides[j] > 0 ? "forward" : "backward";
-    }
-    // A DEM cut now and then finds no steady state. One such run leaves its point without a
-    // sensitivity (its row of Z is 0: no evidence either way), not the whole candidate untested;
-    // with more than half of the points lost the candidate is untested.
-    if (2 * s.without.size() > tested.size()) {
-      c.status = "untested";
-      c.reason = s.first_failure + fmt::format(" ({} of {} points without a sensitivity)", s.without.size(), tested.size());
-      continue;
-    }
-    if (!s.without.empty())
-      c.reason = fmt::format("{} of {} points without a sensitivity, tested on the rest; first: {}", s.without.size(),
-                             tested.size(), s.first_failure);
-    c.Z = rows.whiten(s.D);
-    if (!c.Z.allFinite()) {
-      c.status = "untested";
-      c.reason = "the sensitivity runs gave non-finite predictions";
-      continue;
-    }
-    if (c.Z.squaredNorm() == 0.0) {
-      c.status = "no_signature";
-      c.reason = "switching the effect on does not change any prediction at the fitted parameters";
-      continue;
-    }
-    if (s.any_noise) c.Z_noise = rows.whiten_noise(s.noise);
-    c.restriction = admissible_region(e, s, rows);
-    c.test = score_test(rows.r, M, c.Z, so, c.Z_noise, c.restriction);
-    c.status = c.test.confounded ? "confounded" : "ranked";
-    c.mimicked_by = absorbing_parameters(rows.J, c.Z, fit.free_parameters);
-    for (std::size_t j = 0; j < c.parameters.size(); ++j) {
-      CandidateParameter& cp = c.parameters[j];
-      // one_step: the estimate as the straight line gives it; start: the admissible one (the
-      // restricted test's, inside the bounds) where --add and the trial step begin.
-      const Eigen::Index jj = static_cast<Eigen::Index>(j);
-      cp.one_step = cp.neutral + (c.test.restricted ? c.test.gamma_unrestricted(jj) : c.test.gamma_one_step(jj));
-      cp.start = std::clamp(cp.neutral + c.test.gamma_one_step(jj), cp.lower, cp.upper);
-    }
   }
 
   // Bonferroni family: every candidate that received a test.
@@ -320,14 +331,17 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
     if (a.status == "confounded") return a.test.p_value < b.test.p_value;
     return false;
   });
-  promote_encompassing(d.candidates, rows, so, opt.alpha);  // encompassing.hpp
-  if (opt.trial_steps && batch_error.empty()) d.simulations += rank_by_trial_steps(d, job, fit, executor);
+  // Through designs each candidate's joint fit has already gone the whole way: no straight line to
+  // compare (encompassing, trials, tests against the best need the score test's Z).
+  if (!by_designs) promote_encompassing(d.candidates, rows, so, opt.alpha);  // encompassing.hpp
+  if (!by_designs && opt.trial_steps && batch_error.empty()) d.simulations += rank_by_trial_steps(d, job, fit, executor);
   int rank = 0;
   for (auto& c : d.candidates)
     if (c.status == "ranked") c.rank = ++rank;
 
-  compare_with_best(d.candidates, rows, so, opt.alpha);  // encompassing.hpp
-  mark_unsettled_orders(d);                               // trial_step.hpp
+  if (!by_designs) compare_with_best(d.candidates, rows, so, opt.alpha);  // encompassing.hpp
+  mark_unsettled_orders(d);                                               // trial_step.hpp
+  if (by_designs) settle_by_refits(d);                                    // design_test.hpp
 
   // Generic covariate tests against the fitted model. (What remains once an effect is added is
   // tested on the refit's own residuals by add_effect, not on a linearisation.)
@@ -375,6 +389,8 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
                                   "compares what the refits reach",
                                   best->effect, c.effect, p_text(c.p_beyond_best), c.effect, best->effect,
                                   p_text(c.p_best_beyond), best->effect, c.effect));
+        else if (!c.tested_against_best)
+          continue;  // through designs: no linear comparison; --add best refits both (below)
         else if (c.p_beyond_best >= opt.alpha && c.order_unsettled)
           F.push_back(fmt::format(
               "{} explains nothing significant beyond {} on the straight line (p = {}), but the trials do not settle "

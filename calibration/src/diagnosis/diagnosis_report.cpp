@@ -91,6 +91,7 @@ std::string generic_tests_table(const std::vector<GenericTest>& v, std::size_t l
 nlohmann::json diagnosis_to_json(const Diagnosis& d) {
   nlohmann::json j;
   j["format"] = "tilth.diagnosis/1";
+  j["method"] = d.method;
   j["job_name"] = d.job_name;
   j["fit"] = {{"n_points", d.n_points},
               {"n_rows", d.n_rows},
@@ -155,6 +156,7 @@ nlohmann::json diagnosis_to_json(const Diagnosis& d) {
                      {"secant_predicted_drop", num(c.trial.secant_drop)},
                      {"secant_delta_bic", num(c.trial.secant_delta_bic)},
                      {"order_unsettled", c.order_unsettled}};
+    if (!c.design.is_null()) cj["design"] = c.design;
     if (c.tested_against_best)
       cj["against_best"] = {{"p_beyond_best", num(c.p_beyond_best)},
                             {"p_best_beyond", num(c.p_best_beyond)},
@@ -192,6 +194,8 @@ nlohmann::json diagnosis_to_json(const Diagnosis& d) {
 std::string diagnosis_summary_text(const Diagnosis& d) {
   std::string s = fmt::format("diagnosis of '{}': {} rows, weighted SS {:.4g}, RMS {:.3g} (chi2 p = {})\n", d.job_name,
                               d.n_rows, d.rss, d.rms, fmt_p(d.chi2_p_value));
+  if (d.method == "designs")
+    s += "candidates tested through designs: each one's joint fit on the emulator, LM = its likelihood-ratio statistic\n";
   s += fmt::format("{:<4} {:<20} {:<12} {:>10} {:>10} {:>10} {:>12} {:>8} {:>10} {:>11}\n", "rank", "effect", "status", "LM",
                    "p", "p_bonf", "pred. drop", "nu", "dBIC", "trial dBIC");
   for (const auto& c : d.candidates) {
@@ -217,6 +221,11 @@ std::string diagnosis_markdown(const Diagnosis& d) {
                    [&] { std::string x; for (const auto& n : d.free_parameters) x += (x.empty() ? "" : ", ") + n; return x; }(),
                    d.rank_J, d.rss, d.rms, fmt_p(d.chi2_p_value), d.sigma2,
                    d.sigma_known ? "stated sigma taken as absolute" : "estimated from the residuals");
+  if (d.method == "designs")
+    s += "Candidates tested through designs: each candidate's joint fit on the emulator path (a design of runs over "
+         "the fit's free parameters and the candidate's, Gaussian-process emulators, a confirmation run), and the "
+         "likelihood-ratio statistic against the candidate at neutral on the same emulator (column LM); the "
+         "predicted drop is the emulator's chi2 at neutral less at the joint mode.\n\n";
   s += "## Findings\n\n";
   for (const auto& f : d.findings) s += "- " + f + "\n";
   s += fmt::format("\n## Candidate effects\n\nSignificance: Bonferroni-adjusted p < {} over {} tested candidates; "

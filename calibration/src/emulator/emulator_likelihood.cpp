@@ -90,6 +90,12 @@ double EmulatorLikelihood::chi2(const std::vector<double>& u) const {
   return c;
 }
 
+double EmulatorLikelihood::prior_chi2(const std::vector<double>& u) const {
+  double c = 0.0;
+  for (const auto& t : priors_) c += prior_residual(t, u) * prior_residual(t, u);
+  return c;
+}
+
 std::vector<std::vector<double>> EmulatorLikelihood::whitened_jacobian(const std::vector<double>& u) const {
   std::vector<std::vector<double>> J;
   for (std::size_t i = 0; i < y_.size(); ++i) {
@@ -118,31 +124,58 @@ std::vector<std::vector<double>> EmulatorLikelihood::data_only_jacobian(const st
 
 std::vector<double> EmulatorLikelihood::mode(const std::vector<std::vector<double>>& starts) const {
   if (starts.empty()) throw std::invalid_argument("EmulatorLikelihood::mode: no start");
+  return mode_with_fixed(starts, std::vector<double>(starts.front().size(), std::numeric_limits<double>::quiet_NaN()));
+}
+
+std::vector<double> EmulatorLikelihood::mode_with_fixed(const std::vector<std::vector<double>>& starts,
+                                                        const std::vector<double>& fixed) const {
+  if (starts.empty()) throw std::invalid_argument("EmulatorLikelihood::mode: no start");
   const std::size_t p = starts.front().size();
-  auto objective = [](const std::vector<double>& v, std::vector<double>&, void* data) {
-    return static_cast<const EmulatorLikelihood*>(data)->negative_log_posterior(v);
+  if (fixed.size() != p) throw std::invalid_argument("EmulatorLikelihood::mode_with_fixed: fixed has the wrong size");
+  std::vector<std::size_t> searched;
+  for (std::size_t j = 0; j < p; ++j)
+    if (!std::isfinite(fixed[j])) searched.push_back(j);
+  // The full point of a searched sub-vector.
+  struct Reduced {
+    const EmulatorLikelihood* like;
+    const std::vector<std::size_t>* searched;
+    std::vector<double> full;
+    double value(const std::vector<double>& v) {
+      for (std::size_t k = 0; k < v.size(); ++k) full[(*searched)[k]] = v[k];
+      return like->negative_log_posterior(full);
+    }
   };
+  auto objective = [](const std::vector<double>& v, std::vector<double>&, void* data) {
+    return static_cast<Reduced*>(data)->value(v);
+  };
+  const std::size_t m = searched.size();
   double best = std::numeric_limits<double>::infinity();
-  std::vector<double> best_u = starts.front();
-  for (auto u : starts) {
-    nlopt::opt opt(p == 1 ? nlopt::LN_COBYLA : nlopt::LN_BOBYQA, static_cast<unsigned>(p));
-    opt.set_lower_bounds(std::vector<double>(p, 0.0));
-    opt.set_upper_bounds(std::vector<double>(p, 1.0));
-    opt.set_min_objective(objective, const_cast<EmulatorLikelihood*>(this));
-    opt.set_xtol_abs(1e-7);
-    opt.set_ftol_abs(1e-10);
-    opt.set_maxeval(static_cast<int>(400 * (p + 1)));
-    opt.set_initial_step(std::vector<double>(p, 0.05));
-    for (auto& x : u) x = std::clamp(x, 0.0, 1.0);
-    double f = negative_log_posterior(u);
-    try {
-      opt.optimize(u, f);
-    } catch (const std::exception&) {
-      f = negative_log_posterior(u);  // a roundoff stop keeps the best point found
+  std::vector<double> best_u;
+  for (const auto& start : starts) {
+    Reduced red{this, &searched, start};
+    for (std::size_t j = 0; j < p; ++j) red.full[j] = std::isfinite(fixed[j]) ? fixed[j] : std::clamp(start[j], 0.0, 1.0);
+    std::vector<double> v;
+    for (std::size_t j : searched) v.push_back(red.full[j]);
+    double f = red.value(v);
+    if (m > 0) {
+      nlopt::opt opt(m == 1 ? nlopt::LN_COBYLA : nlopt::LN_BOBYQA, static_cast<unsigned>(m));
+      opt.set_lower_bounds(std::vector<double>(m, 0.0));
+      opt.set_upper_bounds(std::vector<double>(m, 1.0));
+      opt.set_min_objective(objective, &red);
+      opt.set_xtol_abs(1e-7);
+      opt.set_ftol_abs(1e-10);
+      opt.set_maxeval(static_cast<int>(400 * (m + 1)));
+      opt.set_initial_step(std::vector<double>(m, 0.05));
+      try {
+        opt.optimize(v, f);
+      } catch (const std::exception&) {
+        // a roundoff stop keeps the best point found
+      }
+      f = red.value(v);
     }
     if (f < best) {
       best = f;
-      best_u = u;
+      best_u = red.full;
     }
   }
   return best_u;

@@ -174,11 +174,15 @@ EmulatorConfirmation confirm(StageObjective& obj, const EmulatorStage& st, const
     }
     c.dem.push_back(combine_replicates(per_set, per_set.size() >= 2 ? 2 : 0));
     c.emulator.push_back(st.emulators.predict(i, u));
-    const auto& d = c.dem.back();
+    auto& d = c.dem.back();
     if (!d.ok) {
       c.z.push_back(std::numeric_limits<double>::quiet_NaN());
       continue;
     }
+    // The mean's error from the scatter the emulator learned over every design run (its nugget),
+    // not from the spread of these few sets: with two sets that spread is a one-degree-of-freedom
+    // guess, and the fit's weighted SS (its points are these means) would swing with it.
+    d.std_error = std::sqrt((st.emulators.gp(i).nugget_variance() + known) / count);
     const double var = c.emulator.back().variance + (st.emulators.gp(i).nugget_variance() + known) / count;
     c.z.push_back((d.value - c.emulator.back().mean) / std::sqrt(var));
     c.chi2 += c.z.back() * c.z.back();

@@ -634,6 +634,7 @@ FitResult run_fit(const Job& job, Executor& executor, const FitOptions& options)
       hook_progress(*obj, options, stage.name, default_max_evaluations(stage.optimiser, ss.n_free()));
       const std::string field = stage_field(job, static_cast<std::size_t>(&stage - stages.data()));
       EmulatorStage es = run_emulator_stage(*obj, job, field, stage.optimiser);
+      if (options.emulator_stage) options.emulator_stage(es, *obj);
       current = ss.expand(es.outcome.u);
       res.stages.push_back(record_stage(stage, ss, es.outcome, obj->evaluations()));
       for (const auto& f : es.findings) res.findings.push_back(stage.name + ": " + f);

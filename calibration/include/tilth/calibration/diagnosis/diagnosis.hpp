@@ -59,6 +59,10 @@ struct DiagnosisOptions {
   // Order two or more significant candidates by a run at each one's linearised step
   // (trial_step.hpp). Off: by the score test's predicted ΔBIC alone (for comparison).
   bool trial_steps = true;
+  // How candidates are tested: "score" (finite-difference sensitivities and the score test),
+  // "designs" (each candidate's joint fit on the emulator path and a likelihood-ratio test on its
+  // emulator, design_test.hpp), or "auto": designs when the job fits on the emulator path.
+  std::string method = "auto";
 };
 
 struct CandidateParameter {
@@ -129,6 +133,10 @@ struct Candidate {
   Eigen::MatrixXd Z;                // whitened sensitivities on the tested rows (not serialised)
   SensitivityNoise Z_noise;         // whitened noise of Z's rows (empty: exact; not serialised)
   Restriction restriction;          // the γ its test admits (bounds, measured side; not serialised)
+  // Tested through designs (design_test.hpp): the joint fit's account (parameter sets, runs, the
+  // emulator's χ² at the nested and full modes, the estimate with its interval, the confirmation).
+  // test then holds the likelihood-ratio statistic as LM, its p-value and ΔBIC. Null otherwise.
+  nlohmann::json design;
 };
 
 struct ResidualEntry {
@@ -140,6 +148,7 @@ struct ResidualEntry {
 
 struct Diagnosis {
   std::string job_name;
+  std::string method = "score";            // "score" or "designs": how the candidates were tested
   int n_points = 0, n_rows = 0, n_free = 0, rank_J = 0;
   std::size_t n_series = 0, n_transient_points = 0, n_failed_points = 0;
   double rss = 0, rms = 0, sigma2 = 1, chi2_p_value = 1;

@@ -59,6 +59,8 @@ class EmulatorLikelihood {
   double negative_log_posterior(const std::vector<double>& u) const;
   // Σ (y−m)²/(σ²+v): the misfit on the emulator.
   double chi2(const std::vector<double>& u) const;
+  // Σ of the priors' squared residuals at u.
+  double prior_chi2(const std::vector<double>& u) const;
   // Rows ∂r_i/∂u_j of the whitened residuals r_i = (y_i − m_i)/√(σ_i² + v_i), then the priors':
   // the Gauss–Newton information JᵀJ is the Laplace approximation's (covariance.hpp takes it).
   std::vector<std::vector<double>> whitened_jacobian(const std::vector<double>& u) const;
@@ -67,6 +69,10 @@ class EmulatorLikelihood {
   std::vector<std::vector<double>> data_only_jacobian(const std::vector<double>& u) const;
   // The posterior mode: BOBYQA on the emulator from each start, the best kept.
   std::vector<double> mode(const std::vector<std::vector<double>>& starts) const;
+  // The mode with some coordinates held: fixed[j] finite holds u_j there (the other coordinates
+  // are searched as mode() does). A nested model on the same emulator: the likelihood-ratio test of
+  // the diagnosis through designs compares the two modes (design_test.hpp).
+  std::vector<double> mode_with_fixed(const std::vector<std::vector<double>>& starts, const std::vector<double>& fixed) const;
   std::size_t n_points() const { return y_.size(); }
 
  private:

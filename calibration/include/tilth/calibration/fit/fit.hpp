@@ -11,6 +11,9 @@
 
 namespace tilth::calibration {
 
+struct EmulatorStage;
+class StageObjective;
+
 struct FitProgress {
   std::string stage;
   int evaluation = 0;       // parameter sets evaluated so far in this stage
@@ -21,6 +24,9 @@ struct FitProgress {
 struct FitOptions {
   // Called after each evaluated parameter set (from the calling thread); may be empty.
   std::function<void(const FitProgress&)> progress;
+  // Called after each emulator stage with the stage and its objective (may be empty): the
+  // diagnosis through designs reads the nested model's likelihood off the joint fit's emulator.
+  std::function<void(const EmulatorStage&, StageObjective&)> emulator_stage;
 };
 
 // Runs every stage in order. Throws std::invalid_argument naming the job and field before any
