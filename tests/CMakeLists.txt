@@ -72,3 +72,6 @@ add_test(NAME install_find_package
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_find_package.sh ${CMAKE_BINARY_DIR}
                  ${CMAKE_CXX_COMPILER} ${PROJECT_VERSION})
 set_tests_properties(install_find_package PROPERTIES TIMEOUT 300 LABELS install)
+# Benchmarks built beside the tests, never run by ctest (docs/performance.md, "Measuring").
+add_executable(bench_designs_battery bench/designs_battery/designs_battery.cpp)
+target_link_libraries(bench_designs_battery PRIVATE tilth_calibration)
