@@ -9,6 +9,7 @@
 #   SEED=4711 tests/bench/rehearsal.sh                # the same draw again
 #   SEED=4711 CASES="null_1 rolling_strong" tests/bench/rehearsal.sh   # some cases only
 #   tests/bench/rehearsal.sh --list                   # the cases of this draw, nothing run
+#   METHOD=emulator SEED=4711 tests/bench/rehearsal.sh   # fit on the emulator path, diagnose through designs
 #
 # Cases (each a reduced soil bin beside a reduced shear box, the undamped baseline with E_c free):
 #   EFFECT_strong, EFFECT_weak for every registered effect (damping_line, rolling_resistance,
@@ -19,7 +20,7 @@
 # [10, 40] kPa, 3% noise, each data value the mean of four specimens whose seeds (50000-89999) no
 # committed set uses; the model averages two specimens of its own (seeds from the job's).
 #
-# Output: OUT (default out/rehearsal_SEED)/CASE/{specs,data,fit,...}, one row per case in
+# Output: OUT (default out/rehearsal_SEED, out/rehearsal_emulator_SEED with METHOD=emulator)/CASE/{specs,data,fit,...}, one row per case in
 # OUT/cases.tsv, the totals against the holds of issue 28 in OUT/summary.md. A finished case is
 # never run again (rerun the same SEED to resume an interrupted battery).
 # Needs: a built tilth (TILTH=..., default build/apps/tilth) and jq (installed with apt-get if missing).
@@ -29,8 +30,14 @@ repo="$(cd "$here/../.." && pwd)"
 TILTH="${TILTH:-$repo/build/apps/tilth}"
 SEED="${SEED:-$(date +%s)}"
 THREADS="${THREADS:-2}"
-OUT="${OUT:-$repo/out/rehearsal_$SEED}"
+suffix=""; [ "${METHOD:-lm}" = emulator ] && suffix="emulator_"
+OUT="${OUT:-$repo/out/rehearsal_$suffix$SEED}"
 CASES="${CASES:-}"
+# lm: the baseline by Levenberg–Marquardt, two specimens per prediction, the score-test diagnosis.
+# emulator: the emulator path, one specimen per run (the design averages over packings), the
+# diagnosis through designs (docs/diagnosis.md, section 8).
+METHOD="${METHOD:-lm}"
+case "$METHOD" in lm|emulator) ;; *) echo "rehearsal: METHOD must be lm or emulator, not '$METHOD'" >&2; exit 2;; esac
 list_only=0
 [ "${1:-}" = "--list" ] && list_only=1
 
@@ -105,14 +112,17 @@ write_case() {
       kind: "shear_box", simulator: "dem.shear_box", scenario: {fidelity: "reduced"}, parameters: $p,
       points: [$stresses[] | {covariates: {normal_stress_Pa: .}, observables: ["peak_shear_Pa", "residual_shear_Pa", "shear_stiffness_Pa_m"]}],
       noise: {relative: 0.03}, seed: $noise_seed, model_seeds: $seeds, min_replicates: 3}' >"$dir/specs/shear_box.json"
-  jq -n --arg c "$c" --argjson seed "$(integer 1 9999 "$c:job_seed")" '{
+  local reps=2 optimiser='{"method": "lm", "max_evaluations": 10, "diff_step": 0.05}'
+  [ "$METHOD" = emulator ] && { reps=1; optimiser='{"method": "emulator"}'; }
+  jq -n --arg c "$c" --argjson seed "$(integer 1 9999 "$c:job_seed")" --argjson reps "$reps" \
+    --argjson optimiser "$optimiser" '{
       name: ("undamped baseline, rehearsal case " + $c),
-      datasets: [{file: "data/soil_bin.json", id: "soil_bin", simulator: "dem.soil_bin", replicates: 2},
-                 {file: "data/shear_box.json", id: "shear_box", simulator: "dem.shear_box", replicates: 2}],
+      datasets: [{file: "data/soil_bin.json", id: "soil_bin", simulator: "dem.soil_bin", replicates: $reps},
+                 {file: "data/shear_box.json", id: "shear_box", simulator: "dem.shear_box", replicates: $reps}],
       parameters: {E_c: {bounds: [200000, 4000000], scale: "log", start: 550000}, kappa: 2, mu: 0.6,
                    pb_kn: 5000000, pb_ks: 2500000, pb_sigma: 20000, pb_tau: 10000,
                    porosity: {value: 0.3736, fixed: true, bounds: [0.33, 0.42]}},
-      optimiser: {method: "lm", max_evaluations: 10, diff_step: 0.05}, seed: $seed}' >"$dir/job.json"
+      optimiser: $optimiser, seed: $seed}' >"$dir/job.json"
 }
 
 # score CASE DIR PLANTED_JSON EXPECTED: one TSV row from the case's fit, diagnosis and refit.

@@ -134,6 +134,9 @@ DesignTest run_design_test(const Job& joint_in, const Effect& candidate, Executo
       if (it == names.end()) throw std::logic_error("design test: " + ep.name + " is not free in the joint job");
       const std::size_t j = static_cast<std::size_t>(it - names.begin());
       fixed[j] = obj.space().spec(ep.name).to_unit(ep.neutral);
+      if (!std::isfinite(fixed[j]))
+        throw std::invalid_argument("design test of '" + candidate.name + "': the neutral value of " + ep.name +
+                                    " lies outside what its scale maps into the box (a log scale at 0?)");
       cand.push_back(j);
       // Neutral on a bound of the range: the alternative lives on one side (the chi-bar law).
       Eigen::RowVectorXd g = Eigen::RowVectorXd::Zero(q);
