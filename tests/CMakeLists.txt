@@ -8,7 +8,7 @@ include(GoogleTest)
 set(TILTH_SLOW_TESTS apps_test_dem_twin_shear_box calibration_test_reproduce_reduced_dem
     calibration_test_diag_planted_capillary_dem calibration_test_diag_planted_rolling_dem
     calibration_test_diag_planted_tool_friction_dem calibration_test_diag_planted_null_dem
-    calibration_test_diag_planted_fifth_effect_dem)
+    calibration_test_diag_planted_fifth_effect_dem calibration_test_diag_designs_dem)
 # Quick executables whose tests share one expensive run (a static `shared()`): one ctest entry
 # each, so the run is made once rather than once per discovered test (the stand-in reproduction
 # took ~7 s in each of its 12 processes).
@@ -61,6 +61,7 @@ set_tests_properties(calibration_test_diag_planted_rolling_dem PROPERTIES COST 1
 set_tests_properties(calibration_test_diag_planted_null_dem PROPERTIES COST 60)
 set_tests_properties(calibration_test_diag_planted_capillary_dem PROPERTIES COST 110)
 set_tests_properties(calibration_test_diag_planted_fifth_effect_dem PROPERTIES COST 530)
+set_tests_properties(calibration_test_diag_designs_dem PROPERTIES COST 300)
 file(GLOB app_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
 foreach(src ${app_tests})
   get_filename_component(stem ${src} NAME_WE)

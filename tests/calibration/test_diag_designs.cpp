@@ -3,8 +3,8 @@
 // soil-bin cut on one specimen: a nearby parameter set is another draw). Data generated IN the
 // test from the noise-free model with 2% noise, on seeds of their own; the job fits on the
 // emulator path, so `diagnose` tests every candidate through its joint fit on a design.
-//  - a planted effect: ranked first and significant; `--add` refits it, the error falls, the
-//    planted strength inside its interval;
+//  - a planted damping line: ranked first and significant; `--add` refits it, the error falls, the
+//    planted strength inside its interval (rolling resistance on the DEM: test_diag_designs_dem);
 //  - a held parameter off its value: lands on its held:NAME candidate;
 //  - data from the baseline model: nothing significant, over several draws.
 #include <gtest/gtest.h>
@@ -109,15 +109,6 @@ TEST(DiagnosisThroughDesigns, PlantedDampingLineIsFirstAndItsRefitRecoversIt) {
     std::cout << ep.name << " " << ep.value << " [" << ep.interval_lo << ", " << ep.interval_hi << "]\n";
     EXPECT_NEAR(ep.value, planted.at(ep.name), 0.5 * (ep.interval_hi - ep.interval_lo) * 3.5 / 1.96) << ep.name;
   }
-}
-
-TEST(DiagnosisThroughDesigns, PlantedRollingResistanceIsFirst) {
-  auto exec = diagtest::executor();
-  const Planted p = fit_and_diagnose("rolling", {{"rolling_mu_r", 0.08}}, 4202, *exec);
-  std::cout << diagnosis_summary_text(p.diagnosis);
-  ASSERT_FALSE(p.diagnosis.candidates.empty());
-  EXPECT_EQ(p.diagnosis.candidates.front().effect, "rolling_resistance");
-  EXPECT_TRUE(p.diagnosis.candidates.front().significant);
 }
 
 TEST(DiagnosisThroughDesigns, AHeldParameterOffItsValueLandsOnItsName) {

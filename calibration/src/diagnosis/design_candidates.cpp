@@ -2,16 +2,35 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "tilth/calibration/diagnosis/design_test.hpp"
+#include "tilth/calibration/diagnosis/held_parameters.hpp"
 #include "tilth/calibration/diagnosis/joint_job.hpp"
+#include "tilth/solver/effect_parts.hpp"
 
 namespace tilth::calibration {
 
 namespace {
 
+// Whether the candidate can change any prediction of the job: a held parameter always may; an
+// effect on a DEM data set only where its solver part acts in that scenario kind (a tool's effect
+// in a shear box has nothing to act on). Other simulators (analytic surrogates) are not judged.
+// A design over a parameter that changes nothing would cost a joint fit and find T = 0.
+bool acts_on_job(const Effect& e, const Job& job) {
+  if (is_held_candidate(e.name)) return true;
+  for (const auto& jd : job.datasets) {
+    if (jd.simulator.rfind("dem.", 0) != 0) return true;
+    if (e.solver_part.empty()) continue;
+    const solver::EffectPartType* part = solver::find_effect_part(e.solver_part);
+    if (part && part->can_act_in(jd.data.kind) && e.acts_in_dem(jd.data.kind)) return true;
+  }
+  return false;
+}
+
 nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
-void fill_candidate(Candidate& c, const Effect& e, const DesignTest& t, int n_rows) {
+void fill_candidate(Candidate& c, const Effect& e, const DesignTest& t, int n_rows, const FitResult& baseline) {
   const int q = static_cast<int>(e.parameters.size());
   ScoreTest& s = c.test;
   s.q = s.q_effective = q;
@@ -33,6 +52,7 @@ void fill_candidate(Candidate& c, const Effect& e, const DesignTest& t, int n_ro
                          {"identified", fp.identified}};
   }
   s.gamma_unrestricted = s.gamma_one_step;
+  const ConfirmedDrop confirmed = confirmed_drop(baseline, t.fit);
   c.status = "ranked";
   c.evaluations = t.parameter_sets;
   c.design = {{"parameter_sets", t.parameter_sets},
@@ -45,6 +65,8 @@ void fill_candidate(Candidate& c, const Effect& e, const DesignTest& t, int n_ro
               {"confirmation_agrees", t.confirmation_agrees},
               {"confirmation_p_value", num(t.confirmation_p)},
               {"refit_chi2", num(t.fit.chi2)},
+              {"confirmed_drop", num(confirmed.drop)},
+              {"confirmed_drop_sd", num(confirmed.sd)},
               {"findings", t.findings}};
   std::string said;
   for (const auto& f : t.findings) said += (said.empty() ? "" : "; ") + f;
@@ -60,17 +82,62 @@ void test_candidates_by_designs(Diagnosis& d, const std::vector<Effect>& sources
     Candidate& c = d.candidates[ci];
     if (c.status == "in_model") continue;
     const Effect& e = sources[ci];
+    if (!acts_on_job(e, job)) {
+      c.status = "no_signature";
+      c.reason = "it acts in none of the job's scenarios (its solver part has nothing to act on there)";
+      continue;
+    }
     std::vector<double> neutral;
     for (const auto& p : e.parameters) neutral.push_back(p.neutral);
     try {
       const DesignTest t = run_design_test(joint_job(job, fit, e, neutral), e, executor);
-      fill_candidate(c, e, t, d.n_rows);
+      fill_candidate(c, e, t, d.n_rows, fit);
     } catch (const std::exception& ex) {
       c.status = "untested";
       c.reason = std::string("its design test failed: ") + ex.what();
     }
   }
   d.simulations += executor.simulations_run() - sims0;
+}
+
+ConfirmedDrop confirmed_drop(const FitResult& before, const FitResult& after) {
+  ConfirmedDrop out;
+  if (before.points.size() != after.points.size()) return out;
+  double var = 0.0;
+  for (std::size_t i = 0; i < before.points.size(); ++i) {
+    const PointResult &b = before.points[i], &a = after.points[i];
+    if (!b.ok || !a.ok) continue;
+    for (const PointResult* p : {&b, &a}) {
+      const double w = p->sigma * p->sigma + p->prediction_se * p->prediction_se;
+      const double r2 = (p->measured - p->prediction) * (p->measured - p->prediction) / w;
+      const double kappa = p->prediction_se * p->prediction_se / w;
+      var += 4.0 * r2 * kappa + 2.0 * kappa * kappa;
+      out.drop += p == &b ? r2 : -r2;
+    }
+    ++out.points;
+  }
+  out.sd = std::sqrt(var);
+  return out;
+}
+
+void require_confirmed_drops(Diagnosis& d) {
+  // Measured on the chaotic stand-in (bench_designs_battery, SEED 1798112460): weak planted effects
+  // whose baselines fit to RMS 1.04-1.05 were significant on their emulators, and their confirmed
+  // refits ended no better than the baselines (drops -0.2 times the predicted).
+  for (auto& c : d.candidates) {
+    if (!c.significant || c.design.is_null()) continue;
+    const double drop = c.design.value("confirmed_drop", 0.0), sd = c.design.value("confirmed_drop_sd", 0.0);
+    const bool confirmed = drop > kConfirmZ * sd;
+    c.design["confirmed"] = confirmed;
+    if (confirmed) continue;
+    c.significant = false;
+    // The findings list each ranked candidate's reason (diagnosis.cpp).
+    const std::string why = fmt::format(
+        "significant on its emulator (Bonferroni p = {:.3g}), but its joint fit's confirmation on the model fell by "
+        "{:.4g} in weighted SS, within {} times that drop's scatter ({:.3g}): not taken as evidence",
+        c.p_bonferroni, drop, kConfirmZ, sd);
+    c.reason = c.reason.empty() ? why : c.reason + "; " + why;
+  }
 }
 
 void settle_by_refits(Diagnosis& d) {

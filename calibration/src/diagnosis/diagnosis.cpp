@@ -325,6 +325,7 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
     c.p_bonferroni = bonferroni(c.test.p_value, d.family_size);
     c.significant = c.status == "ranked" && c.p_bonferroni < opt.alpha;
   }
+  if (by_designs) require_confirmed_drops(d);  // design_test.hpp
   std::stable_sort(d.candidates.begin(), d.candidates.end(), [](const Candidate& a, const Candidate& b) {
     if (status_order(a.status) != status_order(b.status)) return status_order(a.status) < status_order(b.status);
     if (a.status == "ranked") return a.test.delta_bic < b.test.delta_bic;

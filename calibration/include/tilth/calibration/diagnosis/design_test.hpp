@@ -67,6 +67,22 @@ DesignTest run_design_test(const Job& joint, const Effect& candidate, Executor& 
 void test_candidates_by_designs(Diagnosis& d, const std::vector<Effect>& sources, const Job& job, const FitResult& fit,
                                 Executor& executor);
 
+// The drop in weighted SS from `before`'s points to `after`'s, both means of model runs on specimens
+// of their own, and the sd of that difference from their scatter alone (each point's prediction
+// error): Var(r²) ≈ 4 r² κ + 2 κ², κ = se²/(σ² + se²), summed over both fits' points.
+struct ConfirmedDrop {
+  double drop = 0.0, sd = 0.0;
+  int points = 0;
+};
+ConfirmedDrop confirmed_drop(const FitResult& before, const FitResult& after);
+
+// A candidate significant on its emulator stays significant only when its joint fit's
+// confirmation, run on the model, fell below the baseline's by more than kConfirmZ times that
+// drop's sd: the emulator's mean errors let a candidate's freedom find a better fit that the model
+// does not have (design_candidates.cpp says what was measured). Demoted ones get a finding.
+inline constexpr double kConfirmZ = 2.326;  // one-sided 1%
+void require_confirmed_drops(Diagnosis& d);
+
 // Through designs every significant candidate has been fitted the whole way, so `--add best` refits
 // each (the run store serves their runs) and keeps the one whose confirmed refit fits best, rather
 // than trusting the emulator's order (design_candidates.cpp).
