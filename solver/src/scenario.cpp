@@ -10,6 +10,7 @@
 
 #include "json_reader.hpp"
 #include "tilth/solver/checkpoint.hpp"
+#include "tilth/solver/memory_budget.hpp"
 #include "tilth/solver/stl.hpp"
 #include "tilth/solver/tool_generator.hpp"
 #include "tilth/solver/vtk.hpp"
@@ -238,6 +239,8 @@ Scenario parse_scenario(const json& j, const std::string& source) {
     if (!found) r.fail("walls (" + ws.wall.name + ").stage", "no stage named \"" + ws.stage + "\"");
   }
   r.finish();
+  // Refused here, before any loader allocates, so `tilth validate` says so too.
+  check_scenario_memory(sc, sc.options.threads, available_memory_bytes());
   return sc;
 }
 
@@ -247,6 +250,8 @@ System build_system(const Scenario& sc, int threads_override) {
   System s;
   s.options = sc.options;
   if (threads_override > 0) s.options.threads = threads_override;
+  // Again at the thread count the run uses: every thread keeps its own force buffers.
+  check_scenario_memory(sc, s.options.threads, available_memory_bytes());
   s.contact = sc.contact;
   for (const auto& ws : sc.walls)
     if (ws.stage.empty()) s.add_wall(ws.wall);
