@@ -5,6 +5,7 @@
 #include <string>
 
 #include "command.hpp"
+#include "threads_warning.hpp"
 #include "tilth/solver/version.hpp"
 
 namespace tilth::app {
@@ -55,6 +56,7 @@ int main(int argc, char** argv) {
     // --help and --version end here with 0; a usage error is bad input like any other.
     return app.exit(e) == 0 ? 0 : kExitBadInput;
   }
+  warn_if_threads_exceed_cores(app, std::cerr);
   try {
     return action ? action() : kExitBadInput;  // no sub-command chosen (require_subcommand stops that first)
   } catch (const std::exception& e) {
