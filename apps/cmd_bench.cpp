@@ -5,6 +5,8 @@
 //  - soilbin-bonded: the paper's bonded soil bin (issue 4), one cut per speed at a fidelity
 //    (default paper, 0.8 ... 4.1 m/s), wall time and particle-steps/s per speed; then, unless
 //    --no-reduced, one speed at reduced fidelity timed from a fresh settle (settle + cut).
+//  - scaling: the soilbin work at several ball counts, and 1 against N threads
+//    (cmd_bench_scaling.cpp).
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_scaling.hpp"
 #include "command.hpp"
 #include "tilth/solver/scenario.hpp"
 #include "tilth/solver/scenarios/soil_bin.hpp"
@@ -73,7 +76,7 @@ double bonded_series(const BondedOpts& o, const std::string& fidelity, const std
   return total;
 }
 
-tilth::app::Registration reg{{"bench", "Time the solver on a benchmark (soilbin: the LIGGGHTS in.soilbin work; soilbin-bonded: the paper's bonded soil bin per speed)", [](CLI::App& sub) {
+tilth::app::Registration reg{{"bench", "Time the solver on a benchmark (soilbin: the LIGGGHTS in.soilbin work; soilbin-bonded: the paper's bonded soil bin per speed; scaling: the soilbin work at several ball counts)", [](CLI::App& sub) {
   struct Opts {
     std::string work = "soilbin";
     std::string scenario = std::string(TILTH_SOURCE_DIR) + "/solver/scenarios/soilbin_liggghts.json";
@@ -83,15 +86,16 @@ tilth::app::Registration reg{{"bench", "Time the solver on a benchmark (soilbin:
     bool series = false;
     std::string out, tool_stl;
     BondedOpts bonded;
+    tilth::app::ScalingOpts scaling;
   };
   auto o = std::make_shared<Opts>();
-  sub.add_option("work", o->work, "Run this benchmark: soilbin (the LIGGGHTS in.soilbin work) or soilbin-bonded (the paper's bonded bin)")
-      ->check(CLI::IsMember({"soilbin", "soilbin-bonded"}))->capture_default_str();
+  sub.add_option("work", o->work, "Run this benchmark: soilbin (the LIGGGHTS in.soilbin work), soilbin-bonded (the paper's bonded bin) or scaling (the soilbin work at several ball counts)")
+      ->check(CLI::IsMember({"soilbin", "soilbin-bonded", "scaling"}))->capture_default_str();
   sub.add_option("--scenario", o->scenario, "Time this scenario file")->capture_default_str();
   sub.add_option("--threads", o->threads, "Use this many OpenMP threads")->check(CLI::PositiveNumber)->capture_default_str();
   sub.add_option("--seed", o->seed, "Seed the particle insertion with this number")->check(CLI::NonNegativeNumber)->capture_default_str();
-  sub.add_option("--settle-steps", o->settle, "Settle for this many steps")->check(CLI::NonNegativeNumber)->capture_default_str();
-  sub.add_option("--cut-steps", o->cut, "Cut for this many steps")->check(CLI::PositiveNumber)->capture_default_str();
+  CLI::Option* settle_opt = sub.add_option("--settle-steps", o->settle, "Settle for this many steps (scaling: default 4000)")->check(CLI::NonNegativeNumber)->capture_default_str();
+  CLI::Option* cut_opt = sub.add_option("--cut-steps", o->cut, "Cut for this many steps (scaling: default 1000)")->check(CLI::PositiveNumber)->capture_default_str();
   sub.add_option("--v", o->v, "Move the tool at this speed [m/s]")->check(CLI::PositiveNumber)->capture_default_str();
   sub.add_option("--c", o->c, "Set the viscous damping c [Ns/m], normal and shear")->check(CLI::NonNegativeNumber)->capture_default_str();
   sub.add_flag("--series", o->series, "Include the tool force time series");
@@ -109,8 +113,16 @@ tilth::app::Registration reg{{"bench", "Time the solver on a benchmark (soilbin:
   sub.add_option("--reduced-speed", b.reduced_speed, "Time the one-speed reduced-fidelity run at this speed [m/s]" + only)
       ->check(CLI::PositiveNumber)->capture_default_str();
   sub.add_flag("--no-reduced", b.no_reduced, "Skip the one-speed reduced-fidelity timing" + only);
-  return [o]() {
+  tilth::app::add_scaling_options(sub, o->scaling);
+  return [o, settle_opt, cut_opt]() {
     using namespace tilth::solver;
+    if (o->work == "scaling") {
+      // The step counts are shared with soilbin, whose defaults are a full settle and cut.
+      tilth::app::ScalingOpts so = o->scaling;
+      if (settle_opt->count() > 0) so.settle = o->settle;
+      if (cut_opt->count() > 0) so.cut = o->cut;
+      return tilth::app::run_bench_scaling(so, o->scenario, o->threads, o->seed, o->v, o->c);
+    }
     if (o->work == "soilbin-bonded") {
       const BondedOpts& bo = o->bonded;
       bonded_series(bo, bo.fidelity, bo.speeds, o->threads, o->seed, bench_cache(bo.cache, "soilbin-" + bo.fidelity, o->seed));
