@@ -83,41 +83,52 @@ std::string format_bytes(double bytes) {
   return buf;
 }
 
-void check_scenario_memory(const Scenario& sc, int threads, double available) {
+MemoryTerm balls_term(const std::string& field, double balls, int threads) {
   const double per_ball = bytes_per_ball(threads);
-  double total = 0.0, worst = -1.0, rmax = 0.0;
-  std::string field, what;
+  char n[32];
+  std::snprintf(n, sizeof n, "%.0f", balls);
+  return {field, balls * per_ball,
+          std::string(n) + " balls need about " + format_bytes(balls * per_ball) + " (" +
+              std::to_string(static_cast<long long>(per_ball)) + " bytes per ball at " + std::to_string(threads) +
+              " thread" + (threads == 1 ? "" : "s") + ")"};
+}
+
+MemoryTerm insert_grid_term(const std::string& field, double ext_x, double ext_y, double ext_z, double r_max) {
+  const double h = 2.0 * r_max;
+  const double cells = (std::floor(ext_x / h) + 1) * (std::floor(ext_y / h) + 1) * (std::floor(ext_z / h) + 1);
+  char c[32];
+  std::snprintf(c, sizeof c, "%.3g", cells);
+  return {field, cells * kBytesPerInsertCell,
+          "the insertion box needs a cell grid of " + std::string(c) + " cells (cell " + std::to_string(h) +
+              " m, the largest ball diameter), about " + format_bytes(cells * kBytesPerInsertCell)};
+}
+
+void check_memory_need(const std::string& source, const std::vector<MemoryTerm>& terms, double available) {
+  double total = 0.0;
+  const MemoryTerm* worst = nullptr;
+  for (const auto& t : terms) {
+    total += t.bytes;
+    if (worst == nullptr || t.bytes > worst->bytes) worst = &t;
+  }
+  if (worst == nullptr || !(total > available)) return;
+  throw std::invalid_argument(source + ": " + worst->field + ": " + worst->what + "; the scenario needs about " +
+                              format_bytes(total) + " in all, more than the " + format_bytes(available) +
+                              " of memory available on this machine");
+}
+
+void check_scenario_memory(const Scenario& sc, int threads, double available) {
+  std::vector<MemoryTerm> terms;
+  double rmax = 0.0;
   for (std::size_t k = 0; k < sc.inserts.size(); ++k) {
     const InsertionRegion& reg = sc.inserts[k];
     const std::string at = "insert[" + std::to_string(k) + "]";
-    const double balls = static_cast<double>(reg.count) * per_ball;
-    // The insertion's hash grid: cell = the largest diameter so far over the region (insertion.cpp).
+    terms.push_back(balls_term(at + ".count", static_cast<double>(reg.count), threads));
+    // The insertion's hash grid: cell = the largest diameter so far (insertion.cpp).
     rmax = std::max(rmax, reg.sizes.largest());
     const Vec3 ext = reg.hi - reg.lo;
-    const double h = 2.0 * rmax;
-    const double cells = (std::floor(ext.x() / h) + 1) * (std::floor(ext.y() / h) + 1) * (std::floor(ext.z() / h) + 1);
-    const double grid = cells * kBytesPerInsertCell;
-    total += balls + grid;
-    if (balls > worst) {
-      worst = balls;
-      field = at + ".count";
-      what = std::to_string(reg.count) + " balls need about " + format_bytes(balls) + " (" +
-             std::to_string(static_cast<long long>(per_ball)) + " bytes per ball at " + std::to_string(threads) +
-             " thread" + (threads == 1 ? "" : "s") + ")";
-    }
-    if (grid > worst) {
-      char c[32];
-      std::snprintf(c, sizeof c, "%.3g", cells);
-      worst = grid;
-      field = at + ".hi";
-      what = "the insertion box lo..hi needs a cell grid of " + std::string(c) + " cells (cell " + std::to_string(h) +
-             " m, the largest ball diameter), about " + format_bytes(grid);
-    }
+    terms.push_back(insert_grid_term(at + ".hi", ext.x(), ext.y(), ext.z(), rmax));
   }
-  if (!(total > available)) return;
-  throw std::invalid_argument(sc.source + ": " + field + ": " + what + "; the scenario needs about " +
-                              format_bytes(total) + " in all, more than the " + format_bytes(available) +
-                              " of memory available on this machine");
+  check_memory_need(sc.source, terms, available);
 }
 
 }  // namespace tilth::solver

@@ -1,4 +1,4 @@
-// A scenario whose ball count or insertion box needs more memory than the machine has is refused
+// A scenario (or soil bin) whose ball count or insertion box needs more memory than the machine has is refused
 // before anything is allocated, with one error naming the file, the field, the need and what is
 // available. The absurd cases here would take petabytes: were the check missing, insertion would
 // throw std::bad_alloc (or be killed), never this message.
@@ -9,6 +9,7 @@
 #include "small_scenario.hpp"
 #include "tilth/solver/memory_budget.hpp"
 #include "tilth/solver/scenario.hpp"
+#include "tilth/solver/scenarios/soil_bin.hpp"
 
 using namespace tilth::solver;
 using nlohmann::json;
@@ -73,4 +74,14 @@ TEST(MemoryBudget, BytesAreWrittenInBinaryUnits) {
   EXPECT_EQ(format_bytes(512), "512.0 B");
   EXPECT_EQ(format_bytes(1536), "1.5 KiB");
   EXPECT_EQ(format_bytes(3.0 * 1024 * 1024 * 1024), "3.0 GiB");
+}
+
+TEST(MemoryBudget, SoilBinTooBigIsRefusedBeforeTheSpecimen) {
+  // A grown packing's count follows the bin: 10 km x 1 km x 10 m of balls.
+  nlohmann::json grown = {{"fidelity", "reduced"}, {"bin", {{"length", 1e4}, {"width", 1e3}, {"height", 10.0}}}};
+  std::string msg = error_of([&] { (void)soil_bin_spec_from_json(grown, "bin.json"); });
+  expect_names(msg, {"bin.json: bin: ", "balls need about", "memory available"});
+  nlohmann::json poured = {{"fidelity", "reduced"}, {"packing", {{"method", "pour"}, {"count", 1000000000000LL}}}};
+  msg = error_of([&] { (void)soil_bin_spec_from_json(poured, "bin.json"); });
+  expect_names(msg, {"bin.json: packing.count: 1000000000000 balls", "memory available"});
 }

@@ -6,6 +6,7 @@
 
 #include "../json_reader.hpp"
 #include "soil_bin_internal.hpp"
+#include "tilth/solver/memory_budget.hpp"
 #include "tilth/solver/tool.hpp"
 
 namespace tilth::solver {
@@ -210,6 +211,17 @@ void validate_soil_bin(const SoilBinSpec& s) {
   if (s.bonds) s.bond.validate(s.source + ": bonds");
   if (2.0 * s.sizes.largest() >= std::min({s.length, s.width, s.height}))
     bad("soil.sizes", "balls are too large for the bin");
+  {
+    // Before the specimen is made, a bin (or a pour's count) too big for the machine is refused
+    // (memory_budget.hpp); computed in doubles, as an absurd bin would overflow the integer count.
+    const bool poured = s.packing == SoilBinSpec::Packing::Pour && s.pour_count > 0;
+    const double balls = poured ? static_cast<double>(s.pour_count)
+                                : (1.0 - s.porosity) * s.length * s.width * s.height / detail::mean_ball_volume(s.sizes);
+    check_memory_need(s.source,
+                      {balls_term(poured ? "packing.count" : "bin", balls, s.threads),
+                       insert_grid_term("bin", s.length, s.width, s.height, s.sizes.largest())},
+                      available_memory_bytes());
+  }
   if (s.packing == SoilBinSpec::Packing::Pour) {
     // Random sequential insertion jams near 38 % solid; past ~35 % it fails after many tries.
     const double solid = static_cast<double>(detail::soil_bin_ball_count(s)) * detail::mean_ball_volume(s.sizes) / (s.length * s.width * s.height);

@@ -5,6 +5,7 @@
 // index overflowing on an absurd box).
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace tilth::solver {
 
@@ -18,6 +19,22 @@ double bytes_per_ball(int threads);
 // Memory this process may still take: the smaller of /proc/meminfo's MemAvailable (else the
 // physical memory, sysconf) and what the cgroup's memory.max leaves, in bytes.
 double available_memory_bytes();
+
+// One input's share of the need: the field that sets it, its bytes, and the need in words.
+struct MemoryTerm {
+  std::string field;
+  double bytes = 0.0;
+  std::string what;
+};
+
+// Throws std::invalid_argument "<source>: <field>: <what>; ... needs about X in all, more than the
+// Y of memory available" for the largest term, when the terms add up to more than `available`.
+void check_memory_need(const std::string& source, const std::vector<MemoryTerm>& terms, double available);
+
+// The need of `balls` balls at `threads` threads, and of an insertion cell grid over a box of
+// extent `ext_*` with cells of the largest diameter `2 r_max`, as terms for check_memory_need.
+MemoryTerm balls_term(const std::string& field, double balls, int threads);
+MemoryTerm insert_grid_term(const std::string& field, double ext_x, double ext_y, double ext_z, double r_max);
 
 // Throws std::invalid_argument "<source>: <field>: ..." naming the field whose need dominates
 // (`insert[k].count`, the ball count, or `insert[k].hi`, the box whose insertion cell grid it
