@@ -79,6 +79,11 @@ json run_size(const json& base, const std::string& file, long long balls, int th
     o["pairs"] = st.pairs;
     o["touching_pairs"] = st.touching;
     o["rebuilds"] = st.rebuilds;
+    // Where a size's extra cost goes (a cache-bound phase grows with the ball count first).
+    const auto& ph = st.phases;
+    o["phase_s"] = {{"kick_drift", ph.kick_drift}, {"walls_move", ph.walls_move}, {"rebuild", ph.rebuild},
+                    {"pair_forces", ph.pair_forces}, {"parts", ph.parts}, {"wall_forces", ph.wall_forces},
+                    {"kick", ph.kick}};
     out[st.name] = o;
     total.wall_s += t.wall_s;
     total.particle_steps += t.particle_steps;
