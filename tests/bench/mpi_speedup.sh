@@ -14,6 +14,8 @@
 # MPI workers run 1 thread per simulation. Printed: each run's wall time and simulations, the
 # speed-up of 2 workers over 1, and the per-simulation overhead of MPI (1 worker's wall time per
 # simulation minus the plain run's). The three runs never overlap (on 2 cores they would share them).
+# Each run makes its one specimen afresh (its own cache), so specimen generation is in every wall
+# time alike; with 2 workers both may make it at once in the first batch.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 repo="$(cd "$here/../.." && pwd)"
@@ -57,9 +59,8 @@ import sys
 t = {n: (float(w), int(s)) for n, w, s in (l.split() for l in open(sys.argv[1]))}
 (wp, sp), (w1, s1), (w2, s2) = t["plain"], t["worker1"], t["worker2"]
 print(f"reduced shear-box twin fit, max_evaluations {sys.argv[2]}, 1 thread per simulation")
-print(f"plain (no MPI):        {wp:7.1f} s for {sp} simulations, {wp / sp:.3f} s per simulation")
-print(f"mpirun -np 2 (1 worker): {w1:7.1f} s for {s1} simulations, {w1 / s1:.3f} s per simulation")
-print(f"mpirun -np 3 (2 workers): {w2:7.1f} s for {s2} simulations, {w2 / s2:.3f} s per simulation")
+for label, w, n in (("plain (no MPI)", wp, sp), ("mpirun -np 2 (1 worker)", w1, s1), ("mpirun -np 3 (2 workers)", w2, s2)):
+    print(f"{label:<25} {w:7.1f} s for {n} simulations, {w / n:.3f} s per simulation")
 print(f"speed-up 1 -> 2 workers: {w1 / w2:.2f}x")
 print(f"MPI overhead per simulation (1 worker against plain): {w1 / s1 - wp / sp:+.3f} s "
       f"({100 * ((w1 / s1) / (wp / sp) - 1):+.1f}%)")
