@@ -76,9 +76,9 @@ Case draw_case(std::uint64_t seed, const std::string& name) {
     c.planted = strong ? std::map<std::string, double>{{"damping_c0", u("c0", 25, 60)}, {"damping_c1", u("c1", -10, -4)}}
                        : std::map<std::string, double>{{"damping_c0", u("c0", 8, 14)}, {"damping_c1", u("c1", -2.5, -1)}};
   } else if (base == "rolling_resistance") {
-    c.planted = {{"rolling_mu_r", strong ? u("mu", 0.06, 0.12) : u("mu", 0.02, 0.035)}};
+    c.planted = {{"rolling_mu_r", strong ? u("mu", 0.15, 0.3) : u("mu", 0.04, 0.07)}};
   } else if (base == "capillary") {
-    c.planted = {{"capillary_water", strong ? u("w", 0.05, 0.12) : u("w", 0.015, 0.03)}};
+    c.planted = {{"capillary_water", strong ? u("w", 0.1, 0.2) : u("w", 0.03, 0.05)}};
   } else if (base == "tool_friction") {
     c.planted = {{"tool_mu_ratio", strong ? u("ratio", 1.3, 1.6) : u("ratio", 1.1, 1.18)}};
   } else if (name == "held_cohesion") {

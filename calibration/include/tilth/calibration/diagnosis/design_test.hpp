@@ -79,8 +79,9 @@ ConfirmedDrop confirmed_drop(const FitResult& before, const FitResult& after);
 // A candidate significant on its emulator stays significant only when its joint fit's
 // confirmation, run on the model, fell below the baseline's by more than kConfirmZ times that
 // drop's sd: the emulator's mean errors let a candidate's freedom find a better fit that the model
-// does not have (design_candidates.cpp says what was measured). Demoted ones get a finding.
-inline constexpr double kConfirmZ = 2.326;  // one-sided 1%
+// does not have (design_candidates.cpp says what was measured). Demoted ones say so in their
+// reason. One-sided 5%: a second test on specimens of its own, beside the emulator's at 1%.
+inline constexpr double kConfirmZ = 1.645;
 void require_confirmed_drops(Diagnosis& d);
 
 // Through designs every significant candidate has been fitted the whole way, so `--add best` refits
