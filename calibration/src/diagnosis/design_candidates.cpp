@@ -111,7 +111,8 @@ ConfirmedDrop confirmed_drop(const FitResult& before, const FitResult& after) {
       const double w = p->sigma * p->sigma + p->prediction_se * p->prediction_se;
       const double r2 = (p->measured - p->prediction) * (p->measured - p->prediction) / w;
       const double kappa = p->prediction_se * p->prediction_se / w;
-      var += 4.0 * r2 * kappa + 2.0 * kappa * kappa;
+      // E[r²] = μ² + κ: the squared mean misfit is r² − κ (unbiased, floored at 0).
+      var += 4.0 * std::max(0.0, r2 - kappa) * kappa + 2.0 * kappa * kappa;
       out.drop += p == &b ? r2 : -r2;
     }
     ++out.points;

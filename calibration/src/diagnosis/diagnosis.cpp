@@ -326,8 +326,10 @@ Diagnosis diagnose(const Job& job, const FitResult& fit, Executor& executor, con
     c.significant = c.status == "ranked" && c.p_bonferroni < opt.alpha;
   }
   if (by_designs) require_confirmed_drops(d);  // design_test.hpp
-  std::stable_sort(d.candidates.begin(), d.candidates.end(), [](const Candidate& a, const Candidate& b) {
+  std::stable_sort(d.candidates.begin(), d.candidates.end(), [&](const Candidate& a, const Candidate& b) {
     if (status_order(a.status) != status_order(b.status)) return status_order(a.status) < status_order(b.status);
+    // Through designs a candidate its confirmation did not bear out ranks after the significant.
+    if (by_designs && a.significant != b.significant) return a.significant;
     if (a.status == "ranked") return a.test.delta_bic < b.test.delta_bic;
     if (a.status == "confounded") return a.test.p_value < b.test.p_value;
     return false;

@@ -69,7 +69,8 @@ void test_candidates_by_designs(Diagnosis& d, const std::vector<Effect>& sources
 
 // The drop in weighted SS from `before`'s points to `after`'s, both means of model runs on specimens
 // of their own, and the sd of that difference from their scatter alone (each point's prediction
-// error): Var(r²) ≈ 4 r² κ + 2 κ², κ = se²/(σ² + se²), summed over both fits' points.
+// error): Var(r²) = 4 μ² κ + 2 κ², κ = se²/(σ² + se²), μ² estimated by r² − κ (at least 0),
+// summed over both fits' points.
 struct ConfirmedDrop {
   double drop = 0.0, sd = 0.0;
   int points = 0;
