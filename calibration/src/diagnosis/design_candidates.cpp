@@ -90,7 +90,11 @@ void test_candidates_by_designs(Diagnosis& d, const std::vector<Effect>& sources
     std::vector<double> neutral;
     for (const auto& p : e.parameters) neutral.push_back(p.neutral);
     try {
-      const DesignTest t = run_design_test(joint_job(job, fit, e, neutral), e, executor);
+      // The job's emulator options, from a stage when its top level is another method: the same
+      // ones `--add` refits with (add_effect.cpp), so its runs come from the store.
+      Job joint = joint_job(job, fit, e, neutral);
+      joint.optimiser = design_test_optimiser(job);
+      const DesignTest t = run_design_test(joint, e, executor);
       fill_candidate(c, e, t, d.n_rows, fit);
     } catch (const std::exception& ex) {
       c.status = "untested";
