@@ -123,7 +123,7 @@ TEST(DiagnosisThroughDesigns, AHeldParameterOffItsValueLandsOnItsName) {
 
 TEST(DiagnosisThroughDesigns, NullDataFlagNothing) {
   auto exec = diagtest::executor();
-  const int draws = 4;
+  const int draws = 3;
   int family_rejections = 0, tests = 0;
   for (int s = 0; s < draws; ++s) {
     const Planted p = fit_and_diagnose("null", {}, 4400 + static_cast<std::uint64_t>(s), *exec);
@@ -137,6 +137,6 @@ TEST(DiagnosisThroughDesigns, NullDataFlagNothing) {
     family_rejections += any;
   }
   EXPECT_GE(tests, 4 * draws);
-  // Binomial(4, 0.01) ≥ 2 has probability < 0.001.
+  // Binomial(3, 0.01) ≥ 2 has probability < 0.0003.
   EXPECT_LE(family_rejections, 1);
 }

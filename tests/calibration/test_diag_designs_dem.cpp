@@ -3,7 +3,8 @@
 // paper's final values and a rolling-friction torque at mu_r 0.2, each value the mean of four
 // specimens (seeds 401-404, none of them the fits') with 2% noise; the undamped baseline with E_c
 // free fitted on the emulator path (every run on specimens of its own), then `tilth diagnose`
-// (through designs) and `--add rolling_resistance`, in process with a run store as the CLI has.
+// (through designs, rolling resistance and the tool's two effects) and `--add rolling_resistance`,
+// in process with a run store as the CLI has.
 // The emulator options are smaller than the defaults (a design of 10 sets, waves of 5) to keep the
 // CI's budget; the tool's effects have nothing to act on in a shear box and cost no run.
 #include <gtest/gtest.h>
@@ -52,7 +53,23 @@ const planteddem::PlantedRun& shared() {
       std::ofstream(dir / "shear_box.json") << synthesize(shear_box_spec(), "spec.json", "test", *exec).dataset.dump(2);
     }
     std::ofstream(dir / "job.json") << baseline_job().dump(2);
-    return planteddem::run_planted_job((dir / "job.json").string(), "rolling_resistance", dir);
+    // The CLI's three steps with a run store, the candidates named (`--effects`): capillary's
+    // design would double the CI's cost; the tool's effects show that a candidate with nothing to
+    // act on costs no run.
+    ExecutorOptions o;
+    o.threads = 2;
+    o.quiet = true;
+    o.store_path = (dir / "store").string();
+    auto exec = make_executor(o);
+    DiagnosisOptions opt;
+    opt.effects = {"rolling_resistance", "tool_friction", "damping_line"};
+    planteddem::PlantedRun r;
+    r.f = diagtest::fit_job((dir / "job.json").string(), *exec);
+    r.d = diagnose(r.f.job, r.f.fit, *exec, opt);
+    std::cout << diagnosis_summary_text(r.d);
+    r.added = add_effect(r.f.job, r.f.fit, "rolling_resistance", *exec, opt);
+    std::cout << before_after_markdown(r.added);
+    return r;
   }();
   return run;
 }
