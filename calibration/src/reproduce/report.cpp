@@ -75,6 +75,7 @@ nlohmann::json parameter_row(const FittedParameter& p, const std::string& stage,
                         {"value", num(p.value)},
                         {"se", num(p.se)},
                         {"interval", {num(p.interval_lo), num(p.interval_hi)}},
+                        {"data_only_half_width", num(p.data_only_half_width)},
                         {"identified", p.identified},
                         {"at_bound", p.at_bound},
                         {"paper", pv},
@@ -99,6 +100,13 @@ nlohmann::json parameter_row(const FittedParameter& p, const std::string& stage,
     row["half_width_vs_paper"] = nullptr;
     row["information_for_5pct"] = nullptr;
   }
+  // The reported half-width over the one the data alone allow (Cramér–Rao, no model scatter):
+  // how much of the interval the simulator's chaos and the emulator's own uncertainty add.
+  const double half = 0.5 * (p.interval_hi - p.interval_lo);
+  row["half_width_vs_data_only"] = fitted_here && std::isfinite(half) && std::isfinite(p.data_only_half_width) &&
+                                           p.data_only_half_width > 0
+                                       ? num(half / p.data_only_half_width)
+                                       : nlohmann::json(nullptr);
   return row;
 }
 
@@ -447,11 +455,14 @@ void write_reproduction_report(const std::string& dir, const Reproduction& r) {
     const std::string half = p.contains("half_width_vs_paper") && p["half_width_vs_paper"].is_number()
                                  ? "±" + fmt(100 * p["half_width_vs_paper"].get<double>(), "%.1f") + "%"
                                  : "—";
-    rows.push_back({p["name"].get<std::string>(), p["stage"].get<std::string>(), fmt_j(p["value"]), interval, half,
+    const std::string vs_data = p.contains("half_width_vs_data_only") && p["half_width_vs_data_only"].is_number()
+                                    ? fmt(p["half_width_vs_data_only"].get<double>(), "%.2f") + "×"
+                                    : "—";
+    rows.push_back({p["name"].get<std::string>(), p["stage"].get<std::string>(), fmt_j(p["value"]), interval, half, vs_data,
                     fmt_j(p["paper"]), pct(p["relative_to_paper"]), fmt_j(p["planted"]), inside});
   }
-  doc.table({"parameter", "stage", "fitted", "95% interval", "half-width vs paper", "paper", "fitted vs paper",
-             "planted (synthetic truth)", "planted inside interval"},
+  doc.table({"parameter", "stage", "fitted", "95% interval", "half-width vs paper", "half-width vs data-only bound", "paper",
+             "fitted vs paper", "planted (synthetic truth)", "planted inside interval"},
             rows);
   if (j.contains("derived")) {
     rows.clear();
