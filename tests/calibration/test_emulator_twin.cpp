@@ -10,6 +10,7 @@
 
 #include "test_fit_support.hpp"
 #include "test_simulator_wrappers.hpp"
+#include "tilth/calibration/emulator/emulator_stage.hpp"
 #include "tilth/calibration/fit/fit.hpp"
 #include "tilth/calibration/fit/job.hpp"
 #include "tilth/calibration/fit/objective.hpp"
@@ -147,4 +148,21 @@ TEST(EmulatorTwin, UnknownOptionsAreFaultsOfTheJob) {
   for (const auto& f : faults) all += f.field + ": " + f.message + "\n";
   EXPECT_NE(all.find("optimiser.specimens"), std::string::npos) << all;
   EXPECT_NE(all.find("optimiser.xtol"), std::string::npos) << all;
+}
+
+TEST(EmulatorTwin, PerParameterDesignsScaleWithTheFreeParametersAndExcludeFixedCounts) {
+  std::vector<Fault> faults;
+  const OptimiserOptions o = parse_optimiser(
+      {{"method", "emulator"}, {"design_points_per_parameter", 5}, {"wave_points_per_parameter", 2}}, "job.json", "optimiser", faults);
+  ASSERT_TRUE(faults.empty());
+  EXPECT_EQ(emulator_design_points(o, 3), 15u);
+  EXPECT_EQ(emulator_wave_points(o, 3), 6u);
+  EXPECT_EQ(emulator_design_points(o, 1), 5u);  // k·p
+  EXPECT_EQ(emulator_wave_points(o, 1), 3u);    // at least 3
+  const OptimiserOptions tight = parse_optimiser({{"method", "emulator"}, {"design_points_per_parameter", 2}}, "job.json", "optimiser", faults);
+  EXPECT_EQ(emulator_design_points(tight, 2), 5u) << "never below p + 3";
+  EXPECT_EQ(optimiser_to_json(o).at("design_points_per_parameter"), 5);
+  parse_optimiser({{"method", "emulator"}, {"design_points", 12}, {"design_points_per_parameter", 5}}, "job.json", "optimiser", faults);
+  ASSERT_EQ(faults.size(), 1u);
+  EXPECT_EQ(faults[0].field, "optimiser.design_points_per_parameter");
 }

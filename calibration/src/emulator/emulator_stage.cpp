@@ -196,10 +196,14 @@ EmulatorConfirmation confirm(StageObjective& obj, const EmulatorStage& st, const
 }  // namespace
 
 std::size_t emulator_design_points(const OptimiserOptions& o, std::size_t p) {
-  return o.design_points > 0 ? static_cast<std::size_t>(o.design_points) : std::max<std::size_t>(10 * p, 12);
+  if (o.design_points > 0) return static_cast<std::size_t>(o.design_points);
+  if (o.design_points_per_parameter > 0) return std::max<std::size_t>(static_cast<std::size_t>(o.design_points_per_parameter) * p, p + 3);
+  return std::max<std::size_t>(10 * p, 12);
 }
 std::size_t emulator_wave_points(const OptimiserOptions& o, std::size_t p) {
-  return o.wave_points > 0 ? static_cast<std::size_t>(o.wave_points) : std::max<std::size_t>(4 * p, 6);
+  if (o.wave_points > 0) return static_cast<std::size_t>(o.wave_points);
+  if (o.wave_points_per_parameter > 0) return std::max<std::size_t>(static_cast<std::size_t>(o.wave_points_per_parameter) * p, 3);
+  return std::max<std::size_t>(4 * p, 6);
 }
 std::size_t emulator_max_sets(const OptimiserOptions& o, std::size_t p) {
   return o.max_evaluations > 0 ? static_cast<std::size_t>(o.max_evaluations)

@@ -25,7 +25,8 @@ std::set<std::string> allowed_optimiser_keys(const std::string& method) {
   if (method == "lm") k.insert({"xtol", "ftol"});
   if (method == "global") k.insert({"points", "design", "local", "xtol", "ftol", "initial_step"});
   if (method == "emulator")
-    k.insert({"design", "design_points", "wave_points", "budget_runs", "specimens", "confirm_sets", "interval_tolerance"});
+    k.insert({"design", "design_points", "wave_points", "design_points_per_parameter", "wave_points_per_parameter", "budget_runs",
+              "specimens", "confirm_sets", "interval_tolerance"});
   return k;
 }
 
@@ -82,6 +83,12 @@ OptimiserOptions parse_optimiser(const nlohmann::json& j, const std::string& fil
   if (allowed.count("design_points")) {
     count("design_points", o.design_points);
     count("wave_points", o.wave_points);
+    count("design_points_per_parameter", o.design_points_per_parameter);
+    count("wave_points_per_parameter", o.wave_points_per_parameter);
+    for (const char* fixed : {"design_points", "wave_points"})
+      if (j.contains(fixed) && j.contains(std::string(fixed) + "_per_parameter"))
+        fault(std::string(".") + fixed + "_per_parameter",
+              std::string("give either ") + fixed + " (a count) or " + fixed + "_per_parameter (a count per free parameter), not both");
     count("budget_runs", o.budget_runs);
     count("confirm_sets", o.confirm_sets);
     positive("interval_tolerance", o.interval_tolerance, 1.0);
@@ -117,6 +124,8 @@ nlohmann::json optimiser_to_json(const OptimiserOptions& o) {
     j["design"] = o.design;
     if (o.design_points) j["design_points"] = o.design_points;
     if (o.wave_points) j["wave_points"] = o.wave_points;
+    if (o.design_points_per_parameter) j["design_points_per_parameter"] = o.design_points_per_parameter;
+    if (o.wave_points_per_parameter) j["wave_points_per_parameter"] = o.wave_points_per_parameter;
     if (o.budget_runs) j["budget_runs"] = o.budget_runs;
     j["specimens"] = o.specimens;
     j["confirm_sets"] = o.confirm_sets;

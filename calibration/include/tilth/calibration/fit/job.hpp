@@ -38,6 +38,9 @@ struct LossOptions {
 // max_evaluations (parameter sets in all, design and waves; default design + 4 waves) and:
 //   design_points   runs of the first design                                      (max(10 p, 12))
 //   wave_points     runs added per refinement wave where the posterior is           (max(4 p, 6))
+//   design_points_per_parameter, wave_points_per_parameter: the same as k·p (design at
+//                   least p + 3, waves at least 3), for a job whose candidates' joint fits
+//                   (the diagnosis through designs) have different p           (none)
 //   budget_runs     DEM runs in all, confirmation included (caps max_evaluations)   (none)
 //   specimens       fresh: each parameter set on its own specimens, so the emulator
 //                   learns the mean over packings | common: every set on the job's  (fresh)
@@ -56,6 +59,8 @@ struct OptimiserOptions {
   std::string local = "bobyqa";
   int design_points = 0;      // 0 → max(10 p, 12)
   int wave_points = 0;        // 0 → max(4 p, 6)
+  int design_points_per_parameter = 0;  // 0 → design_points' rule
+  int wave_points_per_parameter = 0;    // 0 → wave_points' rule
   int budget_runs = 0;        // 0 → no cap beyond max_evaluations
   std::string specimens = "fresh";
   int confirm_sets = 2;
