@@ -8,11 +8,13 @@
 // start refit_start.hpp tries next), and a refit budget of one Jacobian.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 
 #include "test_diag_support.hpp"
 #include "test_simulator_wrappers.hpp"
 #include "tilth/calibration/diagnosis/add_effect.hpp"
+#include "tilth/calibration/diagnosis/design_test.hpp"
 #include "tilth/calibration/diagnosis/diagnosis.hpp"
 #include "tilth/calibration/simulation.hpp"
 
@@ -99,4 +101,45 @@ TEST(AddedEffectsCompared, TheRefitsDecideAndAFailedRefitIsNeverBest) {
   // A second parameter costs ln n: an equal fit with two parameters ranks below one with one.
   const AddedComparison d = compare_added_effects({result("two", 2, 10.0, 30.0), result("one", 1, 10.0, 30.0)});
   EXPECT_EQ(d.order[0], 1u);
+}
+
+// Through designs each refit's SS is a confirmation on a few fresh specimens: a runner-up whose
+// confirmation ends lower only within the scatter of the two confirmations does not displace the
+// diagnosis's first; beyond that scatter it does. Independent expectation: the confirmed
+// difference's sd from the points' own prediction errors (confirmed_drop).
+TEST(AddedEffectsCompared, ThroughDesignsALowerConfirmationWinsOnlyBeyondItsScatter) {
+  // Six points, σ 1; the first's refit misses each by 0.96 (SS 5.5), the runner-up's by 0.85 (SS 4.3).
+  auto result = [](const std::string& name, double miss, double prediction_se) {
+    AddEffectResult r;
+    r.effect = name;
+    r.start.chosen = "design";
+    r.rows_n = r.rows_n_after = 6;
+    r.rows_ss_before = 35.0;
+    for (int i = 0; i < 6; ++i) {
+      PointResult p;
+      p.measured = 10.0;
+      p.sigma = 1.0;
+      p.prediction_se = prediction_se;
+      p.prediction = 10.0 + miss * std::sqrt(1.0 + prediction_se * prediction_se);
+      r.fit.points.push_back(p);
+    }
+    r.rows_ss_after = 6.0 * miss * miss;
+    r.actual_drop = r.rows_ss_before - r.rows_ss_after;
+    r.effect_parameters.resize(1);
+    return r;
+  };
+  // Confirmations as scattered as the reduced soil bin's (a run's scatter 1.2 σ over two sets).
+  const std::vector<AddEffectResult> noisy = {result("damping_line", 0.957, 0.85), result("rolling_resistance", 0.849, 0.85)};
+  const ConfirmedDrop d = confirmed_drop(noisy[0].fit, noisy[1].fit);
+  ASSERT_LT(d.drop, kConfirmZ * d.sd) << "the construction needs a difference within the scatter";
+  const AddedComparison kept = compare_added_effects(noisy);
+  EXPECT_EQ(noisy[kept.order[0]].effect, "damping_line");
+  EXPECT_NE(kept.finding.find("does not tell them apart"), std::string::npos) << kept.finding;
+  // Quiet confirmations: the same SS difference now exceeds their scatter, and the refits decide.
+  const std::vector<AddEffectResult> quiet = {result("damping_line", 0.957, 0.02), result("rolling_resistance", 0.849, 0.02)};
+  const ConfirmedDrop dq = confirmed_drop(quiet[0].fit, quiet[1].fit);
+  ASSERT_GT(dq.drop, kConfirmZ * dq.sd);
+  const AddedComparison moved = compare_added_effects(quiet);
+  EXPECT_EQ(quiet[moved.order[0]].effect, "rolling_resistance");
+  EXPECT_NE(moved.finding.find("refitted, rolling_resistance fits best"), std::string::npos) << moved.finding;
 }

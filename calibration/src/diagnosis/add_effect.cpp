@@ -299,7 +299,31 @@ AddedComparison compare_added_effects(const std::vector<AddEffectResult>& result
     failed.push_back(r.refit_worse_than_baseline());
   }
   const std::size_t lowest = c.order.empty() ? 0 : c.order.front();
-  const bool moved = prefer_unstretched(c.order, c.delta_bic, stretched, failed) < results.size();
+  bool moved = prefer_unstretched(c.order, c.delta_bic, stretched, failed) < results.size();
+  // Through designs each refit is its candidate's emulator fit, its weighted SS that of a
+  // confirmation on a few fresh specimens. A lower confirmed SS overturns the diagnosis's order
+  // (results[0] is its first: the likelihood ratio over the whole design) only beyond the scatter
+  // of those confirmations (confirmed_drop, the gate the diagnosis applies to each drop).
+  // Measured on the reduced reproduction's emulator plan: confirmed SS 4.33 with rolling
+  // resistance against 5.51 with the planted damping line, whose emulator drop was 51.6 against 20.2.
+  std::string within_scatter;
+  const bool by_designs = !results.empty() && std::all_of(results.begin(), results.end(), [](const AddEffectResult& r) {
+    return r.start.chosen == "design";
+  });
+  if (by_designs && !moved && c.order.size() >= 2 && c.order.front() != 0 && !failed[0]) {
+    const std::size_t lower = c.order.front();
+    const ConfirmedDrop d = confirmed_drop(results[0].fit, results[lower].fit);
+    if (!(d.drop > kConfirmZ * d.sd)) {
+      c.order.erase(std::find(c.order.begin(), c.order.end(), std::size_t{0}));
+      c.order.insert(c.order.begin(), 0);
+      within_scatter = fmt::format(
+          "refitted, {}'s confirmation ends lower than {}'s (weighted SS {:.4g} against {:.4g}), by {:.3g}, within "
+          "{:.3g} times the {:.3g} scatter of the two confirmations, so the DEM does not tell them apart and {}, first "
+          "through the designs (its emulator fit's drop {:.4g} against {:.4g}), is kept",
+          results[lower].effect, results[0].effect, results[lower].rows_ss_after, results[0].rows_ss_after, d.drop,
+          kConfirmZ, d.sd, results[0].effect, results[0].predicted_drop, results[lower].predicted_drop);
+    }
+  }
   c.markdown = "| effect | parameters | weighted SS after (tested rows) | RMS after | actual drop | predicted drop | "
                "ΔBIC of the refit | |\n|---|---|---|---|---|---|---|---|\n";
   for (std::size_t k = 0; k < c.order.size(); ++k) {
@@ -316,7 +340,9 @@ AddedComparison compare_added_effects(const std::vector<AddEffectResult>& result
                               : r.stretched.empty()           ? ""
                                                               : "stretched to its limit");
   }
-  if (moved) {
+  if (!within_scatter.empty()) {
+    c.finding = within_scatter;
+  } else if (moved) {
     const AddEffectResult& best = results[c.order[0]];
     const AddEffectResult& low = results[lowest];
     c.finding = fmt::format(

@@ -119,6 +119,13 @@ std::vector<std::vector<double>> EmulatorLikelihood::data_only_jacobian(const st
     for (double& x : g) x /= sigma_[i];
     J.push_back(std::move(g));
   }
+  // A prior is earlier data (the static stage's E_c), not model scatter: it stays in the bound, so
+  // a fit's half-width is never below what the data and its priors allow.
+  for (const auto& t : priors_) {
+    std::vector<double> row(u.size(), 0.0);
+    row[t.index] = t.spec->dtheta_du(t.spec->from_unit(u[t.index])) / t.spec->prior->sd;
+    J.push_back(std::move(row));
+  }
   return J;
 }
 

@@ -377,7 +377,7 @@ void set_data_only_half_widths(const ParameterSpace& fs, const ParameterMap& cur
 }
 
 // Per free parameter, the 95% half-width the data alone allow (the Cramér–Rao bound): the
-// information of the model's mean sensitivities weighed by the data's σ only. J_whitened has rows
+// information of the model's mean sensitivities weighed by the data's σ only, and the priors'. J_whitened has rows
 // ∂r_i/∂u_j with r_i whitened by √(σ_i² + se_i²) (se from `predictions`), then any prior rows.
 void set_data_only_half_widths(const Job& job, const ParameterSpace& fs, const ParameterMap& current,
                                const std::vector<std::string>& cols, const std::vector<std::vector<double>>& J_whitened,
@@ -393,6 +393,8 @@ void set_data_only_half_widths(const Job& job, const ParameterSpace& fs, const P
     for (double& x : row) x *= std::sqrt((s2 + se2) / s2);
     Jd.push_back(std::move(row));
   }
+  // The prior rows stay as they are: a prior is earlier data, not model scatter.
+  for (std::size_t i = points.size(); i < J_whitened.size(); ++i) Jd.push_back(J_whitened[i]);
   set_data_only_half_widths(fs, current, cols, Jd, res);
 }
 

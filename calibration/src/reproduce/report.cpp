@@ -363,8 +363,12 @@ nlohmann::json reproduction_json(const Reproduction& r) {
   else findings.push_back("The diagnosis of the baseline ranks no registered effect.");
   // plan diagnosis.add "best": the runners-up refitted beside the first, and which refit was kept.
   if (!r.also_refitted.empty()) {
+    // Every effect refitted beside the first, whichever refit was kept.
+    std::vector<std::string> refitted = r.also_refitted;
+    refitted.push_back(r.effect);
     std::string others;
-    for (const auto& e : r.also_refitted) others += (others.empty() ? "'" : ", '") + e + "'";
+    for (const auto& e : refitted)
+      if (e != top) others += (others.empty() ? "'" : ", '") + e + "'";
     std::string how = r.settle_finding;
     if (!how.empty()) how[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(how[0])));
     findings.push_back("The diagnosis did not settle the order of '" + top + "' against " + others +

@@ -64,8 +64,8 @@ class EmulatorLikelihood {
   // Rows ∂r_i/∂u_j of the whitened residuals r_i = (y_i − m_i)/√(σ_i² + v_i), then the priors':
   // the Gauss–Newton information JᵀJ is the Laplace approximation's (covariance.hpp takes it).
   std::vector<std::vector<double>> whitened_jacobian(const std::vector<double>& u) const;
-  // Rows ∂m_i/∂u_j / σ_i: the information the data alone would give with the simulator known
-  // exactly (the Cramér–Rao bound of the parameters).
+  // Rows ∂m_i/∂u_j / σ_i, then the priors': the information the data (and the priors, earlier
+  // data) would give with the simulator known exactly (the Cramér–Rao bound of the parameters).
   std::vector<std::vector<double>> data_only_jacobian(const std::vector<double>& u) const;
   // The posterior mode: BOBYQA on the emulator from each start, the best kept.
   std::vector<double> mode(const std::vector<std::vector<double>>& starts) const;

@@ -65,8 +65,8 @@ struct FittedParameter {
   double interval_lo = 0, interval_hi = 0;
   bool identified = true, at_bound = false;
   // The 95% half-width the data alone allow: the Cramér–Rao bound from the data's σ and the
-  // model's mean sensitivities, with no model scatter (delta method, physical units). NaN when
-  // the parameter is not free or the data give it no information.
+  // model's mean sensitivities and the job's priors, with no model scatter (delta method, physical
+  // units). NaN when the parameter is not free or the data give it no information.
   double data_only_half_width = std::numeric_limits<double>::quiet_NaN();
 };
 
