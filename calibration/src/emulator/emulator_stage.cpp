@@ -340,7 +340,15 @@ EmulatorStage run_emulator_stage(StageObjective& obj, const Job& job, const std:
                           ": its errors there are larger than it states (rms standardised error above " +
                           nlohmann::json(kLooMaxRms).dump() + " or over 10% beyond 3); widen design_points or check those runs");
   }
-  if (!st.confirmation.agrees)
+  // A confirmation point whose every set failed cannot agree; it is named apart from a χ² miss.
+  std::string lost;
+  for (std::size_t i = 0; i < st.confirmation.dem.size(); ++i)
+    if (!st.confirmation.dem[i].ok) lost += (lost.empty() ? "" : ", ") + obj.point_names().at(i) + " (" + st.confirmation.dem[i].error + ")";
+  if (!lost.empty())
+    st.findings.push_back("the confirmation at the fitted point has no DEM value at " + lost +
+                          "; the fit has no prediction there, and the other points' confirmation gives chi2 " +
+                          nlohmann::json(st.confirmation.chi2).dump() + ", p " + nlohmann::json(st.confirmation.p_value).dump());
+  else if (!st.confirmation.agrees)
     st.findings.push_back("the DEM at the fitted point disagrees with the emulator (chi2 " +
                           nlohmann::json(st.confirmation.chi2).dump() + ", p " + nlohmann::json(st.confirmation.p_value).dump() +
                           "): the emulator is off there; add runs (wave_points, max_evaluations) or treat the fit with care");
