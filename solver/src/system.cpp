@@ -355,6 +355,7 @@ void System::compute_forces(const std::function<void(double&)>* lap) {
   }
   prepare_wall_forces();
   const int nt = threads();
+  if (touching_buf_.size() < static_cast<std::size_t>(nt)) touching_buf_.resize(static_cast<std::size_t>(nt));
   if (parts_.empty()) {
     // One parallel region, no barrier between the ball-ball and ball-wall loops (both only add
     // into the thread's own buffer).

@@ -28,6 +28,13 @@ struct PairField {
   bool odd = false;  // sign flips when a and b swap
 };
 
+// Scratch of the ball–ball force kernel (pair_forces.cpp): one touching pair of a thread's chunk,
+// with the number of its owner group in the chunk and its squared centre distance.
+struct TouchingPair {
+  std::uint32_t p, run;
+  double d2;
+};
+
 struct PairList {
   std::vector<std::uint32_t> a, b;  // slots; pairs grouped by a
   std::vector<Vec3> fs;             // shear spring force on b [N]

@@ -178,6 +178,7 @@ class System {
   std::vector<std::vector<Vec3>> wall_ref_;         // wall vertices / point at the last rebuild
   std::vector<std::uint32_t> index_of_id_;
   std::vector<std::vector<std::array<std::uint32_t, 2>>> build_buf_;  // per-thread pair buffers
+  std::vector<std::vector<TouchingPair>> touching_buf_;               // per-thread force-kernel scratch
   double max_disp_ = 0.0;                           // max ball displacement since rebuild
   double time_ = 0.0, dt_ = 0.0, skin_ = 0.0, range_ = 0.0;
   std::int64_t step_ = 0, rebuilds_ = 0;
