@@ -16,6 +16,7 @@ struct Grid {
   double h = 1.0;
   int nx = 1, ny = 1, nz = 1;
   std::vector<std::uint32_t> start, items;  // CSR: balls of cell c
+  std::vector<std::uint32_t> cell_id, fill;  // scratch of build()
 
   int clampi(double v, int n) const {
     const int k = static_cast<int>(std::floor(v));
@@ -50,7 +51,7 @@ struct Grid {
     nz = static_cast<int>(std::floor((hi.z() - lo.z()) / h)) + 1;
     const std::size_t nc = static_cast<std::size_t>(nx) * ny * nz;
     start.assign(nc + 1, 0);
-    std::vector<std::uint32_t> cell_id(n);
+    cell_id.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
       const auto c = cell_of(x[i]);
       cell_id[i] = static_cast<std::uint32_t>(index(c[0], c[1], c[2]));
@@ -58,7 +59,7 @@ struct Grid {
     }
     for (std::size_t c = 0; c < nc; ++c) start[c + 1] += start[c];
     items.resize(n);
-    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    fill.assign(start.begin(), start.end() - 1);
     for (std::size_t i = 0; i < n; ++i) items[fill[cell_id[i]]++] = static_cast<std::uint32_t>(i);
   }
 };
@@ -71,15 +72,55 @@ struct OldPairs {
   std::vector<std::uint8_t> flags;
   std::vector<std::uint32_t> bucket_start, bucket;  // by min(ida, idb)
   std::vector<std::uint8_t> used;
+  void clear() {
+    ida.clear();
+    idb.clear();
+    fs.clear();
+    fn.clear();
+    extra.clear();
+    flags.clear();
+  }
 };
+
+struct OldWall {
+  std::uint32_t id, wall;
+  std::int32_t tri;
+  Vec3 fs;
+};
+
+struct Cand {
+  std::uint32_t ball, wall;
+  std::int32_t tri;
+};
+
+// Everything rebuild() needs besides the System's own state. A moving tool makes a rebuild every few
+// dozen steps; fresh buffers of a few MB each time came from new pages (mmap and page faults) and
+// took as long as the pair search. One instance per calling thread, so Systems stepped by different
+// threads never share it; parallel regions below use it through a reference taken outside them.
+struct RebuildScratch {
+  Grid sort_grid, grid;
+  OldPairs old;
+  std::vector<OldWall> old_wall;
+  std::vector<Cand> cands;
+  std::vector<Vec3> cell_x;         // positions in the grid's cell order (the pair search streams them)
+  std::vector<double> cell_r;       // radii in the same order
+  std::vector<std::uint32_t> fill;  // CSR fill pointers
+};
+
+RebuildScratch& rebuild_scratch() {
+  static thread_local RebuildScratch s;
+  return s;
+}
 
 }  // namespace
 
 void System::rebuild(bool resort) {
   const std::size_t n = balls.size();
   const int stride = pairs_.extra_stride();
+  RebuildScratch& scratch = rebuild_scratch();
   // 1. Save live history keyed by ids.
-  OldPairs old;
+  OldPairs& old = scratch.old;
+  old.clear();
   for (std::size_t p = 0; p < pairs_.size(); ++p) {
     if (pairs_.flags[p] == 0) continue;
     old.ida.push_back(balls.id[pairs_.a[p]]);
@@ -89,12 +130,8 @@ void System::rebuild(bool resort) {
     old.flags.push_back(pairs_.flags[p]);
     old.extra.insert(old.extra.end(), pairs_.extra_of(p), pairs_.extra_of(p) + stride);
   }
-  struct OldWall {
-    std::uint32_t id, wall;
-    std::int32_t tri;
-    Vec3 fs;
-  };
-  std::vector<OldWall> old_wall;
+  std::vector<OldWall>& old_wall = scratch.old_wall;
+  old_wall.clear();
   for (std::size_t k = 0; k < wall_contacts_.size(); ++k)
     if (wall_contacts_.touching[k])
       old_wall.push_back({balls.id[wall_contacts_.ball[k]], wall_contacts_.wall[k], wall_contacts_.tri[k], wall_contacts_.fs[k]});
@@ -105,15 +142,23 @@ void System::rebuild(bool resort) {
 
   // 2. Optional spatial re-sort for cache locality (order of grid cells).
   if (resort) {
-    Grid g;
+    Grid& g = scratch.sort_grid;
     g.build(balls.x, cell);
     balls.permute(g.items);
   }
   rebuild_index();
 
   // 3. Pairs.
-  Grid grid;
+  Grid& grid = scratch.grid;
   grid.build(balls.x, cell);
+  std::vector<Vec3>& cx = scratch.cell_x;
+  std::vector<double>& cr = scratch.cell_r;
+  cx.resize(n);
+  cr.resize(n);
+  for (std::size_t q = 0; q < n; ++q) {
+    cx[q] = balls.x[grid.items[q]];
+    cr[q] = balls.r[grid.items[q]];
+  }
   // Half stencil: the ball's own cell (partners of higher slot only) and 13 forward cells, so each
   // pair is seen once. One pass: each thread fills its own buffer for a contiguous range of balls;
   // the buffers are concatenated in thread order, which is the serial order.
@@ -139,21 +184,19 @@ void System::rebuild(bool resort) {
       const int kz = static_cast<int>(cc / (static_cast<std::size_t>(grid.nx) * static_cast<std::size_t>(grid.ny)));
       for (std::uint32_t q = grid.start[cc]; q < grid.start[cc + 1]; ++q) {
         const std::uint32_t i = grid.items[q];
-        const Vec3 xi = balls.x[i];
-        const double ri = balls.r[i] + reach;
+        const Vec3 xi = cx[q];
+        const double ri = cr[q] + reach;
         for (std::uint32_t u = q + 1; u < grid.start[cc + 1]; ++u) {
-          const std::uint32_t j = grid.items[u];
-          const double cut = ri + balls.r[j];
-          if ((balls.x[j] - xi).squaredNorm() < cut * cut) buf.push_back({i, j});
+          const double cut = ri + cr[u];
+          if ((cx[u] - xi).squaredNorm() < cut * cut) buf.push_back({i, grid.items[u]});
         }
         for (const auto& o : kForward) {
           const int ax = kx + o[0], ay = ky + o[1], az = kz + o[2];
           if (ax < 0 || ax >= grid.nx || ay < 0 || ay >= grid.ny || az >= grid.nz) continue;
           const std::size_t nc = grid.index(ax, ay, az);
           for (std::uint32_t u = grid.start[nc]; u < grid.start[nc + 1]; ++u) {
-            const std::uint32_t j = grid.items[u];
-            const double cut = ri + balls.r[j];
-            if ((balls.x[j] - xi).squaredNorm() < cut * cut) buf.push_back({i, j});
+            const double cut = ri + cr[u];
+            if ((cx[u] - xi).squaredNorm() < cut * cut) buf.push_back({i, grid.items[u]});
           }
         }
       }
@@ -183,7 +226,8 @@ void System::rebuild(bool resort) {
   for (std::size_t k = 0; k + 1 < old.bucket_start.size(); ++k) old.bucket_start[k + 1] += old.bucket_start[k];
   old.bucket.resize(nold);
   {
-    std::vector<std::uint32_t> fill(old.bucket_start.begin(), old.bucket_start.end() - 1);
+    std::vector<std::uint32_t>& fill = scratch.fill;
+    fill.assign(old.bucket_start.begin(), old.bucket_start.end() - 1);
     for (std::size_t e = 0; e < nold; ++e) old.bucket[fill[std::min(old.ida[e], old.idb[e])]++] = static_cast<std::uint32_t>(e);
   }
   old.used.assign(nold, 0);
@@ -236,7 +280,8 @@ void System::rebuild(bool resort) {
   for (std::size_t i = 0; i < n; ++i) pairs_.adj_start[i + 1] += pairs_.adj_start[i];
   pairs_.adj_pair.resize(2 * pairs_.size());
   {
-    std::vector<std::uint32_t> fill(pairs_.adj_start.begin(), pairs_.adj_start.end() - 1);
+    std::vector<std::uint32_t>& fill = scratch.fill;
+    fill.assign(pairs_.adj_start.begin(), pairs_.adj_start.end() - 1);
     for (std::size_t p = 0; p < pairs_.size(); ++p) {
       pairs_.adj_pair[fill[pairs_.a[p]]++] = static_cast<std::uint32_t>(p);
       pairs_.adj_pair[fill[pairs_.b[p]]++] = static_cast<std::uint32_t>(p);
@@ -244,11 +289,8 @@ void System::rebuild(bool resort) {
   }
 
   // 6. Ball–wall candidates.
-  struct Cand {
-    std::uint32_t ball, wall;
-    std::int32_t tri;
-  };
-  std::vector<Cand> cands;
+  std::vector<Cand>& cands = scratch.cands;
+  cands.clear();
   for (std::size_t w = 0; w < walls.size(); ++w) {
     const Wall& wall = walls[w];
     if (wall.kind == WallKind::Plane) {

@@ -28,6 +28,17 @@ const PairField* PairList::field(const std::string& name) const {
 }
 
 void PairList::resize(std::size_t n) {
+  // rebuild() empties the list and refills it: without headroom a list that grows by a few pairs
+  // gets a new block (fresh pages, page faults) at every rebuild.
+  if (n > a.capacity()) {
+    const std::size_t cap = n + n / 4;
+    a.reserve(cap);
+    b.reserve(cap);
+    fs.reserve(cap);
+    fn.reserve(cap);
+    flags.reserve(cap);
+    extra.reserve(cap * static_cast<std::size_t>(stride_));
+  }
   a.resize(n);
   b.resize(n);
   fs.resize(n, Vec3::Zero());
