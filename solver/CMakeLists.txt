@@ -12,5 +12,5 @@ target_include_directories(tilth_solver PUBLIC ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(tilth_solver PUBLIC $<BUILD_INTERFACE:TILTH_VERSION="${PROJECT_VERSION}">)
 # The force kernels never read errno: without -fmath-errno every std::sqrt is the bare instruction,
 # not an instruction plus a test and a library call for negative input (the value is the same IEEE
-# square root, so results stay bit-identical; measured ~10% of a soil-bin step).
-set_source_files_properties(src/pair_forces.cpp src/wall_forces.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# square root, so results stay bit-identical; measured ~10% of the cohesionless soil-bin step).
+set_source_files_properties(src/pair_forces.cpp src/wall_forces.cpp src/bond/bond.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
