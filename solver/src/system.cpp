@@ -230,8 +230,10 @@ void System::integrate_first_half() {
   max_disp_ = std::sqrt(md2);
 }
 
-void System::integrate_second_half() {
-  const std::int64_t n = static_cast<std::int64_t>(balls.size());
+// The second half kick of balls [i0, i1); returns whether any of them moved too far or became NaN.
+// Runs inside the force evaluation's last parallel region, after its barrier (it reads every
+// thread's force buffer), so a step forks no extra team for it.
+bool System::kick_chunk(std::size_t i0, std::size_t i1) {
   const double h = 0.5 * dt_;
   const double alpha = options.local_damping;
   const Vec3 g = options.gravity;
@@ -245,9 +247,7 @@ void System::integrate_second_half() {
     bf[k] = sink_.forces(k);
     bt[k] = sink_.torques(k);
   }
-  if (nt > 64) throw std::invalid_argument("options.threads: at most 64");
-#pragma omp parallel for schedule(static) num_threads(threads()) reduction(| : bad)
-  for (std::int64_t i = 0; i < n; ++i) {
+  for (std::size_t i = i0; i < i1; ++i) {
     // sum of the thread buffers in thread order, zeroed for the next evaluation
     Vec3 F = bf[0][i], T = bt[0][i];
     bf[0][i].setZero();
@@ -276,7 +276,7 @@ void System::integrate_second_half() {
     bad |= !(v.squaredNorm() * dt2 <= reach * reach) || !(w.squaredNorm() * dt2 <= 1.0) ||
            !(std::abs(balls.x[i].sum()) < std::numeric_limits<double>::infinity());
   }
-  unstable_ = bad != 0;
+  return bad != 0;
 }
 
 void System::check_stability() const {
@@ -347,9 +347,7 @@ void System::step() {
     rebuild_requested_ = false;
   }
   lap(times_.rebuild);
-  compute_forces(&lap);
-  integrate_second_half();
-  lap(times_.kick);
+  compute_forces(&lap, true);
   time_ += dt_;
   ++step_;
   if (unstable_) check_stability();
@@ -360,7 +358,7 @@ void System::run(std::int64_t n) {
   for (std::int64_t k = 0; k < n; ++k) step();
 }
 
-void System::compute_forces(const std::function<void(double&)>* lap) {
+void System::compute_forces(const std::function<void(double&)>* lap, bool kick) {
   for (auto& w : walls) {
     w.force.setZero();
     w.torque.setZero();
@@ -368,7 +366,24 @@ void System::compute_forces(const std::function<void(double&)>* lap) {
   }
   prepare_wall_forces();
   const int nt = threads();
+  if (sink_.threads() > 64) throw std::invalid_argument("options.threads: at most 64");
   if (touching_buf_.size() < static_cast<std::size_t>(nt)) touching_buf_.resize(static_cast<std::size_t>(nt));
+  int bad = 0;
+  // The region's end: the kick of this thread's balls once every thread's forces are in (`phase`
+  // takes the time up to the barrier).
+  auto kick_in_region = [&](int tid, int n, double& phase) {
+    if (!kick) return;
+#pragma omp barrier
+#pragma omp master
+    if (lap) (*lap)(phase);
+    const std::size_t nb = balls.size();
+    const std::size_t i0 = nb * static_cast<std::size_t>(tid) / static_cast<std::size_t>(n);
+    const std::size_t i1 = nb * static_cast<std::size_t>(tid + 1) / static_cast<std::size_t>(n);
+    if (kick_chunk(i0, i1)) {
+#pragma omp atomic write
+      bad = 1;
+    }
+  };
   if (parts_.empty()) {
     // One parallel region, no barrier between the ball-ball and ball-wall loops (both only add
     // into the thread's own buffer).
@@ -377,8 +392,9 @@ void System::compute_forces(const std::function<void(double&)>* lap) {
       const int tid = omp_get_thread_num(), n = omp_get_num_threads();
       pair_forces_chunk(tid, n);
       wall_forces_chunk(tid, n);
+      kick_in_region(tid, n, times_.pair_forces);
     }
-    if (lap) (*lap)(times_.pair_forces);
+    if (lap) (*lap)(kick ? times_.kick : times_.pair_forces);
   } else {
 #pragma omp parallel num_threads(nt)
     pair_forces_chunk(omp_get_thread_num(), omp_get_num_threads());
@@ -386,10 +402,16 @@ void System::compute_forces(const std::function<void(double&)>* lap) {
     for (auto& p : parts_) p->add_forces(*this, sink_);
     if (lap) (*lap)(times_.parts);
 #pragma omp parallel num_threads(nt)
-    wall_forces_chunk(omp_get_thread_num(), omp_get_num_threads());
+    {
+      const int tid = omp_get_thread_num(), n = omp_get_num_threads();
+      wall_forces_chunk(tid, n);
+      kick_in_region(tid, n, times_.wall_forces);
+    }
+    if (lap) (*lap)(kick ? times_.kick : times_.wall_forces);
   }
   wall_totals();
   if (lap) (*lap)(times_.wall_forces);
+  if (kick) unstable_ = bad != 0;
 }
 
 std::size_t System::touching_pairs() const {

@@ -13,7 +13,10 @@
 # example's. tilth runs with 2 OpenMP threads (`tilth bench soilbin --threads 2`), LIGGGHTS with
 # `mpirun --allow-run-as-root -np 2`. The runs alternate (tilth seed 1, LIGGGHTS seed 1, tilth seed 2, ...)
 # so both codes see the same machine load; they never run at the same time (that would put four
-# threads on two cores). Throughput = 10,000 x cut steps / cut-phase wall time. The mean horizontal
+# threads on two cores). The machine is shared, so both codes sleep rather than spin while they wait
+# for each other's threads or ranks (OMP_WAIT_POLICY=passive for tilth, OMPI_MCA_mpi_yield_when_idle=1
+# for LIGGGHTS; set either to override): under another job's load a spinning waiter burns the core
+# its partner needs, which slowed both codes 5-20x in a measurement that had nothing to do with them. Throughput = 10,000 x cut steps / cut-phase wall time. The mean horizontal
 # tool force is taken over the last 0.3 m of travel: every step in tilth, every 100th step (thermo) in
 # LIGGGHTS. Acceptance (issue 2): tilth cut throughput >= 1.25 x LIGGGHTS's; mean force within 20%.
 set -euo pipefail
@@ -54,12 +57,12 @@ echo "machine: $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)" >&2
 echo "tilth scenario: $SCENARIO (shipped example of in.soilbin); LIGGGHTS input: $inputs/in.soilbin" >&2
 for s in $SEEDS; do
   echo "seed $s: tilth ..." >&2
-  OMP_PROC_BIND=${OMP_PROC_BIND:-false} "$TILTH" bench soilbin --scenario "$SCENARIO" --threads 2 --seed "$s" --settle-steps "$SETTLE" \
+  OMP_PROC_BIND=${OMP_PROC_BIND:-false} OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive} "$TILTH" bench soilbin --scenario "$SCENARIO" --threads 2 --seed "$s" --settle-steps "$SETTLE" \
     --cut-steps "$CUT" --v "$V" --c "$C" > "$work/tilth_$s.json"
   echo "seed $s: liggghts ..." >&2
   sed -e "s/32452843/$(pdd_seed "$s")/; s/32452867/$(ins_seed "$s")/; s/^thermo[[:space:]]\+1000[[:space:]]*$/thermo 100/" \
     "$inputs/in.soilbin" > "$work/in.soilbin.$s"
-  (cd "$work" && mpirun --allow-run-as-root -np 2 liggghts -var settle "$SETTLE" -var cut "$CUT" -var c "$C" \
+  (cd "$work" && OMPI_MCA_mpi_yield_when_idle=${OMPI_MCA_mpi_yield_when_idle:-1} mpirun --allow-run-as-root -np 2 liggghts -var settle "$SETTLE" -var cut "$CUT" -var c "$C" \
      -var v "$V" -in "in.soilbin.$s" -log "log_$s.lammps" > "screen_$s.txt" 2>&1) || {
     echo "compare_liggghts: liggghts failed (see $work/log_$s.lammps)" >&2; exit 1; }
 done

@@ -155,13 +155,15 @@ class System {
   void rebuild(bool resort);
   void build_pairs(const std::vector<std::uint32_t>& old_ida, const std::vector<std::uint32_t>& old_idb);
   void build_wall_candidates();
-  void compute_forces(const std::function<void(double&)>* lap = nullptr);
+  // Forces of the current state into the thread buffers; with `kick`, also the second half kick
+  // (which takes them out of the buffers).
+  void compute_forces(const std::function<void(double&)>* lap = nullptr, bool kick = false);
   void pair_forces_chunk(int tid, int nt);
   void prepare_wall_forces();
   void wall_forces_chunk(int tid, int nt);
   void wall_totals();
   void integrate_first_half();
-  void integrate_second_half();
+  bool kick_chunk(std::size_t i0, std::size_t i1);
   bool needs_rebuild() const;
   void move_walls();
   void check_stability() const;
