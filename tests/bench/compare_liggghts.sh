@@ -3,6 +3,7 @@
 #
 #   tests/bench/compare_liggghts.sh            # 3 seeds each, 25000 settle + 12500 cut steps, v 1 m/s, c 5 Ns/m
 #   SEEDS="1" SETTLE=5000 CUT=2500 tests/bench/compare_liggghts.sh   # a quick look
+#   THREADS=1 tests/bench/compare_liggghts.sh  # one thread against one rank (no waiting on a partner)
 #
 # The LIGGGHTS side is tests/bench/liggghts/ (in.soilbin and make_tool_stl.py, the tool it cuts
 # with); runs are written to out/bench_liggghts/ (WORK=... to change).
@@ -10,13 +11,13 @@
 # tilth runs the SHIPPED example solver/scenarios/soilbin_liggghts.json (the in.soilbin work: same
 # balls, box, contact law, dt, skin, insertion region, settle/cut steps, blade pose and speed; passed
 # explicitly with --scenario, override with SCENARIO=...), so the mean draft compared here is that
-# example's. tilth runs with 2 OpenMP threads (`tilth bench soilbin --threads 2`), LIGGGHTS with
-# `mpirun --allow-run-as-root -np 2`. The runs alternate (tilth seed 1, LIGGGHTS seed 1, tilth seed 2, ...)
+# example's. tilth runs with THREADS (default 2) OpenMP threads (`tilth bench soilbin --threads 2`), LIGGGHTS with
+# as many ranks (`mpirun --allow-run-as-root -np 2`). The runs alternate (tilth seed 1, LIGGGHTS seed 1, tilth seed 2, ...)
 # so both codes see the same machine load; they never run at the same time (that would put four
 # threads on two cores). The machine is shared, so both codes sleep rather than spin while they wait
 # for each other's threads or ranks (OMP_WAIT_POLICY=passive for tilth, OMPI_MCA_mpi_yield_when_idle=1
 # for LIGGGHTS; set either to override): under another job's load a spinning waiter burns the core
-# its partner needs, which slowed both codes 5-20x in a measurement that had nothing to do with them. Throughput = 10,000 x cut steps / cut-phase wall time. The mean horizontal
+# its partner needs (beside a 2-thread job, tilth's cut ran 20x slower spinning than sleeping). Throughput = 10,000 x cut steps / cut-phase wall time. The mean horizontal
 # tool force is taken over the last 0.3 m of travel: every step in tilth, every 100th step (thermo) in
 # LIGGGHTS. Acceptance (issue 2): tilth cut throughput >= 1.25 x LIGGGHTS's; mean force within 20%.
 set -euo pipefail
@@ -28,6 +29,7 @@ CUT="${CUT:-12500}"
 V="${V:-1.0}"
 C="${C:-5}"
 SEEDS="${SEEDS:-1 2 3}"
+THREADS="${THREADS:-2}"  # tilth's OpenMP threads and LIGGGHTS's MPI ranks
 WINDOW="${WINDOW:-0.3}"
 SCENARIO="${SCENARIO:-$repo/solver/scenarios/soilbin_liggghts.json}"
 # The LIGGGHTS input and the tool generator, shipped beside this script.
@@ -57,12 +59,12 @@ echo "machine: $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)" >&2
 echo "tilth scenario: $SCENARIO (shipped example of in.soilbin); LIGGGHTS input: $inputs/in.soilbin" >&2
 for s in $SEEDS; do
   echo "seed $s: tilth ..." >&2
-  OMP_PROC_BIND=${OMP_PROC_BIND:-false} OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive} "$TILTH" bench soilbin --scenario "$SCENARIO" --threads 2 --seed "$s" --settle-steps "$SETTLE" \
+  OMP_PROC_BIND=${OMP_PROC_BIND:-false} OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive} "$TILTH" bench soilbin --scenario "$SCENARIO" --threads "$THREADS" --seed "$s" --settle-steps "$SETTLE" \
     --cut-steps "$CUT" --v "$V" --c "$C" > "$work/tilth_$s.json"
   echo "seed $s: liggghts ..." >&2
   sed -e "s/32452843/$(pdd_seed "$s")/; s/32452867/$(ins_seed "$s")/; s/^thermo[[:space:]]\+1000[[:space:]]*$/thermo 100/" \
     "$inputs/in.soilbin" > "$work/in.soilbin.$s"
-  (cd "$work" && OMPI_MCA_mpi_yield_when_idle=${OMPI_MCA_mpi_yield_when_idle:-1} mpirun --allow-run-as-root -np 2 liggghts -var settle "$SETTLE" -var cut "$CUT" -var c "$C" \
+  (cd "$work" && OMPI_MCA_mpi_yield_when_idle=${OMPI_MCA_mpi_yield_when_idle:-1} mpirun --allow-run-as-root -np "$THREADS" liggghts -var settle "$SETTLE" -var cut "$CUT" -var c "$C" \
      -var v "$V" -in "in.soilbin.$s" -log "log_$s.lammps" > "screen_$s.txt" 2>&1) || {
     echo "compare_liggghts: liggghts failed (see $work/log_$s.lammps)" >&2; exit 1; }
 done
