@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "list_capacity.hpp"
+
 namespace tilth::solver {
 
 int PairList::add_field(const std::string& name, int width, bool odd) {
@@ -28,15 +30,9 @@ const PairField* PairList::field(const std::string& name) const {
 }
 
 void PairList::resize(std::size_t n) {
-  // rebuild() empties the list and refills it: without headroom a list that grows by a few pairs
-  // gets a new block (fresh pages, page faults) at every rebuild.
-  if (n > a.capacity()) {
-    const std::size_t cap = n + n / 4;
-    a.reserve(cap);
-    b.reserve(cap);
-    fs.reserve(cap);
-    fn.reserve(cap);
-    flags.reserve(cap);
+  if (n > a.capacity()) {  // see list_capacity.hpp
+    const std::size_t cap = detail::with_headroom(n);
+    detail::reserve_all(cap, a, b, fs, fn, flags);
     extra.reserve(cap * static_cast<std::size_t>(stride_));
   }
   a.resize(n);

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "list_capacity.hpp"
+
 namespace tilth::solver {
 
 namespace {
@@ -17,19 +19,8 @@ constexpr double kAssumedContacts = 12.0;
 }  // namespace
 
 void WallContacts::resize(std::size_t n) {
-  // Headroom, as in PairList::resize: rebuild() empties and refills the list.
-  if (n > ball.capacity()) {
-    const std::size_t cap = n + n / 4;
-    ball.reserve(cap);
-    wall.reserve(cap);
-    tri.reserve(cap);
-    fs.reserve(cap);
-    touching.reserve(cap);
-    force.reserve(cap);
-    point.reserve(cap);
-    feature.reserve(cap);
-    overlap.reserve(cap);
-  }
+  if (n > ball.capacity())  // see list_capacity.hpp
+    detail::reserve_all(detail::with_headroom(n), ball, wall, tri, fs, touching, force, point, feature, overlap);
   ball.resize(n);
   wall.resize(n);
   tri.resize(n);
