@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "list_capacity.hpp"
+
 namespace tilth::solver {
 
 int PairList::add_field(const std::string& name, int width, bool odd) {
@@ -28,6 +30,11 @@ const PairField* PairList::field(const std::string& name) const {
 }
 
 void PairList::resize(std::size_t n) {
+  if (n > a.capacity()) {  // see list_capacity.hpp
+    const std::size_t cap = detail::with_headroom(n);
+    detail::reserve_all(cap, a, b, fs, fn, flags);
+    extra.reserve(cap * static_cast<std::size_t>(stride_));
+  }
   a.resize(n);
   b.resize(n);
   fs.resize(n, Vec3::Zero());

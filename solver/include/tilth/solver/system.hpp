@@ -155,13 +155,15 @@ class System {
   void rebuild(bool resort);
   void build_pairs(const std::vector<std::uint32_t>& old_ida, const std::vector<std::uint32_t>& old_idb);
   void build_wall_candidates();
-  void compute_forces(const std::function<void(double&)>* lap = nullptr);
+  // Forces of the current state into the thread buffers; with `kick`, also the second half kick
+  // (which takes them out of the buffers).
+  void compute_forces(const std::function<void(double&)>* lap = nullptr, bool kick = false);
   void pair_forces_chunk(int tid, int nt);
   void prepare_wall_forces();
   void wall_forces_chunk(int tid, int nt);
   void wall_totals();
   void integrate_first_half();
-  void integrate_second_half();
+  bool kick_chunk(std::size_t i0, std::size_t i1);
   bool needs_rebuild() const;
   void move_walls();
   void check_stability() const;
@@ -178,6 +180,7 @@ class System {
   std::vector<std::vector<Vec3>> wall_ref_;         // wall vertices / point at the last rebuild
   std::vector<std::uint32_t> index_of_id_;
   std::vector<std::vector<std::array<std::uint32_t, 2>>> build_buf_;  // per-thread pair buffers
+  std::vector<std::vector<TouchingPair>> touching_buf_;               // per-thread force-kernel scratch
   double max_disp_ = 0.0;                           // max ball displacement since rebuild
   double time_ = 0.0, dt_ = 0.0, skin_ = 0.0, range_ = 0.0;
   std::int64_t step_ = 0, rebuilds_ = 0;
