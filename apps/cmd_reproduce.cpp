@@ -76,6 +76,7 @@ int run(const Args& a) {
     return 0;
   }
   const std::string emu_plan = existing_plan(emulator_plan_path(lm_plan));
+  verify_plan_files(load_plan(emu_plan));  // its faults before the finite-difference path's minutes of runs
   const std::filesystem::path out(a.out.empty() ? "out/reproduce_" + load_plan(lm_plan).fidelity + "_paths" : a.out);
   std::vector<PathReport> reports;
   reports.push_back({"lm", reproduce_plan(a, lm_plan, (out / "lm").string()).report});

@@ -2,6 +2,8 @@
 // the emulator path run into OUT/lm and OUT/emulator, and OUT/paths.{json,md} set them side by side.
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <nlohmann/json.hpp>
 
 #include "test_reproduce_support.hpp"
@@ -67,4 +69,15 @@ TEST(ReproducePathsCli, AMissingEmulatorPlanIsNamedBeforeAnyRun) {
   EXPECT_NE(r.output.find("reproduce_standin_emulator.json"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("does not exist"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir / "out" / "store")) << "nothing ran";
+}
+
+TEST(ReproducePathsCli, AFaultyEmulatorPlanIsRefusedBeforeTheFirstPathRuns) {
+  const auto dir = scratch("paths_faulty", true);
+  auto plan = nlohmann::json::parse(slurp(dir / "reference" / "reproduce_standin_emulator.json"));
+  plan["datasets"][0]["sha256"] = std::string(64, '0');  // a data file it does not match
+  std::ofstream(dir / "reference" / "reproduce_standin_emulator.json") << plan.dump(2);
+  const CmdResult r = reproapp::tilth("reproduce --plan reference/reproduce_standin.json --path both --out out", dir);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("reproduce_standin_emulator.json"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out" / "lm" / "store")) << "the finite-difference path did not start";
 }

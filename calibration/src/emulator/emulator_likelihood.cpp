@@ -96,6 +96,15 @@ double EmulatorLikelihood::prior_chi2(const std::vector<double>& u) const {
   return c;
 }
 
+// Rows ∂(prior residual)/∂u_j of the normal priors, after the data's.
+void EmulatorLikelihood::append_prior_rows(std::vector<std::vector<double>>& J, const std::vector<double>& u) const {
+  for (const auto& t : priors_) {
+    std::vector<double> row(u.size(), 0.0);
+    row[t.index] = t.spec->dtheta_du(t.spec->from_unit(u[t.index])) / t.spec->prior->sd;
+    J.push_back(std::move(row));
+  }
+}
+
 std::vector<std::vector<double>> EmulatorLikelihood::whitened_jacobian(const std::vector<double>& u) const {
   std::vector<std::vector<double>> J;
   for (std::size_t i = 0; i < y_.size(); ++i) {
@@ -104,11 +113,7 @@ std::vector<std::vector<double>> EmulatorLikelihood::whitened_jacobian(const std
     for (double& x : g) x = -x / scale;
     J.push_back(std::move(g));
   }
-  for (const auto& t : priors_) {
-    std::vector<double> row(u.size(), 0.0);
-    row[t.index] = t.spec->dtheta_du(t.spec->from_unit(u[t.index])) / t.spec->prior->sd;
-    J.push_back(std::move(row));
-  }
+  append_prior_rows(J, u);
   return J;
 }
 
@@ -121,11 +126,7 @@ std::vector<std::vector<double>> EmulatorLikelihood::data_only_jacobian(const st
   }
   // A prior is earlier data (the static stage's E_c), not model scatter: it stays in the bound, so
   // a fit's half-width is never below what the data and its priors allow.
-  for (const auto& t : priors_) {
-    std::vector<double> row(u.size(), 0.0);
-    row[t.index] = t.spec->dtheta_du(t.spec->from_unit(u[t.index])) / t.spec->prior->sd;
-    J.push_back(std::move(row));
-  }
+  append_prior_rows(J, u);
   return J;
 }
 

@@ -76,6 +76,8 @@ class EmulatorLikelihood {
   std::size_t n_points() const { return y_.size(); }
 
  private:
+  void append_prior_rows(std::vector<std::vector<double>>& J, const std::vector<double>& u) const;
+
   const PointEmulators& em_;
   std::vector<double> y_, sigma_;
   std::vector<PriorTerm> priors_;
